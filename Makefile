@@ -1,0 +1,39 @@
+# The course's commands. `make lab` opens the course, `make test` runs every test;
+# both create .venv from environment.txt first if it is missing or out of date.
+
+PYTHON ?= python3.11
+VENV := .venv
+BIN := $(VENV)/bin
+STAMP := $(VENV)/.installed
+LAB_DIR ?= notebooks
+PYTEST_ARGS ?=
+
+.PHONY: lab test bench lint format release clean-venv
+
+$(STAMP): environment.txt pyproject.toml
+	@command -v $(PYTHON) >/dev/null || { echo "$(PYTHON) not found: set PYTHON=/path/to/python3.11"; exit 1; }
+	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --disable-pip-version-check -r environment.txt
+	$(BIN)/python -m pip install --quiet --disable-pip-version-check --no-build-isolation --no-deps -e .
+	touch $(STAMP)
+
+lab: $(STAMP)
+	$(BIN)/jupyter lab --notebook-dir=$(LAB_DIR) $(LAB_ARGS)
+
+test: $(STAMP)
+	$(BIN)/ruff check rotkit tests benchmarks
+	$(BIN)/python -m pytest $(PYTEST_ARGS)
+
+bench: $(STAMP)
+	$(BIN)/python -m benchmarks
+
+lint: $(STAMP)
+	$(BIN)/ruff check rotkit tests benchmarks
+	$(BIN)/ruff format --check rotkit tests benchmarks
+
+format: $(STAMP)
+	$(BIN)/ruff format rotkit tests benchmarks
+	$(BIN)/ruff check --fix rotkit tests benchmarks
+
+clean-venv:
+	rm -rf $(VENV)

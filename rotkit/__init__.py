@@ -1,0 +1,66 @@
+"""rotkit: 3D rotations and quaternions, derived with SymPy, computed with NumPy.
+
+The numeric API (float64, vectorized over leading axes) is imported here; the symbolic
+derivations live in :mod:`rotkit.sym`, answer checking in :mod:`rotkit.grading` and figures
+in :mod:`rotkit.plot`, each imported on first use so that ``import rotkit`` stays fast.
+
+Conventions (see README): active rotations, right-hand rule, radians; V1 = R V2 for the
+direction cosine matrix; quaternions scalar first, Q_M Q_L applies Q_L first; fixed-axis
+composition R = R_n ⋯ R_1, body-axis composition R = R_1 ⋯ R_n.
+"""
+
+from importlib import import_module
+
+from rotkit.axis_angle import axis_angle, rodrigues, skew
+from rotkit.elementary import compose, dcm_from_frames, rot_x, rot_y, rot_z
+from rotkit.quaternions import (
+    canonical,
+    quat_conjugate,
+    quat_from_axis_angle,
+    quat_from_matrix,
+    quat_multiply,
+    quat_rotate,
+    quat_to_axis_angle,
+    quat_to_matrix,
+    slerp,
+)
+from rotkit.transforms import (
+    homogeneous,
+    rotation_about_point,
+    screw_from_transform,
+    screw_to_transform,
+)
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "axis_angle",
+    "canonical",
+    "compose",
+    "dcm_from_frames",
+    "homogeneous",
+    "quat_conjugate",
+    "quat_from_axis_angle",
+    "quat_from_matrix",
+    "quat_multiply",
+    "quat_rotate",
+    "quat_to_axis_angle",
+    "quat_to_matrix",
+    "rodrigues",
+    "rot_x",
+    "rot_y",
+    "rot_z",
+    "rotation_about_point",
+    "screw_from_transform",
+    "screw_to_transform",
+    "skew",
+    "slerp",
+]
+
+_LAZY_SUBMODULES = {"sym", "grading", "plot", "textbook"}
+
+
+def __getattr__(name):
+    if name in _LAZY_SUBMODULES:
+        return import_module(f"rotkit.{name}")
+    raise AttributeError(f"module 'rotkit' has no attribute {name!r}")

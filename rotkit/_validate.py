@@ -1,0 +1,115 @@
+"""Input checks shared by the numeric kernels.
+
+Every public kernel passes its arguments through one of these functions, so a wrong shape,
+a string, a NaN, a zero axis, a matrix that is not a rotation or a quaternion far from unit
+is refused with a message that says what was expected and what came, instead of being
+turned into garbage further down.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+#: Tolerance on ‖RᵀR − I‖ (largest entry) and on |det R − 1| for a matrix to count as a rotation.
+ORTHOGONALITY_TOL = 1e-6
+#: Tolerance on | ‖q‖ − 1 | for a quaternion to count as a rotation.
+UNIT_TOL = 1e-6
+#: An axis shorter than this cannot be normalised and is refused.
+MIN_AXIS_NORM = 1e-12
+
+
+def as_float_array(value, name: str) -> np.ndarray:
+    """``value`` as a float64 array, refusing what is not real-valued or not finite."""
+    if isinstance(value, (str, bytes)) or value is None:
+        raise TypeError(f"{name}: expected real numbers, got {type(value).__name__} {value!r:.60}")
+    try:
+        array = np.asarray(value, dtype=np.float64)
+    except (TypeError, ValueError) as error:
+        raise TypeError(
+            f"{name}: expected real numbers (a number, list or array), "
+            f"got {type(value).__name__} that cannot be read as float ({error})"
+        ) from None
+    if not np.all(np.isfinite(array)):
+        raise ValueError(f"{name}: expected finite numbers, got NaN or infinity in {array!r:.80}")
+    return array
+
+
+def as_angle(angle, name: str = "angle") -> np.ndarray:
+    """An angle in radians, any shape ``(...)``."""
+    return as_float_array(angle, name)
+
+
+def as_vectors(value, size: int = 3, name: str = "vector") -> np.ndarray:
+    """An array of shape ``(..., size)``."""
+    array = as_float_array(value, name)
+    if array.ndim == 0 or array.shape[-1] != size:
+        raise ValueError(f"{name}: expected shape (..., {size}), got shape {array.shape}")
+    return array
+
+
+def as_axis(axis, name: str = "axis") -> np.ndarray:
+    """A direction of shape ``(..., 3)``, returned normalised to unit length.
+
+    A non-unit axis is accepted and normalised (a rotation "about [1, 1, 0]" is meant as
+    about its direction); an axis shorter than ``MIN_AXIS_NORM`` has no direction and is refused.
+    """
+    array = as_vectors(axis, 3, name)
+    norm = np.linalg.norm(array, axis=-1, keepdims=True)
+    if np.any(norm < MIN_AXIS_NORM):
+        raise ValueError(
+            f"{name}: expected a nonzero direction, got a vector of norm {float(norm.min()):.3g}"
+        )
+    return array / norm
+
+
+def as_rotation_matrix(matrix, name: str = "R", tol: float = ORTHOGONALITY_TOL) -> np.ndarray:
+    """A stack of rotation matrices ``(..., 3, 3)``: orthogonal with det +1 within ``tol``."""
+    array = as_float_array(matrix, name)
+    if array.ndim < 2 or array.shape[-2:] != (3, 3):
+        raise ValueError(f"{name}: expected a rotation matrix of shape (..., 3, 3), got shape {array.shape}")
+    gram_error = np.abs(np.swapaxes(array, -1, -2) @ array - np.eye(3)).max(axis=(-1, -2))
+    worst = float(gram_error.max(initial=0.0))
+    if worst > tol:
+        raise ValueError(
+            f"{name}: expected an orthogonal matrix (RᵀR = I within {tol:g}), "
+            f"got max |RᵀR − I| = {worst:.3g}"
+        )
+    det = np.linalg.det(array)
+    if np.any(det < 0):
+        raise ValueError(
+            f"{name}: expected a rotation (det = +1), got det = {float(det.min()):.6g}: "
+            "a reflection is not a rotation"
+        )
+    return array
+
+
+def as_quaternion(q, name: str = "q", unit: bool = True, tol: float = UNIT_TOL) -> np.ndarray:
+    """A stack of scalar-first quaternions ``(..., 4)``.
+
+    With ``unit=True`` (a quaternion meant as a rotation) the norm must be 1 within ``tol``
+    and the result is renormalised; with ``unit=False`` any finite quaternion is accepted.
+    """
+    array = as_vectors(q, 4, name)
+    if unit:
+        norm = np.linalg.norm(array, axis=-1, keepdims=True)
+        worst = float(np.abs(norm - 1.0).max(initial=0.0))
+        if worst > tol:
+            raise ValueError(
+                f"{name}: expected a unit quaternion (‖q‖ = 1 within {tol:g}, eq. 11c), "
+                f"got ‖q‖ off by {worst:.3g}"
+            )
+        array = array / norm
+    return array
+
+
+def as_transform(matrix, name: str = "T", tol: float = ORTHOGONALITY_TOL) -> np.ndarray:
+    """A stack of homogeneous transforms ``(..., 4, 4)`` = [[R, t], [0 0 0 1]] (eq. 12)."""
+    array = as_float_array(matrix, name)
+    if array.ndim < 2 or array.shape[-2:] != (4, 4):
+        raise ValueError(f"{name}: expected a homogeneous transform of shape (..., 4, 4), got shape {array.shape}")
+    bottom = array[..., 3, :]
+    worst = float(np.abs(bottom - [0.0, 0.0, 0.0, 1.0]).max(initial=0.0))
+    if worst > tol:
+        raise ValueError(f"{name}: expected the last row [0, 0, 0, 1], off by {worst:.3g}")
+    as_rotation_matrix(array[..., :3, :3], f"{name}[:3, :3]", tol)
+    return array

@@ -1,0 +1,99 @@
+"""The verdict of a check: :class:`Feedback`, and the list of its codes.
+
+A Feedback says whether an answer passed, why not in one code from :data:`CODES`, and in
+words for the student. It never contains the expected answer: messages describe the
+mistake ("composed in the wrong order"), not the solution.
+"""
+
+from __future__ import annotations
+
+import html
+from dataclasses import dataclass
+
+#: Every code a check may return, most specific diagnoses first, with what it means.
+CODES: dict[str, str] = {
+    "ok": "the answer is right",
+    "wrong_shape": "not the shape asked for (e.g. a 2×2 matrix, 3 numbers for a quaternion)",
+    "not_numeric": "something that is not a number (a string, None, a free symbol, ...)",
+    "not_finite": "NaN or infinity in the answer",
+    "reflection": "orthogonal but det = −1: a reflection, not a rotation",
+    "not_orthogonal": "a matrix meant as a rotation that is not orthogonal",
+    "scalar_last": "a quaternion written (λ1, λ2, λ3, λ0), scalar last",
+    "half_angle": "θ where θ/2 belongs, or θ/2 (or θ/4) where θ belongs",
+    "degrees": "an angle in degrees used as radians",
+    "wrong_order": "the right rotations composed in the other order (fixed vs body axes)",
+    "inverse": "the inverse: transposed matrix, conjugate quaternion, reversed axis or angle",
+    "wrong_axis": "a rotation about another axis",
+    "not_unit": "an axis or quaternion that is not of unit length",
+    "not_equivalent": "a symbolic answer not equal to the expected expression",
+    "forbidden": "a function exercise that calls the rotkit function it should re-implement",
+    "wrong": "wrong, with no more specific diagnosis",
+    "error": "the checker itself failed (not the student's fault): tell the instructor",
+}
+
+
+@dataclass(frozen=True)
+class Feedback:
+    """The verdict on one answer.
+
+    ``passed``: whether the answer is accepted; ``code``: one key of :data:`CODES`;
+    ``message``: plain words for the student, never the expected answer; ``points`` and
+    ``max_points``: filled in by :func:`rotkit.grading.check` from the exercise (``None``
+    when a bare check function is called).
+
+    ``str(feedback)`` is a one-line plain-text verdict ("✓ ..." or "✗ ..."); in Jupyter
+    the object displays as the same line, green or red.
+    """
+
+    passed: bool
+    code: str
+    message: str
+    points: float | None = None
+    max_points: float | None = None
+
+    def __post_init__(self):
+        if self.code not in CODES:
+            raise ValueError(f"Feedback code must be one of {sorted(CODES)}, got {self.code!r}")
+
+    def __bool__(self) -> bool:
+        return bool(self.passed)
+
+    @property
+    def symbol(self) -> str:
+        return "✓" if self.passed else "✗"
+
+    def _score(self) -> str:
+        if self.max_points is None:
+            return ""
+        points = self.points if self.points is not None else 0
+        return f" [{points:g}/{self.max_points:g}]"
+
+    def __str__(self) -> str:
+        return f"{self.symbol} {self.message}{self._score()}"
+
+    def _repr_html_(self) -> str:
+        colour = "#1a7f37" if self.passed else "#cf222e"
+        return (
+            f'<div style="color:{colour};font-weight:600" '
+            f'data-rotkit-code="{html.escape(self.code)}">'
+            f"{html.escape(str(self))}</div>"
+        )
+
+    def _repr_pretty_(self, printer, cycle) -> None:  # IPython's plain-text display
+        printer.text(str(self))
+
+    def with_points(self, max_points: float | None) -> Feedback:
+        """A copy with ``points`` = ``max_points`` if passed, else 0."""
+        if max_points is None:
+            return self
+        return Feedback(
+            self.passed, self.code, self.message, max_points if self.passed else 0, max_points
+        )
+
+
+def ok(message: str = "Correct.") -> Feedback:
+    return Feedback(True, "ok", message)
+
+
+def fail(code: str, message: str) -> Feedback:
+    return Feedback(False, code, message)

@@ -1,0 +1,177 @@
+"""Unit quaternions as rotations (eqs. 11a–11g, "Passage entre quaternions et matrice").
+
+Conventions (DESIGN.md): scalar first, q = (λ0, λ1, λ2, λ3) = λ0 + iλ1 + jλ2 + kλ3 with
+Hamilton's rules i² = j² = k² = ijk = −1; λ0 = cos(θ/2), (λ1, λ2, λ3) = sin(θ/2) n (11b');
+q and −q are the same rotation, and the canonical form returned here has λ0 ≥ 0 (where
+λ0 = 0 exactly, the first nonzero of λ1, λ2, λ3 is made positive). Q_M Q_L applies Q_L
+first (11g). Shapes: quaternions (..., 4), vectors (..., 3), matrices (..., 3, 3), angles
+(...); leading axes broadcast. The formulas are those derived in :mod:`rotkit.sym.quaternions`
+and are checked against them in ``tests/test_sym_vs_numeric.py``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from rotkit._validate import as_angle, as_axis, as_quaternion, as_rotation_matrix, as_vectors
+
+#: Axis returned where the angle is 0 and the axis is undefined.
+DEFAULT_AXIS = np.array([1.0, 0.0, 0.0])
+
+
+def canonical(q) -> np.ndarray:
+    """The representative of ±q with λ0 ≥ 0 (ties at λ0 = 0: first nonzero λi > 0). (..., 4)."""
+    q = as_quaternion(q, unit=False)
+    # The sign is taken from the first nonzero component, scalar first.
+    nonzero = q != 0.0
+    first = np.argmax(nonzero, axis=-1)[..., None]
+    lead = np.take_along_axis(q, first, axis=-1)
+    return np.where(lead < 0.0, -q, q)
+
+
+def quat_from_axis_angle(axis, angle) -> np.ndarray:
+    """(11b'): λ0 = cos(θ/2), λ = sin(θ/2) n. ``axis`` (..., 3) is normalised; → (..., 4).
+
+    The result is not made canonical: θ and θ + 2π give q and −q (360° gives −1), as in
+    the lecture.
+    """
+    n = as_axis(axis)
+    half = 0.5 * as_angle(angle)
+    half, n = np.broadcast_arrays(half[..., None], n)
+    return np.concatenate([np.cos(half[..., :1]), np.sin(half) * n], axis=-1)
+
+
+def quat_to_axis_angle(q) -> tuple[np.ndarray, np.ndarray]:
+    """Axis (..., 3) and angle (...) ∈ [0, π] of a unit quaternion (inverse of 11b').
+
+    θ = 2·atan2(‖λ‖, |λ0|), accurate to machine precision over the whole range, unlike
+    θ = 2·arccos(λ0), which loses half the digits near 0. At θ = 0 the axis is undefined and
+    ``DEFAULT_AXIS`` (x) is returned; at θ = π the axis of the canonical q is returned.
+    """
+    q = canonical(as_quaternion(q))
+    vector = q[..., 1:]
+    norm = np.linalg.norm(vector, axis=-1)
+    angle = 2.0 * np.arctan2(norm, q[..., 0])
+    safe = np.where(norm > 0.0, norm, 1.0)[..., None]
+    axis = np.where(norm[..., None] > 0.0, vector / safe, DEFAULT_AXIS)
+    return axis, angle
+
+
+def quat_multiply(q_m, q_l) -> np.ndarray:
+    """Q_M Q_L = {μ0λ0 − μᵀλ, μ0λ + λ0μ + μ × λ} (11g): the rotation Q_L, then Q_M.
+
+    Any quaternions (not only unit ones), (..., 4) each, broadcast; → (..., 4).
+    """
+    m = as_quaternion(q_m, "q_m", unit=False)
+    l = as_quaternion(q_l, "q_l", unit=False)  # noqa: E741 (λ in the lecture)
+    m0, m1, m2, m3 = np.moveaxis(m, -1, 0)
+    l0, l1, l2, l3 = np.moveaxis(l, -1, 0)
+    return np.stack(
+        [
+            m0 * l0 - m1 * l1 - m2 * l2 - m3 * l3,
+            m0 * l1 + l0 * m1 + m2 * l3 - m3 * l2,
+            m0 * l2 + l0 * m2 + m3 * l1 - m1 * l3,
+            m0 * l3 + l0 * m3 + m1 * l2 - m2 * l1,
+        ],
+        axis=-1,
+    )
+
+
+def quat_conjugate(q) -> np.ndarray:
+    """Q* = {λ0, −λ}: the inverse rotation for a unit quaternion. (..., 4) → (..., 4)."""
+    q = as_quaternion(q, unit=False)
+    return q * np.array([1.0, -1.0, -1.0, -1.0])
+
+
+def quat_to_matrix(q) -> np.ndarray:
+    """Direction cosine matrix of a unit quaternion (slide "Passage entre quaternions et matrice").
+
+    R = [[2(λ0²+λ1²)−1, 2(λ1λ2−λ0λ3), 2(λ1λ3+λ0λ2)],
+         [2(λ1λ2+λ0λ3), 2(λ0²+λ2²)−1, 2(λ2λ3−λ0λ1)],
+         [2(λ1λ3−λ0λ2), 2(λ2λ3+λ0λ1), 2(λ0²+λ3²)−1]],  (..., 4) → (..., 3, 3).
+    """
+    q = as_quaternion(q)
+    w, x, y, z = np.moveaxis(q, -1, 0)
+    R = np.empty(q.shape[:-1] + (3, 3))
+    R[..., 0, 0] = 2.0 * (w * w + x * x) - 1.0
+    R[..., 0, 1] = 2.0 * (x * y - w * z)
+    R[..., 0, 2] = 2.0 * (x * z + w * y)
+    R[..., 1, 0] = 2.0 * (x * y + w * z)
+    R[..., 1, 1] = 2.0 * (w * w + y * y) - 1.0
+    R[..., 1, 2] = 2.0 * (y * z - w * x)
+    R[..., 2, 0] = 2.0 * (x * z - w * y)
+    R[..., 2, 1] = 2.0 * (y * z + w * x)
+    R[..., 2, 2] = 2.0 * (w * w + z * z) - 1.0
+    return R
+
+
+def quat_from_matrix(R) -> np.ndarray:
+    """Canonical unit quaternion (λ0 ≥ 0) of a rotation matrix (..., 3, 3) → (..., 4).
+
+    Robust over all of SO(3) (erratum 6 of DESIGN.md): the slide's λ0 = ½√(tr R + 1) with
+    sgn(…) signs fails near θ = π, where λ0 → 0 and the signs are those of ≈ 0. Here the
+    component of largest magnitude is computed from the diagonal, 4λi² = 1 ± r11 ± r22 ± r33,
+    and the three others from the off-diagonal sums and differences divided by 4λi
+    (the branches of :func:`rotkit.sym.quaternions.quat_from_matrix_branches`).
+    """
+    R = as_rotation_matrix(R)
+    r = R.reshape(R.shape[:-2] + (9,))
+    r11, r12, r13, r21, r22, r23, r31, r32, r33 = np.moveaxis(r, -1, 0)
+    # 4λi², for i = 0..3; the largest is at least 1/4 and so a safe divisor.
+    squares = np.stack(
+        [1 + r11 + r22 + r33, 1 + r11 - r22 - r33, 1 - r11 + r22 - r33, 1 - r11 - r22 + r33],
+        axis=-1,
+    )
+    # Each row: 4λ0λi, 4λ1λi, 4λ2λi, 4λ3λi for the branch i (its own entry is 4λi²).
+    d32, d13, d21 = r32 - r23, r13 - r31, r21 - r12
+    s12, s13, s23 = r12 + r21, r13 + r31, r23 + r32
+    branches = np.stack(
+        [
+            np.stack([squares[..., 0], d32, d13, d21], axis=-1),
+            np.stack([d32, squares[..., 1], s12, s13], axis=-1),
+            np.stack([d13, s12, squares[..., 2], s23], axis=-1),
+            np.stack([d21, s13, s23, squares[..., 3]], axis=-1),
+        ],
+        axis=-2,
+    )
+    best = np.argmax(squares, axis=-1)
+    q = np.take_along_axis(branches, best[..., None, None], axis=-2)[..., 0, :]
+    q = q / np.linalg.norm(q, axis=-1, keepdims=True)
+    return canonical(q)
+
+
+def quat_rotate(q, v) -> np.ndarray:
+    """The vector v rotated by the unit quaternion q: the vector part of Q v Q*. → (..., 3).
+
+    Computed as v + 2λ0 (λ × v) + 2 λ × (λ × v), the expansion of Q v Q* for ‖q‖ = 1;
+    q (..., 4) and v (..., 3) broadcast.
+    """
+    q = as_quaternion(q)
+    v = as_vectors(v, 3, "v")
+    w = q[..., :1]
+    u = q[..., 1:]
+    t = 2.0 * np.cross(u, v)
+    return v + w * t + np.cross(u, t)
+
+
+def slerp(q0, q1, t) -> np.ndarray:
+    """Spherical linear interpolation from q0 (t = 0) to q1 (t = 1) along the shorter arc.
+
+    q0, q1 unit quaternions (..., 4); t (...) any real (0..1 interpolates); → (..., 4) unit.
+    q1 is flipped to −q1 where q0·q1 < 0, so the path is the shorter rotation; where the
+    two are nearly equal, the normalised linear interpolation is used (no division by ≈0).
+    """
+    a = as_quaternion(q0, "q0")
+    b = as_quaternion(q1, "q1")
+    t = as_angle(t, "t")[..., None]
+    dot = np.sum(a * b, axis=-1, keepdims=True)
+    b = np.where(dot < 0.0, -b, b)
+    dot = np.abs(dot)
+    omega = np.arccos(np.clip(dot, -1.0, 1.0))
+    sin_omega = np.sin(omega)
+    near = sin_omega < 1e-9
+    safe = np.where(near, 1.0, sin_omega)
+    wa = np.where(near, 1.0 - t, np.sin((1.0 - t) * omega) / safe)
+    wb = np.where(near, t, np.sin(t * omega) / safe)
+    q = wa * a + wb * b
+    return q / np.linalg.norm(q, axis=-1, keepdims=True)

@@ -1,0 +1,32 @@
+"""Successive rotations (slide "Rotations successives", "Rotation autour d'axes liés au
+corps").
+
+Rotations are given in the order they are performed, R_1 first.
+
+- about the fixed axes (``frame="fixed"``): R = R_n ⋯ R_2 R_1, "en commençant toujours par
+  celle associée à la dernière rotation": the last rotation is on the left;
+- about the body axes (``frame="body"``, axes that move with the body): R = R_1 R_2 ⋯ R_n.
+"""
+
+import sympy as sp
+
+FRAMES = ("fixed", "body")
+
+
+def compose(*rotations, frame="fixed"):
+    """Combined rotation matrix of ``rotations`` (square SymPy matrices, in the order performed).
+
+    ``frame`` is "fixed" (R = R_n ⋯ R_1) or "body" (R = R_1 ⋯ R_n); any other value raises
+    ValueError. With no rotation, the 3x3 identity is returned.
+    """
+    if frame not in FRAMES:
+        raise ValueError(f"frame must be 'fixed' or 'body', not {frame!r}")
+    if not rotations:
+        return sp.eye(3)
+    matrices = [sp.Matrix(r) for r in rotations]
+    if frame == "fixed":
+        matrices.reverse()
+    result = matrices[0]
+    for matrix in matrices[1:]:
+        result = result * matrix
+    return result
