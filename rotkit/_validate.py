@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from rotkit._blocks import blockwise
+
 #: Tolerance on ‖RᵀR − I‖ (largest entry) and on |det R − 1| for a matrix to count as a rotation.
 ORTHOGONALITY_TOL = 1e-6
 #: Tolerance on | ‖q‖ − 1 | for a quaternion to count as a rotation.
@@ -66,21 +68,30 @@ def as_rotation_matrix(matrix, name: str = "R", tol: float = ORTHOGONALITY_TOL) 
     """A stack of rotation matrices ``(..., 3, 3)``: orthogonal with det +1 within ``tol``."""
     array = as_float_array(matrix, name)
     if array.ndim < 2 or array.shape[-2:] != (3, 3):
-        raise ValueError(f"{name}: expected a rotation matrix of shape (..., 3, 3), got shape {array.shape}")
-    gram_error = np.abs(np.swapaxes(array, -1, -2) @ array - np.eye(3)).max(axis=(-1, -2))
-    worst = float(gram_error.max(initial=0.0))
+        raise ValueError(
+            f"{name}: expected a rotation matrix of shape (..., 3, 3), got shape {array.shape}"
+        )
+    defects = blockwise(_rotation_defects, [(array, 2)], (2,))
+    worst = float(defects[..., 0].max(initial=0.0))
     if worst > tol:
         raise ValueError(
             f"{name}: expected an orthogonal matrix (RᵀR = I within {tol:g}), "
             f"got max |RᵀR − I| = {worst:.3g}"
         )
-    det = np.linalg.det(array)
+    det = defects[..., 1]
     if np.any(det < 0):
         raise ValueError(
             f"{name}: expected a rotation (det = +1), got det = {float(det.min()):.6g}: "
             "a reflection is not a rotation"
         )
     return array
+
+
+def _rotation_defects(R: np.ndarray) -> np.ndarray:
+    """Rows (n, 3, 3) → (n, 2): max |RᵀR − I| and det R."""
+    gram = np.abs(np.swapaxes(R, -1, -2) @ R - np.eye(3)).max(axis=(-1, -2))
+    det = np.einsum("ni,ni->n", R[:, 0], np.cross(R[:, 1], R[:, 2]))
+    return np.stack([gram, det], axis=-1)
 
 
 def as_quaternion(q, name: str = "q", unit: bool = True, tol: float = UNIT_TOL) -> np.ndarray:
@@ -91,7 +102,7 @@ def as_quaternion(q, name: str = "q", unit: bool = True, tol: float = UNIT_TOL) 
     """
     array = as_vectors(q, 4, name)
     if unit:
-        norm = np.linalg.norm(array, axis=-1, keepdims=True)
+        norm = np.sqrt(np.einsum("...i,...i->...", array, array))[..., None]
         worst = float(np.abs(norm - 1.0).max(initial=0.0))
         if worst > tol:
             raise ValueError(
@@ -106,7 +117,9 @@ def as_transform(matrix, name: str = "T", tol: float = ORTHOGONALITY_TOL) -> np.
     """A stack of homogeneous transforms ``(..., 4, 4)`` = [[R, t], [0 0 0 1]] (eq. 12)."""
     array = as_float_array(matrix, name)
     if array.ndim < 2 or array.shape[-2:] != (4, 4):
-        raise ValueError(f"{name}: expected a homogeneous transform of shape (..., 4, 4), got shape {array.shape}")
+        raise ValueError(
+            f"{name}: expected a homogeneous transform of shape (..., 4, 4), got shape {array.shape}"
+        )
     bottom = array[..., 3, :]
     worst = float(np.abs(bottom - [0.0, 0.0, 0.0, 1.0]).max(initial=0.0))
     if worst > tol:

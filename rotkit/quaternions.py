@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from rotkit._blocks import blockwise
 from rotkit._validate import as_angle, as_axis, as_quaternion, as_rotation_matrix, as_vectors
 
 #: Axis returned where the angle is 0 and the axis is undefined.
@@ -63,9 +64,13 @@ def quat_multiply(q_m, q_l) -> np.ndarray:
     Any quaternions (not only unit ones), (..., 4) each, broadcast; → (..., 4).
     """
     m = as_quaternion(q_m, "q_m", unit=False)
-    l = as_quaternion(q_l, "q_l", unit=False)  # noqa: E741 (λ in the lecture)
-    m0, m1, m2, m3 = np.moveaxis(m, -1, 0)
-    l0, l1, l2, l3 = np.moveaxis(l, -1, 0)
+    l = as_quaternion(q_l, "q_l", unit=False)
+    return blockwise(_multiply_rows, [(m, 1), (l, 1)], (4,))
+
+
+def _multiply_rows(m: np.ndarray, l: np.ndarray) -> np.ndarray:
+    m0, m1, m2, m3 = m.T
+    l0, l1, l2, l3 = l.T
     return np.stack(
         [
             m0 * l0 - m1 * l1 - m2 * l2 - m3 * l3,
@@ -90,19 +95,20 @@ def quat_to_matrix(q) -> np.ndarray:
          [2(λ1λ2+λ0λ3), 2(λ0²+λ2²)−1, 2(λ2λ3−λ0λ1)],
          [2(λ1λ3−λ0λ2), 2(λ2λ3+λ0λ1), 2(λ0²+λ3²)−1]],  (..., 4) → (..., 3, 3).
     """
-    q = as_quaternion(q)
-    w, x, y, z = np.moveaxis(q, -1, 0)
-    R = np.empty(q.shape[:-1] + (3, 3))
-    R[..., 0, 0] = 2.0 * (w * w + x * x) - 1.0
-    R[..., 0, 1] = 2.0 * (x * y - w * z)
-    R[..., 0, 2] = 2.0 * (x * z + w * y)
-    R[..., 1, 0] = 2.0 * (x * y + w * z)
-    R[..., 1, 1] = 2.0 * (w * w + y * y) - 1.0
-    R[..., 1, 2] = 2.0 * (y * z - w * x)
-    R[..., 2, 0] = 2.0 * (x * z - w * y)
-    R[..., 2, 1] = 2.0 * (y * z + w * x)
-    R[..., 2, 2] = 2.0 * (w * w + z * z) - 1.0
-    return R
+    return blockwise(_matrix_rows, [(as_quaternion(q), 1)], (3, 3))
+
+
+def _matrix_rows(q: np.ndarray) -> np.ndarray:
+    w, x, y, z = q.T
+    ww, xx, yy, zz = w * w, x * x, y * y, z * z
+    xy, xz, yz, wx, wy, wz = x * y, x * z, y * z, w * x, w * y, w * z
+    # 2(λ0² + λ1²) − 1 = λ0² + λ1² − λ2² − λ3² on the unit sphere (11c).
+    entries = [
+        [ww + xx - yy - zz, 2.0 * (xy - wz), 2.0 * (xz + wy)],
+        [2.0 * (xy + wz), ww - xx + yy - zz, 2.0 * (yz - wx)],
+        [2.0 * (xz - wy), 2.0 * (yz + wx), ww - xx - yy + zz],
+    ]
+    return np.stack([np.stack(row, axis=-1) for row in entries], axis=-2)
 
 
 def quat_from_matrix(R) -> np.ndarray:
@@ -114,30 +120,31 @@ def quat_from_matrix(R) -> np.ndarray:
     and the three others from the off-diagonal sums and differences divided by 4λi
     (the branches of :func:`rotkit.sym.quaternions.quat_from_matrix_branches`).
     """
-    R = as_rotation_matrix(R)
-    r = R.reshape(R.shape[:-2] + (9,))
-    r11, r12, r13, r21, r22, r23, r31, r32, r33 = np.moveaxis(r, -1, 0)
-    # 4λi², for i = 0..3; the largest is at least 1/4 and so a safe divisor.
+    return canonical(blockwise(_from_matrix_rows, [(as_rotation_matrix(R), 2)], (4,)))
+
+
+def _from_matrix_rows(R: np.ndarray) -> np.ndarray:
+    r11, r12, r13, r21, r22, r23, r31, r32, r33 = R.reshape(-1, 9).T
+    # 4λi², for i = 0..3; the largest is at least 1 (they sum to 4) and so a safe divisor.
     squares = np.stack(
         [1 + r11 + r22 + r33, 1 + r11 - r22 - r33, 1 - r11 + r22 - r33, 1 - r11 - r22 + r33],
         axis=-1,
     )
-    # Each row: 4λ0λi, 4λ1λi, 4λ2λi, 4λ3λi for the branch i (its own entry is 4λi²).
+    # Row i of each block: 4λiλ0, 4λiλ1, 4λiλ2, 4λiλ3 (its own entry i is 4λi²).
     d32, d13, d21 = r32 - r23, r13 - r31, r21 - r12
     s12, s13, s23 = r12 + r21, r13 + r31, r23 + r32
     branches = np.stack(
         [
-            np.stack([squares[..., 0], d32, d13, d21], axis=-1),
-            np.stack([d32, squares[..., 1], s12, s13], axis=-1),
-            np.stack([d13, s12, squares[..., 2], s23], axis=-1),
-            np.stack([d21, s13, s23, squares[..., 3]], axis=-1),
+            np.stack([squares[:, 0], d32, d13, d21], axis=-1),
+            np.stack([d32, squares[:, 1], s12, s13], axis=-1),
+            np.stack([d13, s12, squares[:, 2], s23], axis=-1),
+            np.stack([d21, s13, s23, squares[:, 3]], axis=-1),
         ],
         axis=-2,
     )
     best = np.argmax(squares, axis=-1)
-    q = np.take_along_axis(branches, best[..., None, None], axis=-2)[..., 0, :]
-    q = q / np.linalg.norm(q, axis=-1, keepdims=True)
-    return canonical(q)
+    q = branches[np.arange(len(best)), best]
+    return q / np.sqrt(np.einsum("ni,ni->n", q, q))[:, None]
 
 
 def quat_rotate(q, v) -> np.ndarray:
@@ -146,12 +153,21 @@ def quat_rotate(q, v) -> np.ndarray:
     Computed as v + 2λ0 (λ × v) + 2 λ × (λ × v), the expansion of Q v Q* for ‖q‖ = 1;
     q (..., 4) and v (..., 3) broadcast.
     """
-    q = as_quaternion(q)
-    v = as_vectors(v, 3, "v")
-    w = q[..., :1]
-    u = q[..., 1:]
-    t = 2.0 * np.cross(u, v)
-    return v + w * t + np.cross(u, t)
+    return blockwise(_rotate_rows, [(as_quaternion(q), 1), (as_vectors(v, 3, "v"), 1)], (3,))
+
+
+def _rotate_rows(q: np.ndarray, v: np.ndarray) -> np.ndarray:
+    w, x, y, z = q.T
+    a, b, c = v.T
+    tx, ty, tz = 2.0 * (y * c - z * b), 2.0 * (z * a - x * c), 2.0 * (x * b - y * a)  # 2 λ × v
+    return np.stack(
+        [
+            a + w * tx + (y * tz - z * ty),
+            b + w * ty + (z * tx - x * tz),
+            c + w * tz + (x * ty - y * tx),
+        ],
+        axis=-1,
+    )
 
 
 def slerp(q0, q1, t) -> np.ndarray:

@@ -1,0 +1,17 @@
+"""nbgrader configuration of the course (the course directory is this repository).
+
+Layout: source notebooks (with solutions and hidden tests) in solutions/<assignment>/,
+the student release in notebooks/<assignment>/, submissions in submitted/<student>/<assignment>/.
+"""
+
+c = get_config()  # noqa: F821 (provided by nbgrader when it loads this file)
+
+c.CourseDirectory.root = "."
+c.CourseDirectory.source_directory = "solutions"
+c.CourseDirectory.release_directory = "notebooks"
+c.CourseDirectory.submitted_directory = "submitted"
+c.CourseDirectory.autograded_directory = "autograded"
+c.CourseDirectory.feedback_directory = "feedback"
+
+# Released notebooks are committed clean: no outputs, no execution counts.
+c.ClearOutput.enabled = True
