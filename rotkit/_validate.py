@@ -118,7 +118,8 @@ def as_transform(matrix, name: str = "T", tol: float = ORTHOGONALITY_TOL) -> np.
     array = as_float_array(matrix, name)
     if array.ndim < 2 or array.shape[-2:] != (4, 4):
         raise ValueError(
-            f"{name}: expected a homogeneous transform of shape (..., 4, 4), got shape {array.shape}"
+            f"{name}: expected a homogeneous transform of shape (..., 4, 4), "
+            f"got shape {array.shape}"
         )
     bottom = array[..., 3, :]
     worst = float(np.abs(bottom - [0.0, 0.0, 0.0, 1.0]).max(initial=0.0))

@@ -52,7 +52,7 @@ def draw_frame(ax, R=None, origin=(0, 0, 0), label: str = "", length: float = 1.
 
 
 def draw_axis(ax, axis, point=(0, 0, 0), length: float = 1.4, label: str | None = "n", **style):
-    """Draw the line through ``point`` along ``axis`` (a rotation axis), with an arrow at its tip."""
+    """Draw the rotation axis: the line through ``point`` along ``axis``, arrow at its tip."""
     n = as_axis(axis)
     p = as_vectors(point, 3, "point")
     style = {"color": "black", "linewidth": 1.5} | style

@@ -49,7 +49,7 @@ def screw_to_transform(axis, point, angle, translation) -> np.ndarray:
 
 
 def screw_from_transform(T):
-    """Screw parameters of a rigid motion T (..., 4, 4) (Chasles; slide "Mouvement général 3D: Vis").
+    """Screw parameters of a rigid motion T (..., 4, 4) (Chasles; "Mouvement général 3D: Vis").
 
     Returns ``(axis, point, angle, translation)``: unit axis n (..., 3), the point of the
     screw axis closest to the origin (..., 3), angle θ ∈ [0, π] (...) and the translation d
