@@ -7,6 +7,8 @@ BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 LAB_DIR ?= notebooks
 PYTEST_ARGS ?=
+# nbgrader runs alembic, and the notebooks' kernel runs python, from the venv.
+export PATH := $(abspath $(BIN)):$(PATH)
 
 .PHONY: lab test bench lint format release clean-venv
 

@@ -15,3 +15,10 @@ c.CourseDirectory.feedback_directory = "feedback"
 
 # Released notebooks are committed clean: no outputs, no execution counts.
 c.ClearOutput.enabled = True
+
+# In the release an answer region becomes this comment alone, without nbgrader's default
+# `raise NotImplementedError()`: every answer cell assigns a placeholder (`R_a = None`, or
+# `return None` in a function) before its region, so a blank notebook still runs to the end,
+# its self-checks say "no answer yet", and only the graded cells fail.
+c.ClearSolutions.code_stub = {"python": "# YOUR CODE HERE"}
+c.ClearSolutions.text_stub = "YOUR ANSWER HERE"
