@@ -55,7 +55,8 @@ def axis_angle_eq11(R):
     solutions = []
     for sin_theta in (root, -root):
         denominator = 2 * sin_theta
-        axis = numerator.applyfunc(lambda entry: entry / denominator)
+        # entry by entry: a Matrix divided by a zero scalar gives zeros, not 0/0 = nan
+        axis = sp.Matrix([entry / denominator for entry in numerator])
         theta = sp.atan2(sin_theta, cos_theta)
         solutions.append(AxisAngle(axis, cos_theta, sin_theta, theta, numerator, denominator))
     return solutions

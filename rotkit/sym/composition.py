@@ -17,12 +17,12 @@ def compose(*rotations, frame="fixed"):
     """Combined rotation matrix of ``rotations`` (square SymPy matrices, in the order performed).
 
     ``frame`` is "fixed" (R = R_n ⋯ R_1) or "body" (R = R_1 ⋯ R_n); any other value raises
-    ValueError. With no rotation, the 3x3 identity is returned.
+    ValueError; no rotation at all raises TypeError (as the numeric ``rotkit.compose``).
     """
     if frame not in FRAMES:
         raise ValueError(f"frame must be 'fixed' or 'body', not {frame!r}")
     if not rotations:
-        return sp.eye(3)
+        raise TypeError("compose: expected at least one rotation matrix, got none")
     matrices = [sp.Matrix(r) for r in rotations]
     if frame == "fixed":
         matrices.reverse()

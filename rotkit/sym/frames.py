@@ -86,9 +86,7 @@ def project_onto_frame1():
     v2 = sp.Matrix(sp.symbols("V_x2 V_y2 V_z2", real=True))
     names1 = [f"{a}1" for a in AXES]
     names2 = [f"{a}2" for a in AXES]
-    orthonormal = {
-        dot_symbol(a, b): sp.Integer(1 if a == b else 0) for a in names1 for b in names1
-    }
+    orthonormal = {dot_symbol(a, b): sp.Integer(1 if a == b else 0) for a in names1 for b in names1}
     dotted, equations = [], []
     for target in names1:
         lhs = sum(v1[k] * dot_symbol(names1[k], target) for k in range(3))

@@ -13,7 +13,7 @@ The search is breadth first, so each product is reached by the shortest such cha
 
 from collections import deque
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import cache
 
 LETTERS = "ijk"
 
@@ -86,7 +86,7 @@ def _as_product(equation):
     return None
 
 
-@lru_cache(maxsize=None)
+@cache
 def derive_unit_products(max_length=4):
     """Derive ij, jk, ki, ji, kj, ik from (11e): a dict {(x, y): UnitProduct}."""
     start = UnitEquation("ijk", -1, "")
@@ -118,7 +118,7 @@ def _with_steps(product, equation, parents):
     return UnitProduct(left, right, sign, result, tuple(reversed(steps)))
 
 
-@lru_cache(maxsize=None)
+@cache
 def unit_table():
     """Multiplication table of the units: {(u, v): (sign, w)} with u v = sign · w.
 

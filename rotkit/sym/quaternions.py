@@ -13,7 +13,7 @@ matrix → quaternion formulas by solving the matrix entries for the products λ
 ``*_slide`` functions type the slide's formulas, for the tests to compare with.
 """
 
-from functools import lru_cache
+from functools import cache
 
 import sympy as sp
 
@@ -130,7 +130,7 @@ def matrix_symbols(name="r"):
     return sp.Matrix(3, 3, lambda i, j: sp.Symbol(f"{name}{i + 1}{j + 1}", real=True))
 
 
-@lru_cache(maxsize=None)
+@cache
 def _monomials_in_r():
     """Solve r_ij = R(Q)_ij and 1 = |Q|² for the ten products λ_a λ_b (a ≤ b).
 
@@ -152,7 +152,7 @@ def _monomials_in_r():
     equations = [sp.Eq(r[i, j], in_products(derived[i, j])) for i in range(3) for j in range(3)]
     equations.append(sp.Eq(1, sum(products[a, a] for a in range(4))))
     (solution,) = sp.linsolve(equations, list(products.values()))
-    return dict(zip(products, solution)), r
+    return dict(zip(products, solution, strict=True)), r
 
 
 def quadratic_products(R):
@@ -204,6 +204,9 @@ def quat_from_matrix_branches(R):
     for k in range(4):
         lambda_k = _half_root(products[k, k])
         branches[k] = sp.Matrix(
-            [lambda_k if m == k else 4 * _product(products, k, m) / (4 * lambda_k) for m in range(4)]
+            [
+                lambda_k if m == k else 4 * _product(products, k, m) / (4 * lambda_k)
+                for m in range(4)
+            ]
         )
     return branches
