@@ -1,0 +1,429 @@
+"""The checks: a student's answer against the expected one, returning a :class:`Feedback`.
+
+Every check accepts the answer in any form a student may type — list, tuple, NumPy array,
+SymPy matrix, ints, exact SymPy values (``sqrt(2)/2``) or floats — reads it with
+:mod:`rotkit.grading.coerce` (never trusting the object), compares what is equal *as a
+rotation*, and names the mistake when it fails (:mod:`rotkit.grading.diagnose`). No check
+raises on a malformed answer: it returns a Feedback with ``not_numeric``, ``wrong_shape`` or
+``not_finite``. Messages never contain the expected answer.
+
+Tolerances: entries of matrices, quaternions, transforms and vectors must agree to an
+absolute ``atol = 1e-6`` (what float64 hand work gives; rounded decimals such as 0.707 are
+refused with a "keep all the digits" hint); orthogonality is tested as max |AᵀA − I| ≤ 1e-5;
+a unit axis or quaternion must have norm 1 within 1e-6.
+
+Each ``check_x(answer, ...)`` has a ``check_x_data(data, ...)`` twin taking the plain data of
+:func:`rotkit.grading.coerce.to_plain` (what the payload holds); the former calls the latter.
+"""
+
+from __future__ import annotations
+
+import math
+import unicodedata
+
+import numpy as np
+
+import rotkit as rk
+from rotkit.grading.coerce import (
+    Invalid,
+    as_array,
+    as_parts,
+    plain,
+    raise_if_invalid,
+    shape_of,
+    to_plain,
+)
+from rotkit.grading.diagnose import (
+    ATOL,
+    NEAR_TOL,
+    diagnose_matrix,
+    diagnose_quaternion,
+    near_miss,
+    structure,
+)
+from rotkit.grading.feedback import Feedback, fail, ok
+
+UNIT_TOL = 1e-6
+
+
+def _invalid(invalid: Invalid) -> Feedback:
+    return fail(invalid.code, invalid.message[0].upper() + invalid.message[1:] + ".")
+
+
+def _close(a, b, atol) -> bool:
+    return bool(np.all(np.abs(np.asarray(a) - np.asarray(b)) <= atol))
+
+
+# --- rotation matrices -------------------------------------------------------------------------
+
+
+def check_matrix(answer, expected, factors=None, *, frame: str = "fixed", atol: float = ATOL):
+    """A 3×3 rotation matrix.
+
+    ``expected``: the rotation (3, 3), any numeric form. ``factors``: the elementary
+    rotations in the order performed, ``[(axis, angle), ...]``, axis ``"x"``, ``"y"``,
+    ``"z"`` or a 3-vector, angle in radians; ``frame``: ``"fixed"`` (R = Rₙ⋯R₁) or
+    ``"body"`` (R = R₁⋯Rₙ). Entries must agree within ``atol`` (1e-6). Codes: ok,
+    not_numeric, wrong_shape, not_finite, wrong_order, inverse, degrees, half_angle,
+    wrong_axis, not_unit, reflection, not_orthogonal, wrong.
+    """
+    return check_matrix_data(to_plain(answer), expected, factors, frame=frame, atol=atol)
+
+
+def check_matrix_data(data, expected, factors=None, *, frame="fixed", atol=ATOL) -> Feedback:
+    try:
+        A = as_array(data, (3, 3), "the matrix")
+    except Invalid as invalid:
+        return _invalid(invalid)
+    E = plain(expected, (3, 3), "expected")
+    return diagnose_matrix(A, E, factors, frame, atol=atol)
+
+
+# --- quaternions -------------------------------------------------------------------------------
+
+
+def check_quaternion(answer, expected, factors=None, *, frame: str = "fixed", atol: float = ATOL):
+    """A unit quaternion, scalar first (λ0, λ1, λ2, λ3); q and −q are the same rotation.
+
+    ``expected``: (4,) scalar first; ``factors``/``frame`` as for :func:`check_matrix` (the
+    quaternion of the composed rotation). Components must agree within ``atol`` (1e-6), up to
+    the global sign. Codes: ok, not_numeric, wrong_shape, not_finite, scalar_last, inverse
+    (conjugate), half_angle, degrees, wrong_order, wrong_axis, not_unit, wrong.
+    """
+    return check_quaternion_data(to_plain(answer), expected, factors, frame=frame, atol=atol)
+
+
+def check_quaternion_data(data, expected, factors=None, *, frame="fixed", atol=ATOL) -> Feedback:
+    try:
+        q = as_array(data, (4,), "the quaternion")
+    except Invalid as invalid:
+        return _invalid(invalid)
+    e = plain(expected, (4,), "expected")
+    return diagnose_quaternion(q, e, factors, frame, atol=atol)
+
+
+# --- axis and angle ----------------------------------------------------------------------------
+
+
+def check_axis_angle(axis, angle, expected_axis, expected_angle, *, atol: float = ATOL):
+    """A unit axis (3,) and an angle (radians) of a rotation.
+
+    Equal as rotations: (n, θ) ≡ (−n, −θ) ≡ (n, θ + 2πk); at θ = π, n ≡ −n; at θ = 0 any
+    unit axis. Compared through their Rodrigues matrices, entries within ``atol`` (1e-6); the
+    axis must have norm 1 within 1e-6. Codes: ok, not_numeric, wrong_shape, not_finite,
+    not_unit, degrees, half_angle, inverse, wrong_axis, wrong.
+    """
+    return check_axis_angle_data(
+        [to_plain(axis), to_plain(angle)], expected_axis, expected_angle, atol=atol
+    )
+
+
+def _axis_and_angle(data) -> tuple[np.ndarray, float]:
+    axis_data, angle_data = as_parts(data, 2, "the answer (axis, angle)")
+    n = as_array(axis_data, (3,), "the axis")
+    theta = float(as_array(angle_data, (), "the angle"))
+    return n, theta
+
+
+def check_axis_angle_data(data, expected_axis, expected_angle, *, atol=ATOL) -> Feedback:
+    try:
+        n, theta = _axis_and_angle(data)
+    except Invalid as invalid:
+        return _invalid(invalid)
+    e_axis = plain(expected_axis, (3,), "expected axis")
+    e_angle = float(plain(expected_angle, (), "expected angle"))
+    E = rk.rodrigues(e_axis, e_angle)
+    norm = float(np.linalg.norm(n))
+    if norm < 1e-12:
+        return fail("not_unit", "The axis is the zero vector: a rotation axis has length 1.")
+    if abs(norm - 1.0) > UNIT_TOL:
+        if _close(rk.rodrigues(n, theta), E, atol):
+            return fail(
+                "not_unit",
+                f"The axis points the right way but has length {norm:.4g}: normalise it.",
+            )
+        return fail(
+            "not_unit",
+            f"The axis has length {norm:.4g}, not 1 (and is not the right rotation either).",
+        )
+    A = rk.rodrigues(n, theta)
+    if _close(A, E, atol):
+        return ok("Correct.")
+    if _close(rk.rodrigues(n, np.radians(theta)), E, atol):
+        return fail("degrees", "The angle is in degrees; give it in radians (np.radians).")
+    if _close(rk.rodrigues(n, 2 * theta), E, atol):
+        return fail("half_angle", "The angle is halved: give θ, not θ/2.")
+    if _close(rk.rodrigues(n, theta / 2), E, atol):
+        return fail("half_angle", "The angle is doubled: give θ, not 2θ.")
+    if _close(A, E.T, atol):
+        return fail(
+            "inverse",
+            "This is the inverse rotation: the axis or the angle has the wrong sign "
+            "(right-hand rule).",
+        )
+    two_pi = 2 * math.pi
+    reduced = math.remainder(theta, two_pi)
+    if float(rk.axis_angle(E)[1]) > 1e-6 and abs(abs(reduced) - float(rk.axis_angle(E)[1])) < 1e-6:
+        return fail("wrong_axis", "The angle is right, but the axis is not.")
+    if _close(A, E, NEAR_TOL):
+        return near_miss()
+    return fail("wrong", "This is not the rotation asked for.")
+
+
+# --- homogeneous transforms --------------------------------------------------------------------
+
+
+def check_transform(answer, expected, factors=None, *, atol: float = ATOL):
+    """A 4×4 homogeneous transform T = [[R, t], [0 0 0, 1]] (eq. 12).
+
+    ``factors``: optional list of the 4×4 transforms in the order performed (T = Tₙ⋯T₁),
+    to recognise the reversed product. Entries within ``atol`` (1e-6). Codes: ok,
+    not_numeric, wrong_shape, not_finite, wrong_order, inverse, the codes of the rotation
+    part (reflection, not_orthogonal, ...), wrong.
+    """
+    return check_transform_data(to_plain(answer), expected, factors, atol=atol)
+
+
+def check_transform_data(data, expected, factors=None, *, atol=ATOL) -> Feedback:
+    try:
+        T = as_array(data, (4, 4), "the transform")
+    except Invalid as invalid:
+        if invalid.code == "wrong_shape" and _is_3x3(data):
+            return fail(
+                "wrong_shape",
+                "This is a 3×3 matrix; a homogeneous transform is 4×4, [[R, t], [0 0 0, 1]].",
+            )
+        return _invalid(invalid)
+    E = plain(expected, (4, 4), "expected")
+    if _close(T, E, atol):
+        return ok("Correct.")
+    if factors:
+        mats = [plain(F, (4, 4), "factor") for F in factors]
+        reverse = mats[0]
+        for M in mats[1:]:
+            reverse = reverse @ M
+        if _close(T, reverse, atol):
+            return fail(
+                "wrong_order",
+                "The transforms are multiplied in the wrong order: the last one performed "
+                "stands on the left.",
+            )
+    if _close(T, np.linalg.inv(E), atol):
+        return fail("inverse", "This is the inverse transform.")
+    if _close(T, E.T, atol):
+        return fail("wrong", "This is the transpose: t belongs in the last column (eq. 12).")
+    if not _close(T[3], [0, 0, 0, 1], atol):
+        return fail("wrong", "The last row of a homogeneous transform is [0, 0, 0, 1] (eq. 12).")
+    R, t = T[:3, :3], T[:3, 3]
+    R_e, t_e = E[:3, :3], E[:3, 3]
+    if not _close(R, R_e, atol):
+        verdict = structure(R)
+        if verdict is None:
+            verdict = diagnose_matrix(R, R_e, atol=atol)
+        return fail(verdict.code, "The rotation part: " + verdict.message)
+    if _close(t, -t_e, atol):
+        return fail(
+            "wrong",
+            "The rotation part is right; the translation has the wrong sign (for a rotation "
+            "about an axis through p it is p − Rp, eq. 13).",
+        )
+    return fail("wrong", "The rotation part is right; the translation is not.")
+
+
+def _is_3x3(data) -> bool:
+    try:
+        as_array(data, (3, 3), finite=False)
+        return True
+    except Invalid:
+        return False
+
+
+# --- screws ------------------------------------------------------------------------------------
+
+
+def check_screw(answer, expected, *, atol: float = ATOL):
+    """Screw parameters ``(axis, point, angle, translation)`` of a rigid motion.
+
+    axis: unit (3,); point: any point of the screw axis (3,); angle in radians; translation
+    d along the axis. Equal as motions: the point may be anywhere on the axis, (n, θ, d) ≡
+    (−n, −θ, −d), θ mod 2π; compared through their 4×4 transforms within ``atol`` (1e-6).
+    ``expected``: the same 4-tuple. Codes: ok, not_numeric, wrong_shape, not_finite,
+    not_unit, degrees, inverse, wrong_axis, wrong.
+    """
+    return check_screw_data(to_plain(answer), expected, atol=atol)
+
+
+def _screw_parts(data):
+    axis, point, angle, d = as_parts(data, 4, "the answer (axis, point, angle, translation)")
+    return (
+        as_array(axis, (3,), "the axis"),
+        as_array(point, (3,), "the point"),
+        float(as_array(angle, (), "the angle")),
+        float(as_array(d, (), "the translation")),
+    )
+
+
+def check_screw_data(data, expected, *, atol=ATOL) -> Feedback:
+    try:
+        n, p, theta, d = _screw_parts(data)
+    except Invalid as invalid:
+        return _invalid(invalid)
+    e_n, e_p, e_theta, e_d = _screw_parts(to_plain(expected))
+    E = rk.screw_to_transform(e_n, e_p, e_theta, e_d)
+    norm = float(np.linalg.norm(n))
+    if norm < 1e-12 or abs(norm - 1.0) > UNIT_TOL:
+        return fail("not_unit", f"The screw axis has length {norm:.4g}; it must be a unit vector.")
+
+    def motion(n_, p_, theta_, d_):
+        return rk.screw_to_transform(n_, p_, theta_, d_)
+
+    if _close(motion(n, p, theta, d), E, atol):
+        return ok("Correct.")
+    if _close(motion(n, p, np.radians(theta), d), E, atol):
+        return fail("degrees", "The angle is in degrees; give it in radians.")
+    if _close(motion(n, p, theta, d), np.linalg.inv(E), atol):
+        return fail("inverse", "This is the inverse motion.")
+    if _close(motion(n, p, -theta, d), E, atol):
+        return fail(
+            "inverse",
+            "The sense of rotation is reversed relative to the translation "
+            "((n, θ, d) ≡ (−n, −θ, −d): flip all three together, or none).",
+        )
+    if _close(motion(n, p, theta, -d), E, atol):
+        return fail("wrong", "The translation along the axis has the wrong sign.")
+    if _close(motion(n, e_p, theta, d), E, atol):
+        return fail("wrong_axis", "The direction is right, but the point is not on the screw axis.")
+    R_e = E[:3, :3]
+    R = motion(n, p, theta, d)[:3, :3]
+    if not _close(R, R_e, atol):
+        verdict = diagnose_matrix(R, R_e, atol=atol)
+        code = "wrong_axis" if verdict.code == "wrong_axis" else verdict.code
+        return fail(code, "The rotation of the screw: " + verdict.message)
+    return fail("wrong", "The rotation is right; the translation along the axis is not.")
+
+
+# --- numbers, vectors, choices -----------------------------------------------------------------
+
+
+def check_number(answer, expected, *, atol: float = ATOL, rtol: float = 1e-9, angle: bool = False):
+    """A single number within ``atol`` (1e-6) + ``rtol`` (1e-9) × |expected|.
+
+    ``angle=True``: the number is an angle in radians, and degrees or a halved/doubled angle
+    are diagnosed. Codes: ok, not_numeric, wrong_shape, not_finite, degrees, half_angle, wrong.
+    """
+    return check_number_data(to_plain(answer), expected, atol=atol, rtol=rtol, angle=angle)
+
+
+def check_number_data(data, expected, *, atol=ATOL, rtol=1e-9, angle=False) -> Feedback:
+    try:
+        x = float(as_array(data, (), "the answer"))
+    except Invalid as invalid:
+        return _invalid(invalid)
+    e = float(plain(expected, (), "expected"))
+    tol = atol + rtol * abs(e)
+    if abs(x - e) <= tol:
+        return ok("Correct.")
+    if angle and e != 0:
+        if abs(np.radians(x) - e) <= tol:
+            return fail("degrees", "This angle is in degrees; give it in radians.")
+        if abs(2 * x - e) <= tol or abs(x / 2 - e) <= tol:
+            return fail("half_angle", "This angle is halved or doubled.")
+    if e != 0 and abs(x + e) <= tol:
+        return fail("wrong", "The sign is wrong.")
+    return fail("wrong", "This is not the number asked for.")
+
+
+def check_vector(answer, expected, *, atol: float = ATOL):
+    """An array of numbers of the expected shape (e.g. a rotated vector, operation counts),
+    entries within ``atol`` (1e-6). Codes: ok, not_numeric, wrong_shape, not_finite, wrong."""
+    return check_vector_data(to_plain(answer), expected, atol=atol)
+
+
+def check_vector_data(data, expected, *, atol=ATOL) -> Feedback:
+    e_data = to_plain(expected)
+    e = as_array(e_data, shape_of(e_data), "expected")
+    try:
+        x = as_array(data, e.shape, "the answer")
+    except Invalid as invalid:
+        return _invalid(invalid)
+    if _close(x, e, atol):
+        return ok("Correct.")
+    if _close(x, -e, atol):
+        return fail("wrong", "The sign is wrong.")
+    wrong = int(np.sum(np.abs(x - e) > atol))
+    if e.size > 1:
+        return fail("wrong", f"{wrong} of the {e.size} numbers are not right.")
+    return fail("wrong", "This is not the value asked for.")
+
+
+def normalize_choice(name: str) -> str:
+    """Case, accents, spaces and hyphens do not matter: "Angular velocity" → "angular_velocity"."""
+    text = unicodedata.normalize("NFKD", name).encode("ascii", "ignore").decode()
+    return "_".join(text.casefold().replace("-", " ").replace("_", " ").split())
+
+
+def choice_plain(answer):
+    """A set/list/tuple of names (or one name) as a sorted list of normalised names."""
+    try:
+        if isinstance(answer, str):
+            items = [str.__str__(answer)]
+        elif isinstance(answer, (set, frozenset)):
+            items = list(
+                set.__iter__(answer) if isinstance(answer, set) else frozenset.__iter__(answer)
+            )
+        elif isinstance(answer, list):
+            items = list.copy(answer)
+        elif isinstance(answer, tuple):
+            items = list(tuple.__getitem__(answer, slice(None)))
+        else:
+            raise Invalid(
+                "wrong_shape", "give your choice as a set of names, e.g. {'force', 'moment'}"
+            )
+        if len(items) > 1000:
+            raise Invalid("wrong_shape", "too many names")
+        out = set()
+        for item in items:
+            if not isinstance(item, str):
+                raise Invalid("wrong_shape", "each choice must be a name, as a string")
+            out.add(normalize_choice(str.__str__(item))[:200])
+        return sorted(out)
+    except Invalid as invalid:
+        return invalid.as_data()
+
+
+def check_choice(answer, expected, choices=None):
+    """A set of names (e.g. which quantities are axial vectors), compared as a set.
+
+    Names are normalised (:func:`normalize_choice`); ``choices``, when given, is the list of
+    valid names, and a name outside it is pointed out. Codes: ok, wrong_shape, wrong.
+    """
+    return check_choice_data(choice_plain(answer), expected, choices)
+
+
+def check_choice_data(data, expected, choices=None) -> Feedback:
+    try:
+        raise_if_invalid(data)
+        if type(data) is not list or not all(type(x) is str for x in data):
+            raise Invalid("wrong_shape", "give your choice as a set of names")
+    except Invalid as invalid:
+        return _invalid(invalid)
+    got = set(data)
+    want = {normalize_choice(x) for x in expected}
+    if choices is not None:
+        valid = {normalize_choice(x) for x in choices}
+        unknown = sorted(got - valid)
+        if unknown:
+            return fail(
+                "wrong",
+                f"Not among the options: {', '.join(unknown)}. "
+                f"The options are: {', '.join(sorted(valid))}.",
+            )
+    if got == want:
+        return ok("Correct.")
+    extra, missing = len(got - want), len(want - got)
+    parts = []
+    if extra:
+        parts.append(f"{extra} of your choices {'does' if extra == 1 else 'do'} not belong")
+    if missing:
+        parts.append(f"{missing} {'is' if missing == 1 else 'are'} missing")
+    return fail("wrong", "Not quite: " + " and ".join(parts) + ".")

@@ -1,0 +1,404 @@
+"""Name the mistake: compare a wrong rotation with the ones a student most likely computed.
+
+Given the answer A and the expected rotation E (float64, already of the right shape and
+finite) and, when the exercise has them, its ``factors`` (the elementary rotations in the
+order performed, each ``(axis, angle)`` with axis ``"x"``, ``"y"``, ``"z"`` or a 3-vector),
+the functions here build the plausible wrong answers and return the first that matches A
+within ``atol`` (entries, absolute). The order of the candidates is the order of specificity:
+
+1. the factors composed in the other order (``wrong_order``);
+2. the transpose / conjugate, one factor or every factor with its angle negated (``inverse``);
+3. angles in degrees fed to radian functions, each factor or all (``degrees``);
+4. angles halved or doubled (``half_angle``: θ/2 belongs in a quaternion, not in R);
+5. a factor about another coordinate axis (``wrong_axis``);
+6. the Rodrigues formula or (11b') fed an axis that is not unit length (``not_unit``);
+7. two mistakes at once: the other order and a sign error or degrees (``wrong_order``);
+
+single mistakes before double ones, since the simpler explanation is the likelier (at 90°
+different mistakes can give the same matrix). Then the structure of A (``reflection``,
+``not_orthogonal``), then candidates built from the axis and angle of E alone (right angle
+about another axis, degrees, half angle), and a "close, but rounded" hint. Messages describe
+the mistake, never the expected answer.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator, Sequence
+from functools import reduce
+
+import numpy as np
+
+import rotkit as rk
+from rotkit.grading.feedback import Feedback, fail, ok
+
+#: Entry-wise tolerance for "A is this matrix / quaternion".
+ATOL = 1e-6
+#: Tolerance on max |AᵀA − I| for "A is orthogonal", looser than ATOL for hand-rounded values.
+ORTHO_TOL = 1e-5
+#: A near miss within this tolerance gets the "keep all the digits" hint.
+NEAR_TOL = 2e-3
+
+_AXIS_INDEX = {"x": 0, "y": 1, "z": 2}
+_ELEMENTARY = (rk.rot_x, rk.rot_y, rk.rot_z)
+_UNIT = np.eye(3)
+
+
+def _ordinal(k: int) -> str:
+    return ["first", "second", "third", "fourth", "fifth"][k] if k < 5 else f"{k + 1}th"
+
+
+def _factor_name(factors, k: int) -> str:
+    axis = factors[k][0]
+    if isinstance(axis, str):
+        same = [a for a, _ in factors if isinstance(a, str) and a == axis]
+        if len(same) == 1:
+            return f"the rotation about {axis}"
+    if len(factors) == 1:
+        return "the rotation"
+    return f"the {_ordinal(k)} rotation"
+
+
+def normalize_factors(factors) -> list[tuple[object, float]]:
+    """Factors as ``(axis, angle)`` with axis a lower-case letter or a float64 3-vector."""
+    out = []
+    for axis, angle in factors:
+        if isinstance(axis, str):
+            key = axis.strip().lower()
+            if key not in _AXIS_INDEX:
+                raise ValueError(f"factor axis must be 'x', 'y', 'z' or a 3-vector, got {axis!r}")
+            out.append((key, float(angle)))
+        else:
+            vector = np.asarray(axis, dtype=np.float64).reshape(3)
+            out.append((vector, float(angle)))
+    return out
+
+
+def factor_matrix(axis, angle: float, *, raw: bool = False) -> np.ndarray:
+    """The rotation of one factor; ``raw``: Rodrigues (10) applied to the axis as given,
+    unnormalised (what a student gets who forgets to normalise)."""
+    if isinstance(axis, str):
+        return _ELEMENTARY[_AXIS_INDEX[axis]](angle)
+    if raw:
+        w = np.asarray(axis, dtype=np.float64)
+        return (
+            (1 - np.cos(angle)) * np.outer(w, w)
+            + np.cos(angle) * _UNIT
+            + np.sin(angle) * rk.skew(w)
+        )
+    return rk.rodrigues(axis, angle)
+
+
+def compose_factors(factors, frame: str = "fixed", *, raw: bool = False) -> np.ndarray:
+    """R of the factors performed in order: fixed axes R = Rₙ⋯R₁, body axes R = R₁⋯Rₙ."""
+    matrices = [factor_matrix(a, t, raw=raw) for a, t in factors]
+    if frame == "fixed":
+        matrices = matrices[::-1]
+    return reduce(np.matmul, matrices, _UNIT)
+
+
+def _order_message(frame: str) -> str:
+    if frame == "body":
+        return (
+            "The rotations are composed in the wrong order: about the body's own (moving) "
+            "axes the first rotation stands on the left, R = R₁R₂⋯Rₙ (the reverse of fixed axes)."
+        )
+    return (
+        "The rotations are composed in the wrong order: about fixed axes the last rotation "
+        "performed stands on the left, R = Rₙ⋯R₂R₁."
+    )
+
+
+def _inverse_message(rep: str) -> str:
+    if rep == "quaternion":
+        return (
+            "This is the conjugate of the right quaternion, i.e. the inverse rotation "
+            "(the vector part has the wrong sign: active and passive confused?)."
+        )
+    return (
+        "This is the transpose of the right matrix, i.e. the inverse rotation "
+        "(active and passive confused, or every angle's sign reversed)."
+    )
+
+
+def _degrees_message(which: str) -> str:
+    return (
+        f"{which} looks like degrees used as radians: NumPy's and SymPy's sin and cos take "
+        "radians (90° is π/2; np.radians converts)."
+    )
+
+
+def _half_message(rep: str, doubled: bool, which: str) -> str:
+    if rep == "quaternion":
+        if doubled:
+            return (
+                "The full angle θ is used where the half angle belongs: "
+                "λ0 = cos(θ/2), λ = sin(θ/2) n (eq. 11b')."
+            )
+        return "The angle is halved twice: λ0 = cos(θ/2), λ = sin(θ/2) n, not θ/4 (eq. 11b')."
+    if doubled:
+        return f"{which} is doubled (2θ where θ belongs)."
+    return f"{which} is halved: θ/2 belongs in a quaternion, not in a rotation matrix."
+
+
+def factor_candidates(
+    factors, frame: str = "fixed", rep: str = "matrix"
+) -> Iterator[tuple[str, str, np.ndarray]]:
+    """The plausible wrong rotations (code, message, matrix), most specific first."""
+    n = len(factors)
+    other = "body" if frame == "fixed" else "fixed"
+    E = compose_factors(factors, frame)
+    if n >= 2:
+        yield "wrong_order", _order_message(frame), compose_factors(factors, other)
+    yield "inverse", _inverse_message(rep), E.T
+    if n >= 2:
+        negated = [(a, -t) for a, t in factors]
+        yield (
+            "inverse",
+            "Every angle has the wrong sign: by the right-hand rule, counter-clockwise seen "
+            "from the tip of the axis is positive.",
+            compose_factors(negated, frame),
+        )
+        for k in range(n):
+            one = list(factors)
+            one[k] = (factors[k][0], -factors[k][1])
+            name = _factor_name(factors, k)
+            yield (
+                "inverse",
+                f"{name[0].upper()}{name[1:]} has the wrong sign: check the signs of its sin "
+                "terms with the right-hand rule (counter-clockwise seen from the axis tip is "
+                "positive).",
+                compose_factors(one, frame),
+            )
+    to_degrees = 180.0 / np.pi
+    yield (
+        "degrees",
+        _degrees_message("The angle" if n == 1 else "Every angle"),
+        compose_factors([(a, t * to_degrees) for a, t in factors], frame),
+    )
+    if n >= 2:
+        for k in range(n):
+            one = list(factors)
+            one[k] = (factors[k][0], factors[k][1] * to_degrees)
+            name = _factor_name(factors, k)
+            yield "degrees", _degrees_message(f"The angle of {name}"), compose_factors(one, frame)
+    for scale, doubled in ((2.0, True), (0.5, False)):
+        which = "The angle" if n == 1 else "Every angle"
+        yield (
+            "half_angle",
+            _half_message(rep, doubled, which),
+            compose_factors([(a, t * scale) for a, t in factors], frame),
+        )
+        if n >= 2 and rep == "matrix":
+            for k in range(n):
+                one = list(factors)
+                one[k] = (factors[k][0], factors[k][1] * scale)
+                which = f"The angle of {_factor_name(factors, k)}"
+                yield "half_angle", _half_message(rep, doubled, which), compose_factors(one, frame)
+    for k, (axis, angle) in enumerate(factors):
+        if not isinstance(axis, str):
+            continue
+        for letter in "xyz":
+            if letter == axis:
+                continue
+            one = list(factors)
+            one[k] = (letter, angle)
+            name = _factor_name(factors, k)
+            yield (
+                "wrong_axis",
+                f"The rotation that should be about {axis} is about another axis."
+                if n == 1 or name.startswith("the rotation about")
+                else f"{name[0].upper()}{name[1:]} is about another axis than {axis}.",
+                compose_factors(one, frame),
+            )
+    if rep == "matrix" and any(
+        not isinstance(a, str) and abs(np.linalg.norm(a) - 1.0) > 1e-9 for a, _ in factors
+    ):
+        yield (
+            "not_unit",
+            "The axis is not a unit vector: normalise it (n = w / ‖w‖) before using it in "
+            "the Rodrigues formula (10).",
+            compose_factors(factors, frame, raw=True),
+        )
+    # two mistakes at once come after every single one (the simpler explanation wins)
+    if n >= 2:
+        for k in range(n):
+            one = list(factors)
+            one[k] = (factors[k][0], -factors[k][1])
+            yield (
+                "wrong_order",
+                _order_message(frame) + f" Also, {_factor_name(factors, k)} has the wrong sign.",
+                compose_factors(one, other),
+            )
+        yield (
+            "wrong_order",
+            _order_message(frame) + " Also, every angle has the wrong sign.",
+            compose_factors([(a, -t) for a, t in factors], other),
+        )
+        yield (
+            "wrong_order",
+            _order_message(frame) + " Also, the angles look like degrees used as radians.",
+            compose_factors([(a, t * to_degrees) for a, t in factors], other),
+        )
+
+
+def _close(a: np.ndarray, b: np.ndarray, atol: float) -> bool:
+    return bool(np.all(np.abs(a - b) <= atol))
+
+
+def is_rotation(A: np.ndarray) -> bool:
+    return bool(np.abs(A.T @ A - _UNIT).max() <= ORTHO_TOL and np.linalg.det(A) > 0)
+
+
+def structure(A: np.ndarray) -> Feedback | None:
+    """``reflection`` or ``not_orthogonal`` for a 3×3 matrix that is not a rotation."""
+    gram = A.T @ A
+    if np.abs(gram - _UNIT).max() > ORTHO_TOL:
+        norms = np.sqrt(np.diag(gram))
+        if np.any(np.abs(norms - 1.0) > ORTHO_TOL):
+            detail = "its columns are not all unit vectors"
+        else:
+            detail = "its columns are not perpendicular to each other"
+        return fail(
+            "not_orthogonal",
+            f"This is not a rotation matrix: {detail} (a rotation has RᵀR = I).",
+        )
+    if np.linalg.det(A) < 0:
+        return fail(
+            "reflection",
+            "This matrix is orthogonal but its determinant is −1: a reflection, not a rotation "
+            "(a sign error in one row or column, or a left-handed frame?).",
+        )
+    return None
+
+
+def generic_candidates(E: np.ndarray, rep: str = "matrix") -> Iterator[tuple[str, str, np.ndarray]]:
+    """Wrong rotations built from E alone (no factors): transpose, degrees, half angle."""
+    yield "inverse", _inverse_message(rep), E.T
+    axis, angle = rk.axis_angle(E)
+    angle = float(angle)
+    if angle > 1e-6:
+        yield "degrees", _degrees_message("The angle"), rk.rodrigues(axis, angle * 180 / np.pi)
+        yield "half_angle", _half_message(rep, True, "The angle"), rk.rodrigues(axis, 2 * angle)
+        yield "half_angle", _half_message(rep, False, "The angle"), rk.rodrigues(axis, angle / 2)
+
+
+def _axis_angle_hint(A: np.ndarray, E: np.ndarray) -> Feedback | None:
+    """Right angle but another axis, or right axis but another angle (A a rotation)."""
+    axis_a, angle_a = rk.axis_angle(A)
+    axis_e, angle_e = rk.axis_angle(E)
+    angle_a, angle_e = float(angle_a), float(angle_e)
+    if angle_e < 1e-6 or angle_a < 1e-6:
+        return None
+    if abs(angle_a - angle_e) <= 1e-6:
+        return fail("wrong_axis", "The rotation angle is right, but the axis is not.")
+    if abs(abs(float(np.dot(axis_a, axis_e))) - 1.0) <= 1e-9:
+        return fail("wrong", "The axis of rotation is right, but the angle is not.")
+    return None
+
+
+def near_miss() -> Feedback:
+    return fail(
+        "wrong",
+        f"Close, but not within the tolerance {ATOL:g}: keep all the digits (write "
+        "np.sqrt(2)/2 or np.cos(np.pi/4), not 0.707).",
+    )
+
+
+def _near(A, E) -> Feedback | None:
+    return near_miss() if _close(A, E, NEAR_TOL) else None
+
+
+def diagnose_matrix(
+    A: np.ndarray,
+    E: np.ndarray,
+    factors: Sequence | None = None,
+    frame: str = "fixed",
+    *,
+    atol: float = ATOL,
+) -> Feedback:
+    """The verdict on a 3×3 float answer A against the rotation E (see the module docstring)."""
+    if _close(A, E, atol):
+        return ok("Correct.")
+    candidates = []
+    if factors:
+        candidates.append(factor_candidates(normalize_factors(factors), frame))
+    for source in candidates:
+        for code, message, M in source:
+            if _close(A, M, atol):
+                return fail(code, message)
+    near = _near(A, E)
+    if near is not None:
+        return near
+    bad = structure(A)
+    if bad is not None:
+        return bad
+    for code, message, M in generic_candidates(E):
+        if _close(A, M, atol):
+            return fail(code, message)
+    hint = _axis_angle_hint(A, E)
+    if hint is not None:
+        return hint
+    return fail("wrong", "This is a rotation, but not the one asked for.")
+
+
+def _qclose(q, e, atol) -> bool:
+    return _close(q, e, atol) or _close(q, -e, atol)
+
+
+def diagnose_quaternion(
+    q: np.ndarray,
+    e: np.ndarray,
+    factors: Sequence | None = None,
+    frame: str = "fixed",
+    *,
+    atol: float = ATOL,
+) -> Feedback:
+    """The verdict on a (4,) float answer q against the unit quaternion e (q ≡ −q)."""
+    if _qclose(q, e, atol):
+        return ok("Correct.")
+    if _qclose(q, np.roll(e, -1), atol):
+        return fail(
+            "scalar_last",
+            "The quaternion is written scalar last (λ1, λ2, λ3, λ0), as SciPy does; this "
+            "course puts the scalar first: (λ0, λ1, λ2, λ3) with λ0 = cos(θ/2).",
+        )
+    norm = float(np.linalg.norm(q))
+    E = rk.quat_to_matrix(e)
+    if abs(norm - 1.0) <= 1e-6:
+        A = rk.quat_to_matrix(q / norm)
+        sources = []
+        if factors:
+            sources.append(factor_candidates(normalize_factors(factors), frame, rep="quaternion"))
+        sources.append(generic_candidates(E, rep="quaternion"))
+        for source in sources:
+            for code, message, M in source:
+                if _close(A, M, atol):
+                    return fail(code, message)
+    else:
+        if norm > 1e-12 and _qclose(q / norm, e, atol):
+            return fail(
+                "not_unit",
+                f"The direction is right but the norm is {norm:.4g}: a rotation quaternion has "
+                "λ0² + λ1² + λ2² + λ3² = 1 (eq. 11c). Normalise the axis before using it.",
+            )
+        if factors:
+            for axis, angle in normalize_factors(factors):
+                if isinstance(axis, str) or len(factors) != 1:
+                    continue
+                raw = np.concatenate([[np.cos(angle / 2)], np.sin(angle / 2) * axis])
+                if _qclose(q, raw, atol):
+                    return fail(
+                        "not_unit",
+                        "The axis is not a unit vector: normalise it (n = w / ‖w‖) before "
+                        "λ = sin(θ/2) n (eq. 11b').",
+                    )
+        return fail(
+            "not_unit",
+            f"This quaternion has norm {norm:.4g}; a rotation quaternion has norm 1 (eq. 11c).",
+        )
+    if _close(q, e, NEAR_TOL) or _close(q, -e, NEAR_TOL):
+        return near_miss()
+    hint = _axis_angle_hint(rk.quat_to_matrix(q / norm), E)
+    if hint is not None:
+        return hint
+    return fail("wrong", "This is a unit quaternion, but not of the rotation asked for.")

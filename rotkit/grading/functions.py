@@ -1,0 +1,328 @@
+"""Exercises where the student writes a function (their own ``rodrigues``, ``axis_angle``,
+``quat_multiply``): run it on many inputs, edge cases included, and compare with rotkit.
+
+In the kernel, :func:`run_function` calls the student's function on the exercise's inputs
+(fixed, deterministic: angles 0, 1e-12, π/2, π − 1e-12, π, negative and beyond π, axes along
+and near the coordinate axes and random ones) and records inputs and outputs as plain data;
+:func:`check_function_data` (also run by the trusted grader, on the payload) recomputes each
+expected output with rotkit and checks it with the exercise's comparison.
+
+Re-implementing, not re-using: while the student's function runs, the rotkit function it
+re-implements (and ``FunctionSpec.forbidden``, the others that would do the same work) are
+replaced by tripwires that record the call and then do the real work, so a ``try``/``except``
+cannot hide the call. They are replaced in ``rotkit``, in the rotkit module that defines them,
+and in the function's globals wherever a name is bound to them (``from rotkit import
+rodrigues as r`` is caught); references held in default arguments or closures are caught
+statically. A call through any of them makes the verdict ``forbidden``. Not caught: a copy of
+the function's code, or another library (SciPy's ``Rotation``).
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+import sys
+import warnings
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+import rotkit as rk
+from rotkit.grading import checks
+from rotkit.grading.coerce import Invalid, as_array, raise_if_invalid, to_plain
+from rotkit.grading.feedback import Feedback, fail, ok
+
+#: Most characters of an exception message kept in the record.
+MAX_ERROR = 200
+
+
+@dataclass(frozen=True)
+class FunctionSpec:
+    """How a function exercise is run and judged.
+
+    ``reference``: the name of the rotkit function re-implemented (``"rodrigues"``);
+    ``cases()``: the inputs, a list of ``(label, args)`` with args as plain data (lists,
+    floats), passed to the student's function as float64 NumPy arrays (floats for scalars);
+    ``compare(output_data, args, diagnose=True)``: a Feedback for one output (with
+    ``diagnose=False`` only ``passed`` matters and it may skip the costly diagnosis);
+    ``forbidden``: other rotkit functions the student's function must not call either.
+    """
+
+    reference: str
+    cases: Callable[[], list]
+    compare: Callable[..., Feedback]
+    forbidden: tuple[str, ...] = ()
+    signature: str = ""
+
+
+def _argument(value):
+    if isinstance(value, list):
+        return np.array(value, dtype=np.float64)
+    return float(value)
+
+
+def _forbidden_objects(spec: FunctionSpec) -> dict[str, object]:
+    return {name: getattr(rk, name) for name in (spec.reference, *spec.forbidden)}
+
+
+def _static_references(fn, objects: dict) -> set[str]:
+    """Forbidden functions held in the function's defaults or closure."""
+    found = set()
+    held = list(getattr(fn, "__defaults__", None) or ())
+    held += list((getattr(fn, "__kwdefaults__", None) or {}).values())
+    for cell in getattr(fn, "__closure__", None) or ():
+        try:
+            held.append(cell.cell_contents)
+        except ValueError:
+            continue
+    for value in held:
+        for name, obj in objects.items():
+            if value is obj:
+                found.add(name)
+    return found
+
+
+class _Tripwires:
+    """Replace the forbidden functions by recording wrappers for the duration of a block."""
+
+    def __init__(self, fn, objects: dict[str, object]):
+        self.fn = fn
+        self.objects = objects
+        self.calls: set[str] = set()
+        self._undo: list[tuple[dict, str, object]] = []
+
+    def _wire(self, name, original):
+        @functools.wraps(original)
+        def tripwire(*args, **kwargs):
+            self.calls.add(name)
+            return original(*args, **kwargs)
+
+        return tripwire
+
+    def __enter__(self):
+        fn_globals = getattr(self.fn, "__globals__", None)
+        for name, original in self.objects.items():
+            wire = self._wire(name, original)
+            spaces = [vars(rk)]
+            home = sys.modules.get(getattr(original, "__module__", ""), None)
+            if home is not None and vars(home).get(name) is original:
+                spaces.append(vars(home))
+            if isinstance(fn_globals, dict):
+                spaces.append(fn_globals)
+            for space in spaces:
+                for key, value in list(space.items()):
+                    if value is original:
+                        self._undo.append((space, key, value))
+                        space[key] = wire
+        return self
+
+    def __exit__(self, *exc):
+        for space, key, value in reversed(self._undo):
+            space[key] = value
+        self._undo.clear()
+        return False
+
+
+def run_function(spec: FunctionSpec, fn) -> dict:
+    """Run the student's ``fn`` on every input of ``spec``: plain data, never raises.
+
+    Returns ``{"cases": [{"label", "args", "output" | "raised"}], "forbidden_calls": [...]}``
+    or an ``{"invalid": ...}`` record when ``fn`` is not a function.
+    """
+    if not callable(fn) or isinstance(fn, type):
+        return Invalid(
+            "wrong_shape",
+            f"expected a function, {spec.signature or 'def f(...)'}, got a {type(fn).__name__}",
+        ).as_data()
+    objects = _forbidden_objects(spec)
+    records = []
+    wires = _Tripwires(fn, objects)
+    with wires, warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        for label, args in spec.cases():
+            record = {"label": label, "args": args}
+            try:
+                output = fn(*[_argument(a) for a in args])
+            except Exception as error:  # noqa: BLE001 - the student's code may raise anything
+                record["raised"] = f"{type(error).__name__}: {error}"[:MAX_ERROR]
+            else:
+                record["output"] = to_plain(output)
+            records.append(record)
+    calls = sorted(wires.calls | _static_references(fn, objects))
+    return {"cases": records, "forbidden_calls": calls}
+
+
+def check_function_data(spec: FunctionSpec, data) -> Feedback:
+    """The verdict on the records of :func:`run_function` (trusted: recomputes with rotkit)."""
+    try:
+        raise_if_invalid(data)
+    except Invalid as invalid:
+        return fail(invalid.code, invalid.message[0].upper() + invalid.message[1:] + ".")
+    if type(data) is not dict or type(data.get("cases")) is not list:
+        return fail("error", "The payload of this function exercise is malformed.")
+    expected_cases = spec.cases()
+    records = data["cases"]
+    if len(records) != len(expected_cases) or any(
+        type(r) is not dict or r.get("label") != label or r.get("args") != args
+        for r, (label, args) in zip(records, expected_cases, strict=True)
+    ):
+        return fail("error", "The recorded inputs are not this exercise's inputs.")
+    calls = data.get("forbidden_calls")
+    if type(calls) is not list or any(type(c) is not str for c in calls):
+        return fail("error", "The payload of this function exercise is malformed.")
+    if calls:
+        names = ", ".join(f"rotkit.{c}" for c in calls[:3])
+        return fail(
+            "forbidden",
+            f"Your function calls {names}, which does the work it should do itself: "
+            "write the computation with NumPy.",
+        )
+    failures: list[tuple[str, Feedback]] = []
+    for record, (label, args) in zip(records, expected_cases, strict=True):
+        if "raised" in record:
+            failures.append(
+                (label, fail("wrong", f"it raised {str(record['raised'])[:MAX_ERROR]}"))
+            )
+            continue
+        # only the first failure's diagnosis is shown: the others are just counted
+        verdict = spec.compare(record.get("output"), args, diagnose=not failures)
+        if not verdict.passed:
+            failures.append((label, verdict))
+    total = len(expected_cases)
+    if not failures:
+        return ok(f"Correct on all {total} inputs, edge cases included.")
+    label, first = failures[0]
+    where = "; ".join(lbl for lbl, _ in failures[:4]) + ("; ..." if len(failures) > 4 else "")
+    message = first.message[0].lower() + first.message[1:]
+    return fail(
+        first.code,
+        f"Wrong on {len(failures)} of {total} inputs ({where}). For {label}: {message}",
+    )
+
+
+# --- inputs ----------------------------------------------------------------------------------
+
+
+def _unit(v) -> list[float]:
+    v = np.asarray(v, dtype=np.float64)
+    return (v / np.linalg.norm(v)).tolist()
+
+
+_ANGLES = [
+    ("0", 0.0),
+    ("1e-12", 1e-12),
+    ("π/2", math.pi / 2),
+    ("2π/3", 2 * math.pi / 3),
+    ("π − 1e-12", math.pi - 1e-12),
+    ("π", math.pi),
+    ("−π/4", -math.pi / 4),
+    ("4 (beyond π)", 4.0),
+]
+
+
+def _axes() -> list[tuple[str, list[float]]]:
+    rng = np.random.default_rng(3)
+    axes = [
+        ("x", [1.0, 0.0, 0.0]),
+        ("y", [0.0, 1.0, 0.0]),
+        ("z", [0.0, 0.0, 1.0]),
+        ("(1, 1, 1)/√3", _unit([1, 1, 1])),
+        ("an axis 1e-9 from z", _unit([1e-9, -1e-9, 1.0])),
+    ]
+    axes += [(f"random axis {k + 1}", _unit(rng.normal(size=3))) for k in range(2)]
+    return axes
+
+
+@functools.cache
+def _rodrigues_cases() -> tuple:
+    return tuple(
+        (f"angle {a_label} about {n_label}", [n, angle])
+        for n_label, n in _axes()
+        for a_label, angle in _ANGLES
+    )
+
+
+def rodrigues_cases() -> list:
+    """Inputs (axis, angle) for a student's Rodrigues formula: 7 axes × 8 angles."""
+    return [(label, [list(n), a]) for label, (n, a) in _rodrigues_cases()]
+
+
+def compare_rodrigues(output, args, diagnose: bool = True) -> Feedback:
+    axis, angle = args
+    factors = [(axis, angle)] if diagnose else None
+    return checks.check_matrix_data(output, rk.rodrigues(axis, angle), factors)
+
+
+@functools.cache
+def _axis_angle_cases() -> tuple:
+    out = []
+    for n_label, n in _axes():
+        for a_label, angle in _ANGLES[:6]:
+            R = rk.rodrigues(n, angle).tolist()
+            out.append((f"R = rotation by {a_label} about {n_label}", R))
+    return tuple(out)
+
+
+def axis_angle_cases() -> list:
+    """Inputs R for a student's matrix → axis/angle (11): rotations by 0 … π about 7 axes."""
+    return [(label, [[list(row) for row in R]]) for label, R in _axis_angle_cases()]
+
+
+def compare_axis_angle(output, args, diagnose: bool = True) -> Feedback:
+    (R,) = args
+    axis, angle = rk.axis_angle(np.array(R))
+    return checks.check_axis_angle_data(output, axis, angle)
+
+
+@functools.cache
+def _quat_cases() -> tuple:
+    rng = np.random.default_rng(5)
+    one, i, j, k = np.eye(4)
+    out = [
+        ("1·q", [one, rk.quat_from_axis_angle([1, 2, 3], 0.7)]),
+        ("i·j", [i, j]),
+        ("j·i", [j, i]),
+        ("k·k", [k, k]),
+        ("j·k", [j, k]),
+    ]
+    for n in range(5):
+        q_m, q_l = rng.normal(size=(2, 4))
+        out.append(
+            (
+                f"random unit quaternions {n + 1}",
+                [q_m / np.linalg.norm(q_m), q_l / np.linalg.norm(q_l)],
+            )
+        )
+    q = rk.quat_from_axis_angle([0, 1, 1], 2.0)
+    out.append(("q·q*", [q, rk.quat_conjugate(q)]))
+    out.append(
+        ("non-unit quaternions", [np.array([1.0, 2.0, -1.0, 0.5]), np.array([0.3, 0.0, 4.0, -2.0])])
+    )
+    return tuple((label, tuple(tuple(float(x) for x in a) for a in args)) for label, args in out)
+
+
+def quat_multiply_cases() -> list:
+    """Inputs (q_m, q_l) for a student's Hamilton product (11g)."""
+    return [(label, [list(a) for a in args]) for label, args in _quat_cases()]
+
+
+def compare_quat_multiply(output, args, diagnose: bool = True) -> Feedback:
+    q_m, q_l = args
+    try:
+        q = as_array(output, (4,), "the product")
+    except Invalid as invalid:
+        return fail(invalid.code, invalid.message[0].upper() + invalid.message[1:] + ".")
+    e = rk.quat_multiply(q_m, q_l)
+    if np.all(np.abs(q - e) <= checks.ATOL):
+        return ok("Correct.")
+    if np.all(np.abs(q - rk.quat_multiply(q_l, q_m)) <= checks.ATOL):
+        return fail(
+            "wrong_order",
+            "This is Q_L Q_M, not Q_M Q_L: the cross product μ × λ has the wrong sign (11g).",
+        )
+    if np.all(np.abs(q - rk.quat_conjugate(e)) <= checks.ATOL):
+        return fail("inverse", "This is the conjugate of the product.")
+    if np.all(np.abs(q + e) <= checks.ATOL):
+        return fail("wrong", "This is −(Q_M Q_L): as a rotation the same, as a product wrong.")
+    return fail("wrong", "This is not the Hamilton product Q_M Q_L (11g).")
