@@ -163,6 +163,10 @@ def _walk(obj, depth: int, budget: _Budget):
 
 def to_plain(obj: Any):
     """The student's answer as plain JSON data (see the module docstring); never raises."""
+    if obj is None:  # the placeholder of a blank answer cell
+        return Invalid(
+            "not_numeric", "no answer yet: the answer is still None (replace the placeholder)"
+        ).as_data()
     try:
         return _walk(obj, 0, _Budget())
     except Invalid as invalid:

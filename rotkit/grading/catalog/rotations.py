@@ -10,7 +10,7 @@ the parameters can later be drawn per student. Points sum to :data:`TOTAL_POINTS
 Notebook 01-direction-cosines: ``ex_dcm_frames`` (2), ``ex_passive`` (1),
 ``ex3_1_angles`` (1), ``ex3_1`` (2). Notebook 02-successive-rotations: ``ex3_2a`` (1),
 ``ex3_2b`` (1), ``ex3_3a`` (1), ``ex3_3b`` (1), ``ex3_4`` (2). Notebook 03-axis-angle:
-``ex3_2a_axis_angle`` (1), ``ex3_2b_axis_angle`` (1), ``ex_rodrigues`` (3),
+``ex_rodrigues`` (3), ``ex3_2a_axis_angle`` (1), ``ex3_2b_axis_angle`` (1),
 ``ex_axis_angle`` (3).
 """
 
@@ -45,9 +45,9 @@ IDS = (
     "ex3_3a",
     "ex3_3b",
     "ex3_4",
+    "ex_rodrigues",
     "ex3_2a_axis_angle",
     "ex3_2b_axis_angle",
-    "ex_rodrigues",
     "ex_axis_angle",
 )
 
