@@ -62,7 +62,7 @@ def test_blank_release_fails_only_graded_cells_with_the_self_check_message(path)
 @pytest.mark.parametrize("assignment", LANDED)
 def test_every_slide_has_its_section(assignment):
     headings = []
-    for path in notebooks(SOLUTIONS / assignment):
+    for path in sorted((SOLUTIONS / assignment).glob("*.ipynb")):
         for cell in nbformat.read(path, as_version=4).cells:
             if cell.cell_type == "markdown":
                 headings += [ln for ln in cell.source.splitlines() if ln.lstrip().startswith("#")]

@@ -1,0 +1,282 @@
+"""The student's JupyterLab in a real browser (issue 7).
+
+A private JupyterLab (free loopback port, random token, temporary config and runtime
+folders; tests/browser/lab.py) serves a copy of the course; headless Chromium, driven by
+Playwright, opens one notebook of each assignment, solution and release, runs all cells as
+a student does, and checks what the page shows:
+
+- solution: no error output; formulas typeset by MathJax; at least one figure; a slider
+  that, moved with the keyboard, redraws its figure; every self-check line green;
+- release: the only errors are the graded cells' AssertionErrors; formulas typeset; an
+  answer typed in wrong on purpose (the inverse rotation) gets a red self-check line that
+  says so in words.
+
+A full-page screenshot of each is saved in artifacts/screenshots/ (git-ignored). Every wait
+is bounded and says what it waited for; the server is stopped, kernels included, even on
+failure. Needs Debian's Chromium (/usr/bin/chromium, or $ROTKIT_CHROMIUM) and the
+`playwright` Python package (never a downloaded browser): without them the test fails
+under CI=true and is skipped otherwise.
+"""
+
+from __future__ import annotations
+
+import concurrent.futures
+import contextlib
+import importlib.util
+import os
+import shutil
+import time
+import urllib.request
+from pathlib import Path
+
+import pytest
+
+from tests.browser import course
+
+pytestmark = pytest.mark.browser
+
+CHROMIUM = os.environ.get("ROTKIT_CHROMIUM", "/usr/bin/chromium")
+# What Chromium needs on these machines (as root, no network, no GPU).
+CHROMIUM_ARGS = [
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-quic",
+    "--no-first-run",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+]
+SCREENSHOTS = course.ROOT / "artifacts" / "screenshots"
+VIEWPORT = {"width": 1280, "height": 900}
+STDERR = '[data-mime-type="application/vnd.jupyter.stderr"]'  # errors and stderr, in Lab
+
+# ROTKIT_BROWSER_SAMPLE=1: the machinery alone, on tests/browser/sample.py's notebook.
+ASSIGNMENTS = (
+    ["sample"] if os.environ.get("ROTKIT_BROWSER_SAMPLE") == "1" else course.assignments()
+) or ["sample"]
+
+
+def _missing() -> str | None:
+    problems = []
+    if importlib.util.find_spec("playwright") is None:
+        problems.append(
+            "the Python package playwright is not installed (it is pinned in environment.txt;"
+            " `make test` installs it)"
+        )
+    if not (os.path.isfile(CHROMIUM) and os.access(CHROMIUM, os.X_OK)):
+        problems.append(
+            f"no Chromium at {CHROMIUM} (install Debian's: `apt-get install -y chromium`,"
+            " as .ci/run does; or set ROTKIT_CHROMIUM)"
+        )
+    return "; ".join(problems) or None
+
+
+@pytest.fixture(scope="module")
+def course_copy(tmp_path_factory) -> Path:
+    """A copy of the course (or of a sample notebook if it has none yet): the browser runs
+    and edits notebooks, and must not touch the repository's."""
+    root = tmp_path_factory.mktemp("course")
+    # nbgrader's server extensions (Validate) read the course's config from the root.
+    shutil.copy(course.ROOT / "nbgrader_config.py", root / "nbgrader_config.py")
+    if ASSIGNMENTS == ["sample"]:
+        from tests.browser import sample
+
+        sample.write(root)
+        return root
+    for folder in ("solutions", "notebooks"):
+        for assignment in ASSIGNMENTS:
+            source = course.ROOT / folder / assignment
+            if source.is_dir():
+                shutil.copytree(
+                    source,
+                    root / folder / assignment,
+                    ignore=shutil.ignore_patterns(".ipynb_checkpoints", "__pycache__"),
+                )
+    return root
+
+
+@pytest.fixture(scope="module")
+def lab(course_copy, tmp_path_factory):
+    missing = _missing()
+    if missing:
+        message = f"browser test not run: {missing}"
+        if os.environ.get("CI") == "true":
+            pytest.fail(message + " (CI=true: the browser test is required in CI)")
+        pytest.skip(message)
+    from tests.browser.lab import jupyterlab
+
+    # Choosing the notebooks imports rotkit.grading (SymPy): done while the server starts.
+    with concurrent.futures.ThreadPoolExecutor(1) as pool:
+        picks = pool.submit(lambda: {a: course.pick(a, course_copy) for a in ASSIGNMENTS})
+        with jupyterlab(course_copy, tmp_path_factory.mktemp("jupyter-home")) as server:
+            server.picks = picks.result(timeout=120)
+            yield server
+
+
+@pytest.fixture(scope="module")
+def browser(lab, tmp_path_factory):
+    from playwright.sync_api import sync_playwright
+
+    with sync_playwright() as playwright:
+        context = playwright.chromium.launch_persistent_context(
+            str(tmp_path_factory.mktemp("chromium-profile")),  # a fresh --user-data-dir
+            executable_path=CHROMIUM,
+            headless=True,
+            args=CHROMIUM_ARGS,
+            viewport=VIEWPORT,
+            timeout=60_000,
+        )
+        try:
+            yield context
+        finally:
+            context.close()
+
+
+@pytest.fixture(scope="module")
+def tab(lab, browser):
+    """One JupyterLab tab for the module: each test opens its notebook in it and closes it."""
+    from tests.browser.page import Student
+
+    page = browser.new_page()
+    page.set_default_timeout(30_000)
+    try:
+        yield Student(page, lab)
+    finally:
+        with contextlib.suppress(Exception):
+            page.close()
+
+
+@pytest.fixture
+def student(lab, tab):
+    try:
+        yield tab
+    finally:
+        tab.close()
+        _stop_kernels(lab)
+
+
+def _stop_kernels(lab) -> None:
+    with contextlib.suppress(Exception):
+        for session in lab.api("api/sessions"):
+            request = urllib.request.Request(
+                f"{lab.url}/api/sessions/{session['id']}",
+                method="DELETE",
+                headers={"Authorization": f"token {lab.token}"},
+            )
+            urllib.request.urlopen(request, timeout=10).close()
+
+
+def _screenshot(student, pick_path: Path, kind: str) -> Path:
+    name = f"{pick_path.parent.name}-{pick_path.stem}-{kind}.png"
+    path = SCREENSHOTS / name
+    with contextlib.suppress(Exception):  # a failing screenshot must not hide the failure
+        student.screenshot(path)
+    return path
+
+
+def _cells_with(student, locator_css: str) -> list[int]:
+    return student.page.evaluate(
+        """([sel, css]) => Array.from(document.querySelectorAll(sel + ' .jp-Notebook .jp-Cell'))
+            .map((c, i) => c.querySelector(css) ? i : -1).filter(i => i >= 0)""",
+        [student.panel_selector(), locator_css],
+    )
+
+
+@pytest.mark.parametrize("assignment", ASSIGNMENTS)
+def test_solution_notebook_in_the_browser(assignment, lab, student):
+    pick = lab.picks[assignment]
+    start = time.monotonic()
+    try:
+        student.open(pick.solution.as_posix())
+        ran_through = student.run_all()
+        student.wait_rendered()
+
+        errors = student.error_outputs()
+        assert not errors, (
+            f"{pick.solution}: error output on the page after Run All, in cells "
+            f"{_cells_with(student, STDERR)}:\n" + "\n---\n".join(e[:1500] for e in errors)
+        )
+        assert ran_through, f"{pick.solution}: Run All stopped before the end"
+        counts = student.execution_counts()
+        assert None not in counts, f"{pick.solution}: cells never ran: {counts}"
+
+        assert student.math_count() > 0, f"{pick.solution}: no formula typeset by MathJax"
+        assert not student.math_errors(), (
+            f"{pick.solution}: MathJax could not typeset: {student.math_errors()}"
+        )
+
+        figures = student.figures()
+        assert figures.count() > 0, f"{pick.solution}: no figure (img) in any output"
+        sizes = figures.evaluate_all("els => els.map(e => [e.naturalWidth, e.naturalHeight])")
+        assert all(w > 0 and h > 0 for w, h in sizes), f"{pick.solution}: broken figures {sizes}"
+
+        lines = student.page.locator(f"{student.panel_selector()} [data-rotkit-code]")
+        codes = lines.evaluate_all("els => els.map(e => e.dataset.rotkitCode + ': ' + e.innerText)")
+        assert all(c.startswith("ok:") for c in codes), (
+            f"{pick.solution}: self-check lines not all ✓ in the solution: {codes}"
+        )
+
+        sliders = student.slider_cells()
+        assert pick.solution_has_slider, f"no notebook of {assignment} has a slider"
+        assert sliders, f"{pick.solution}: the slider's code ran but no slider is on the page"
+        before, after, _, _ = student.move_slider(sliders[0])
+        assert before != after, f"{pick.solution}: the slider did not move ({before} → {after})"
+    finally:
+        shot = _screenshot(student, pick.solution, "solution")
+        print(f"{pick.solution}: {time.monotonic() - start:.1f} s {student.timings}; {shot}")
+
+
+@pytest.mark.parametrize("assignment", ASSIGNMENTS)
+def test_released_notebook_answers_a_wrong_answer(assignment, lab, student):
+    pick = lab.picks[assignment]
+    assert pick.release is not None, f"no released notebook in notebooks/{assignment}/"
+    assert pick.wrong is not None, (
+        f'no released notebook of {assignment} has a self-check `check("id", name)` of a '
+        "matrix or quaternion exercise after an answer cell assigning `name`"
+    )
+    wrong = pick.wrong
+    start = time.monotonic()
+    try:
+        student.open(pick.release.as_posix())
+        student.run_all()  # stops at the first graded cell: the answers are blank
+        student.wait_rendered()
+
+        failing = _cells_with(student, STDERR)
+        texts = student.error_outputs()
+        unexpected = [i for i in failing if i not in pick.graded]
+        assert not unexpected, (
+            f"{pick.release}: error output outside the graded cells, in cells {unexpected}:\n"
+            + "\n---\n".join(t[:1500] for t in texts)
+        )
+        assert all("AssertionError" in t for t in texts), (
+            f"{pick.release}: a graded cell failed otherwise than by AssertionError:\n"
+            + "\n---\n".join(t[:1500] for t in texts)
+        )
+        assert student.math_count() > 0, f"{pick.release}: no formula typeset by MathJax"
+        # nbgrader's Lab extension for students: the notebook's Validate button.
+        assert student.toolbar_button("Validate").count() == 1, (
+            f"{pick.release}: no Validate button (nbgrader's Lab extension) on the toolbar"
+        )
+
+        # The student types the inverse rotation into the answer cell and runs it and the
+        # self-check below it.
+        student.run_cells_before(wrong.answer_cell, skip=set(pick.graded))
+        student.type_answer(wrong.answer_cell, wrong.text)
+        student.run_cell_and_next(wrong.answer_cell)
+        student.run_cell_and_next(wrong.check_cell)
+        lines = student.feedback_lines(wrong.check_cell)
+        assert len(lines) == 1, (
+            f"{pick.release}: expected one self-check line in cell {wrong.check_cell} after "
+            f"typing `{wrong.text}` into cell {wrong.answer_cell}; the page shows {lines}"
+        )
+        line = lines[0]
+        assert line["code"] == wrong.code and wrong.words in line["text"], (
+            f"{pick.release}: {wrong.exercise} answered with the inverse rotation should be "
+            f"diagnosed {wrong.code!r} in words ({wrong.words!r}); the page shows {line}"
+        )
+        assert line["text"].startswith("✗"), f"{pick.release}: not marked ✗: {line['text']!r}"
+        assert line["colour"] == "rgb(207, 34, 46)", f"not shown in red: {line['colour']}"
+        student.cell(wrong.check_cell).scroll_into_view_if_needed()
+    finally:
+        shot = _screenshot(student, pick.release, "release")
+        print(f"{pick.release}: {time.monotonic() - start:.1f} s {student.timings}; {shot}")
