@@ -151,16 +151,17 @@ def check_axis_angle_data(data, expected_axis, expected_angle, *, atol=ATOL) -> 
         return ok("Correct.")
     if _close(rk.rodrigues(n, np.radians(theta)), E, atol):
         return fail("degrees", "The angle is in degrees; give it in radians (np.radians).")
-    if _close(rk.rodrigues(n, 2 * theta), E, atol):
-        return fail("half_angle", "The angle is halved: give θ, not θ/2.")
-    if _close(rk.rodrigues(n, theta / 2), E, atol):
-        return fail("half_angle", "The angle is doubled: give θ, not 2θ.")
+    # Before the halved angle: at 120°, 2·(−θ) ≡ θ would hide a sign error.
     if _close(A, E.T, atol):
         return fail(
             "inverse",
             "This is the inverse rotation: the axis or the angle has the wrong sign "
             "(right-hand rule).",
         )
+    if _close(rk.rodrigues(n, 2 * theta), E, atol):
+        return fail("half_angle", "The angle is halved: give θ, not θ/2.")
+    if _close(rk.rodrigues(n, theta / 2), E, atol):
+        return fail("half_angle", "The angle is doubled: give θ, not 2θ.")
     two_pi = 2 * math.pi
     reduced = math.remainder(theta, two_pi)
     if float(rk.axis_angle(E)[1]) > 1e-6 and abs(abs(reduced) - float(rk.axis_angle(E)[1])) < 1e-6:

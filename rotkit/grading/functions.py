@@ -30,7 +30,7 @@ import numpy as np
 
 import rotkit as rk
 from rotkit.grading import checks
-from rotkit.grading.coerce import Invalid, as_array, raise_if_invalid, to_plain
+from rotkit.grading.coerce import Invalid, as_array, is_invalid, raise_if_invalid, to_plain
 from rotkit.grading.feedback import Feedback, fail, ok
 
 #: Most characters of an exception message kept in the record.
@@ -178,6 +178,11 @@ def check_function_data(spec: FunctionSpec, data) -> Feedback:
             f"Your function calls {names}, which does the work it should do itself: "
             "write the computation with NumPy.",
         )
+    if records and all(_returned_none(r) for r in records):
+        return fail(
+            "not_numeric",
+            "No answer yet: your function returns None for every input (write its body).",
+        )
     failures: list[tuple[str, Feedback]] = []
     for record, (label, args) in zip(records, expected_cases, strict=True):
         if "raised" in record:
@@ -198,6 +203,15 @@ def check_function_data(spec: FunctionSpec, data) -> Feedback:
     return fail(
         first.code,
         f"Wrong on {len(failures)} of {total} inputs ({where}). For {label}: {message}",
+    )
+
+
+def _returned_none(record) -> bool:
+    output = record.get("output")
+    return (
+        is_invalid(output)
+        and type(output.get("message")) is str
+        and output["message"].startswith("no answer yet")
     )
 
 

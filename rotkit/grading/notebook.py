@@ -69,6 +69,7 @@ def publish(payload: dict, feedback: Feedback) -> bool:
 
 def grade(exercise_id: str, answer, *, params=None) -> None:
     """Graded check: publish the answer as data, then pass or raise AssertionError(message)."""
+    __tracebackhide__ = True  # IPython and pytest show the student the message, not our frames
     ex = get(exercise_id)  # an unknown id is the author's error: let it raise
     try:
         data = ex.serialize(answer, params)
