@@ -25,6 +25,15 @@ register(
     )
 )
 
+def _counted(name: str) -> tuple[int, int]:
+    """(multiplications, additions) counted by rotkit.sym.counts from the expressions themselves
+    (imported on first use: a self-check stays fast to import)."""
+    from rotkit import sym
+
+    count = getattr(sym, name)()
+    return (count.mul, count.add)
+
+
 # Exercice 3.5: Exercice 3.4 with quaternions, Q = Q_z(φ) Q_x(θ) Q_z(−φ).
 register(
     Exercise(
@@ -60,7 +69,7 @@ register(
         id="ex_ops_matrix",
         kind="vector",
         title="Composing two rotation matrices: (multiplications, additions)",
-        expected=lambda: (27, 18),
+        expected=lambda: _counted("cost_matrix_composition"),
         points=1,
     )
 )
@@ -69,7 +78,7 @@ register(
         id="ex_ops_quaternion",
         kind="vector",
         title="Composing two quaternions: (multiplications, additions)",
-        expected=lambda: (16, 12),
+        expected=lambda: _counted("cost_quaternion_composition"),
         points=1,
     )
 )
@@ -266,7 +275,7 @@ register(
         id="ex_ops_rotate_vector",
         kind="vector",
         title="Rotating a vector with a matrix, R v: (multiplications, additions)",
-        expected=lambda: (9, 6),
+        expected=lambda: _counted("cost_matrix_rotate_vector"),
         diagnoses=lambda: [
             ((9, 9), "wrong", "Each entry of R v sums 3 products: that is 2 additions, not 3."),
             ((6, 9), "wrong", "Multiplications and additions are swapped."),
