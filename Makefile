@@ -39,3 +39,25 @@ format: $(STAMP)
 
 clean-venv:
 	rm -rf $(VENV)
+
+# --- class grading (rotkit.classroom) ---
+# make release | make collect ZIP=download.zip [ASSIGNMENT=rotations] [REGEXP=...] |
+# make grade [GRADE_ARGS="--force -j 8 rotations"] | make grades-csv.  See rotkit/classroom/README.md.
+GRADE_ARGS ?=
+CLASSROOM := $(BIN)/python -m rotkit.classroom
+
+.PHONY: release collect grade grades-csv
+
+release: $(STAMP)
+	$(CLASSROOM) release
+
+collect: $(STAMP)
+	@test -n "$(ZIP)" || { echo "usage: make collect ZIP=download.zip [ASSIGNMENT=name]"; exit 1; }
+	$(CLASSROOM) collect "$(ZIP)" $(ASSIGNMENT) $(if $(REGEXP),--regexp '$(REGEXP)')
+
+grade: $(STAMP)
+	$(CLASSROOM) grade $(GRADE_ARGS)
+
+grades-csv: $(STAMP)
+	$(CLASSROOM) export
+# --- end class grading ---

@@ -22,3 +22,8 @@ c.ClearOutput.enabled = True
 # its self-checks say "no answer yet", and only the graded cells fail.
 c.ClearSolutions.code_stub = {"python": "# YOUR CODE HERE"}
 c.ClearSolutions.text_stub = "YOUR ANSWER HERE"
+
+# Limits of a grading run (rotkit.classroom): a cell may run 30 s, a whole notebook 900 s;
+# past that the kernel is interrupted (then killed) and the rest of the notebook still counts.
+c.ExecutePreprocessor.timeout = 30
+c.StudentExecute.notebook_timeout = 900

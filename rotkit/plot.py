@@ -17,7 +17,7 @@ AXIS_COLOURS = ("tab:red", "tab:green", "tab:blue")
 AXIS_NAMES = ("x", "y", "z")
 
 
-def axes3d(ax=None, limit: float = 1.2, title: str | None = None, figsize=(4.2, 4.2)):
+def axes3d(ax=None, limit: float = 1.2, title: str | None = None, figsize=(5.0, 5.0)):
     """A 3D axes with equal scale, labelled x, y, z, from -limit to limit (or ``ax`` itself)."""
     if ax is None:
         fig = plt.figure(figsize=figsize)
@@ -46,8 +46,11 @@ def draw_frame(ax, R=None, origin=(0, 0, 0), label: str = "", length: float = 1.
     for k in range(3):
         ax.quiver(*o, *(length * R[:, k]), color=AXIS_COLOURS[k], **style)
         if label is not None:
-            tip = o + 1.08 * length * R[:, k]
-            ax.text(*tip, f"{AXIS_NAMES[k]}{label}", color=AXIS_COLOURS[k])
+            # a little beyond the arrow's tip, so that the labels clear the arrow heads
+            tip = o + 1.18 * length * R[:, k]
+            ax.text(
+                *tip, f"{AXIS_NAMES[k]}{label}", color=AXIS_COLOURS[k], ha="center", va="center"
+            )
     return ax
 
 
@@ -60,7 +63,7 @@ def draw_axis(ax, axis, point=(0, 0, 0), length: float = 1.4, label: str | None 
     ax.plot(*ends.T, linestyle="--", **style)
     ax.quiver(*p, *(length * n), arrow_length_ratio=0.08, **style)
     if label:
-        ax.text(*(p + 1.05 * length * n), label, color=style["color"])
+        ax.text(*(p + 1.1 * length * n), label, color=style["color"])
     return ax
 
 
@@ -84,6 +87,8 @@ def frames_figure(frames, titles=None, limit: float = 1.2, size: float = 3.2):
     for k, (R, label) in enumerate(frames):
         ax = fig.add_subplot(1, len(frames), k + 1, projection="3d")
         axes3d(ax, limit, titles[k] if titles else None)
+        for name in "xyz":  # three ticks per axis: side by side, more would run together
+            getattr(ax, f"set_{name}ticks")([-1, 0, 1])
         draw_frame(ax, np.eye(3), label=None, alpha=0.25, linestyle=":")
         draw_frame(ax, R, label=label)
     fig.tight_layout()
@@ -105,7 +110,12 @@ def rotation_slider(matrix_of_angle, title: str = "", angle_range=(-180.0, 180.0
         plt.show()
 
     slider = ipywidgets.FloatSlider(
-        value=30.0, min=angle_range[0], max=angle_range[1], step=5.0, description="θ (°)"
+        value=30.0,
+        min=angle_range[0],
+        max=angle_range[1],
+        step=5.0,
+        description="θ (°)",
+        readout_format=".0f",
     )
     return ipywidgets.interactive(show, angle_deg=slider)
 
@@ -152,7 +162,9 @@ def slerp_slider(q0, q1, title: str = "slerp", limit: float = 1.2):
         draw_frame(ax, quat_to_matrix(slerp(q0, q1, t)), label="")
         plt.show()
 
-    slider = ipywidgets.FloatSlider(value=0.5, min=0.0, max=1.0, step=0.05, description="t")
+    slider = ipywidgets.FloatSlider(
+        value=0.5, min=0.0, max=1.0, step=0.05, description="t", readout_format=".2f"
+    )
     return ipywidgets.interactive(show, t=slider)
 
 
@@ -306,7 +318,7 @@ def steps_slider(sequences, titles=None, frames=None, size: float = 3.4):
         show_figure(fig)
 
     slider = ipywidgets.FloatSlider(
-        value=0.0, min=0.0, max=float(steps), step=0.05, description="step"
+        value=0.0, min=0.0, max=float(steps), step=0.05, description="step", readout_format=".2f"
     )
     return ipywidgets.interactive(show_progress, progress=slider)
 
@@ -384,7 +396,7 @@ def rotation_2d_3d_figure(
         color=_TURN_COLOUR,
         ha="center",
     )
-    ax.legend(loc="upper left", fontsize=8)
+    ax.legend(loc="upper left", fontsize=9)
     ax3 = fig.add_subplot(1, 2, 2, projection="3d")
     axes3d(ax3, 1.3, "3D: an axis and an angle")
     n = as_axis(axis)
@@ -483,7 +495,7 @@ def axis_rotation_figure(
     and after, the axis, and the arcs of the tips. Returns the figure."""
     n = as_axis(axis)
     R = rodrigues(n, float(angle))
-    ax = axes3d(limit=limit, title=title, figsize=(4.4, 4.4))
+    ax = axes3d(limit=limit, title=title, figsize=(5.0, 5.0))
     draw_frame(ax, np.eye(3), label="", alpha=0.3, linestyle=":")
     draw_frame(ax, R, label="'")
     draw_axis(ax, n, length=limit, label=axis_label)
@@ -546,7 +558,7 @@ def conversion_error_figure(offsets, near_zero: dict, near_pi: dict, floor: floa
         ax.set_title(title)
         ax.set_xlabel(xlabel)
         ax.grid(True, which="major", alpha=0.3)
-        ax.legend(fontsize=8)
+        ax.legend(fontsize=9)
     axes[0].set_ylabel("error of the recovered rotation")
     fig.tight_layout()
     return fig

@@ -5,28 +5,28 @@ from __future__ import annotations
 import os
 import shutil
 import subprocess
+import sys
 from pathlib import Path
 
 from tests.notebooks import ROOT, SOLUTIONS
 
-NBGRADER = Path(ROOT, ".venv", "bin", "nbgrader")
-
 
 def generate_release(scratch: Path) -> Path:
-    """Copy the course to ``scratch``, run ``nbgrader generate_assignment`` on every assignment
-    as `make release` does, and return the release folder it made."""
+    """Copy the course to ``scratch``, release it with the command `make release` runs
+    (``python -m rotkit.classroom release``: nbgrader's generate_assignment for every
+    assignment), and return the release folder it made."""
     course = scratch / "course"
     course.mkdir()
     shutil.copy(ROOT / "nbgrader_config.py", course)
     shutil.copytree(SOLUTIONS, course / "solutions")
-    nbgrader = str(NBGRADER) if NBGRADER.exists() else "nbgrader"
     # nbgrader runs `alembic` from PATH to set up its gradebook.
-    env = dict(os.environ, PATH=f"{NBGRADER.parent}{os.pathsep}{os.environ.get('PATH', '')}")
-    for assignment in sorted(p.name for p in SOLUTIONS.iterdir() if p.is_dir()):
-        subprocess.run(
-            [nbgrader, "generate_assignment", assignment, "--force", "--log-level=ERROR"],
-            cwd=course,
-            env=env,
-            check=True,
-        )
+    bin_dir = Path(sys.executable).parent
+    env = dict(os.environ, PATH=f"{bin_dir}{os.pathsep}{os.environ.get('PATH', '')}")
+    subprocess.run(
+        [sys.executable, "-m", "rotkit.classroom", "--root", str(course), "release"],
+        cwd=course,
+        env=env,
+        check=True,
+        capture_output=True,
+    )
     return course / "notebooks"

@@ -25,6 +25,7 @@ register(
     )
 )
 
+
 def _counted(name: str) -> tuple[int, int]:
     """(multiplications, additions) counted by rotkit.sym.counts from the expressions themselves
     (imported on first use: a self-check stays fast to import)."""

@@ -1,0 +1,311 @@
+"""Where a student's code runs: an unprivileged user, a private directory, resource limits.
+
+When the grader runs as root (CI, a grading server), each worker slot ``k`` runs its kernels as
+its own system user ``rotkit-student-k`` (created on first use, no home, no login shell), so a
+student's code cannot read the instructor's files, signal the grader, or look at another
+student's kernel running beside it. The course's private paths (source notebooks, submissions,
+autograded and feedback folders, the gradebook, ``.git``, the config) are closed to "other"
+users before grading (:func:`lock_down`), and :func:`probe` checks, as the student user, that
+they are closed.
+
+When the grader is not root it cannot change user: the kernels then run with the grader's own
+rights, in a private directory, and :func:`status` says so loudly.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import pwd
+import shutil
+import signal
+import stat
+import subprocess
+import sys
+import tempfile
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from jupyter_client.manager import AsyncKernelManager
+from traitlets import Any as AnyTrait
+
+LAUNCHER = str(Path(__file__).with_name("_launch.py"))
+USER_PREFIX = "rotkit-student-"
+
+#: Resource limits of a student's kernel (see ``man setrlimit``); generous for the course,
+#: tight enough that a fork bomb, a runaway allocation or a file of 100 GB stop early.
+DEFAULT_LIMITS = {
+    "RLIMIT_AS": 6 * 2**30,
+    "RLIMIT_FSIZE": 256 * 2**20,
+    "RLIMIT_NPROC": 512,
+    "RLIMIT_CORE": 0,
+}
+
+#: The kernel's environment beyond PATH/LANG: one thread per BLAS (many kernels run side by
+#: side), a headless matplotlib.
+KERNEL_ENV = {
+    "MPLBACKEND": "Agg",
+    "OMP_NUM_THREADS": "1",
+    "OPENBLAS_NUM_THREADS": "1",
+    "MKL_NUM_THREADS": "1",
+    "PYDEVD_DISABLE_FILE_VALIDATION": "1",
+}
+
+
+@dataclass
+class Sandbox:
+    """One worker slot's identity: who the kernel runs as and with which limits."""
+
+    uid: int | None = None
+    gid: int | None = None
+    user: str | None = None
+    limits: dict = field(default_factory=lambda: dict(DEFAULT_LIMITS))
+
+    @property
+    def isolated(self) -> bool:
+        return self.uid is not None
+
+    def make_workdir(self, support_files: list[tuple[str, str]] = ()) -> str:
+        """A fresh private directory for one notebook's kernel, owned by the student user.
+
+        ``support_files``: (source path, name) pairs copied in (the assignment's data files).
+        The notebook itself is not copied: the kernel receives its cells from the grader one
+        at a time, and the sanitized notebook holds the hidden tests.
+        """
+        workdir = tempfile.mkdtemp(prefix="rotkit-kernel-")
+        for src, name in support_files:
+            dest = Path(workdir, name)
+            dest.parent.mkdir(parents=True, exist_ok=True)
+            shutil.copy(src, dest)
+        if self.isolated:
+            for root, dirs, files in os.walk(workdir):
+                for n in dirs + files:
+                    os.chown(os.path.join(root, n), self.uid, self.gid)
+            os.chown(workdir, self.uid, self.gid)
+        os.chmod(workdir, 0o700)
+        return workdir
+
+    def spec(self, workdir: str) -> dict:
+        return {
+            "uid": self.uid,
+            "gid": self.gid,
+            "workdir": workdir,
+            "limits": self.limits if self.isolated else {},
+            "env": KERNEL_ENV,
+            "debug": bool(os.environ.get("ROTKIT_KERNEL_DEBUG")),
+        }
+
+    def cleanup(self, workdir: str | None) -> None:
+        """Kill what the student's code left running (only for a sandbox user), drop workdir."""
+        if self.isolated:
+            kill_user_processes(self.uid)
+        if workdir:
+            shutil.rmtree(workdir, ignore_errors=True)
+
+
+class SandboxKernelManager(AsyncKernelManager):
+    """A kernel manager that starts the kernel through :mod:`rotkit.classroom._launch`."""
+
+    sandbox_spec = AnyTrait(None, allow_none=True)
+
+    def format_kernel_cmd(self, extra_arguments=None):
+        cmd = super().format_kernel_cmd(extra_arguments)
+        if self.sandbox_spec is None:
+            return cmd
+        return [sys.executable, "-I", LAUNCHER, json.dumps(self.sandbox_spec), "--", *cmd]
+
+
+def kill_user_processes(uid: int) -> int:
+    """SIGKILL every process whose real uid is ``uid`` (a sandbox user, never a person)."""
+    if uid is None or uid == 0 or uid == os.getuid():
+        raise ValueError("refusing to kill the processes of a non-sandbox user")
+    killed = 0
+    for _ in range(3):
+        pids = []
+        for entry in os.listdir("/proc"):
+            if not entry.isdigit():
+                continue
+            try:
+                if os.stat(f"/proc/{entry}").st_uid == uid:
+                    pids.append(int(entry))
+            except OSError:
+                continue
+        if not pids:
+            break
+        for pid in pids:
+            try:
+                os.kill(pid, signal.SIGKILL)
+                killed += 1
+            except OSError:
+                pass
+        time.sleep(0.05)
+    return killed
+
+
+_CLAIMED: dict[int, int] = {}
+
+
+def _claim(k: int) -> bool:
+    """Hold sandbox user ``k`` for this process (an exclusive lock file), so that two grading
+    runs on one machine (two instructors, parallel test workers) never share a user: after a
+    notebook, every process of its user is killed."""
+    import fcntl
+
+    if k in _CLAIMED:
+        return False
+    fd = os.open(f"/tmp/.{USER_PREFIX}{k}.lock", os.O_RDWR | os.O_CREAT, 0o600)
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except OSError:
+        os.close(fd)
+        return False
+    _CLAIMED[k] = fd
+    return True
+
+
+def release_all() -> None:
+    """Give back the sandbox users this process holds."""
+    while _CLAIMED:
+        _, fd = _CLAIMED.popitem()
+        os.close(fd)
+
+
+def _ensure_user(name: str) -> tuple[int, int]:
+    try:
+        entry = pwd.getpwnam(name)
+    except KeyError:
+        useradd = shutil.which("useradd") or "/usr/sbin/useradd"
+        subprocess.run(
+            [useradd, "--system", "--no-create-home", "--home-dir", "/nonexistent",
+             "--shell", "/usr/sbin/nologin", "--user-group", name],
+            check=True, capture_output=True, text=True,
+        )  # fmt: skip
+        entry = pwd.getpwnam(name)
+    return entry.pw_uid, entry.pw_gid
+
+
+def make_reachable(paths=None) -> list[str]:
+    """Let the sandbox users *traverse* (o+x, never list or read) the directories above the
+    Python that runs the kernels and its packages (e.g. a Python installed in /root/.pyenv).
+    Returns the directories changed."""
+    if paths is None:
+        import rotkit
+
+        paths = [
+            os.path.realpath(sys.executable),
+            os.path.realpath(sys.base_prefix),
+            sys.prefix,
+            os.path.dirname(os.path.dirname(os.path.realpath(rotkit.__file__))),
+        ]
+    changed = []
+    for path in paths:
+        d = Path(path)
+        d = d if d.is_dir() else d.parent
+        for p in [d, *d.parents]:
+            mode = stat.S_IMODE(p.stat().st_mode)
+            if not mode & 0o001:
+                os.chmod(p, mode | 0o001)
+                changed.append(str(p))
+    return sorted(set(changed))
+
+
+def status() -> tuple[bool, str]:
+    """Whether kernels can run as unprivileged users here, and why not."""
+    if os.geteuid() != 0:
+        return False, (
+            "the grader is not root: student kernels run with YOUR rights and can read the "
+            "solutions and the gradebook. Grade as root (or in CI) for isolation."
+        )
+    return True, "student kernels run as unprivileged users " + USER_PREFIX + "<k>"
+
+
+def sandboxes(n: int, isolate: bool = True) -> list[Sandbox]:
+    """``n`` worker identities; unprivileged users when possible (loud warning otherwise)."""
+    ok, why = status()
+    if not (ok and isolate):
+        if isolate:
+            print(f"WARNING: {why}", file=sys.stderr)
+        return [Sandbox() for _ in range(n)]
+    changed = make_reachable()
+    if changed:
+        print(
+            "note: made traversable (o+x, not listable) for the sandbox users, so that they "
+            "can run this Python: " + ", ".join(changed),
+            file=sys.stderr,
+        )
+    boxes = []
+    k = -1
+    while len(boxes) < n:
+        k += 1
+        if not _claim(k):  # another grading run on this machine uses this user now
+            continue
+        try:
+            uid, gid = _ensure_user(f"{USER_PREFIX}{k}")
+        except (OSError, subprocess.CalledProcessError) as exc:
+            detail = getattr(exc, "stderr", "") or exc
+            print(
+                f"WARNING: could not create the sandbox user {USER_PREFIX}{k} ({detail}): "
+                "student kernels run with the grader's rights.",
+                file=sys.stderr,
+            )
+            return [Sandbox() for _ in range(n)]
+        boxes.append(Sandbox(uid=uid, gid=gid, user=f"{USER_PREFIX}{k}"))
+    return boxes
+
+
+def private_paths(coursedir) -> list[Path]:
+    """The course's paths a student must not read during grading."""
+    root = Path(coursedir.root).resolve()
+    paths = [
+        root / coursedir.source_directory,
+        root / coursedir.submitted_directory,
+        root / coursedir.autograded_directory,
+        root / coursedir.feedback_directory,
+        root / ".git",
+        root / "nbgrader_config.py",
+        root / "gradebook.db",
+    ]
+    url = coursedir.db_url
+    if url.startswith("sqlite:///"):
+        paths.append(Path(url[len("sqlite:///") :]))
+    return list(dict.fromkeys(p for p in paths))
+
+
+def lock_down(coursedir) -> list[Path]:
+    """Remove the "other" permission bits from the private paths (group bits are kept, for a
+    course shared by several instructors). Returns the paths that exist."""
+    done = []
+    for p in private_paths(coursedir):
+        if p.exists() or p.is_symlink():
+            mode = stat.S_IMODE(p.lstat().st_mode)
+            if mode & 0o007:
+                os.chmod(p, mode & ~0o007)
+            done.append(p)
+    return done
+
+
+def probe(box: Sandbox, paths: list[Path]) -> list[str]:
+    """As the sandbox user, try to read each path; return the ones it could read."""
+    if not box.isolated or not paths:
+        return []
+    code = (
+        "import os,sys\n"
+        "for p in sys.argv[1:]:\n"
+        "    try:\n"
+        "        os.listdir(p) if os.path.isdir(p) else open(p,'rb').read(1)\n"
+        "        print(p)\n"
+        "    except OSError:\n"
+        "        pass\n"
+    )
+    workdir = box.make_workdir()
+    spec = box.spec(workdir)
+    try:
+        out = subprocess.run(
+            [sys.executable, "-I", LAUNCHER, json.dumps(spec), "--", sys.executable, "-I", "-c",
+             code, *map(str, paths)],
+            capture_output=True, text=True, timeout=60,
+        )  # fmt: skip
+    finally:
+        box.cleanup(workdir)
+    return [line for line in out.stdout.splitlines() if line]
