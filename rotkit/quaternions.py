@@ -51,10 +51,14 @@ def quat_to_axis_angle(q) -> tuple[np.ndarray, np.ndarray]:
     """
     q = canonical(as_quaternion(q))
     vector = q[..., 1:]
-    norm = np.linalg.norm(vector, axis=-1)
-    angle = 2.0 * np.arctan2(norm, q[..., 0])
-    safe = np.where(norm > 0.0, norm, 1.0)[..., None]
-    axis = np.where(norm[..., None] > 0.0, vector / safe, DEFAULT_AXIS)
+    # Scaled by its largest component first: the squares of a vector part of 1e-162 (an angle
+    # of 2e-162) would underflow, and the axis would come out of unit length.
+    scale = np.max(np.abs(vector), axis=-1, keepdims=True)
+    rotating = scale > 0.0
+    scaled = vector / np.where(rotating, scale, 1.0)
+    scaled_norm = np.linalg.norm(scaled, axis=-1, keepdims=True)
+    angle = 2.0 * np.arctan2((scale * scaled_norm)[..., 0], q[..., 0])
+    axis = np.where(rotating, scaled / np.where(rotating, scaled_norm, 1.0), DEFAULT_AXIS)
     return axis, angle
 
 

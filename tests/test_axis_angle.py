@@ -58,6 +58,13 @@ def test_eq11_robust_to_machine_precision_at_edges(axis, theta):
         assert error < 1e-15 * 4
 
 
+@pytest.mark.parametrize("theta", [1e-100, 1e-161, 1e-200, 1e-300])
+def test_axis_is_unit_at_angles_whose_squares_underflow(theta):
+    n, angle = axis_angle(rodrigues([0.0, 0.6, 0.8], theta))
+    assert np.isclose(np.linalg.norm(n), 1.0, atol=1e-15) and np.isclose(angle, theta, rtol=1e-12)
+    assert np.allclose(n, [0.0, 0.6, 0.8], atol=1e-15)
+
+
 def test_axis_angle_of_identity_returns_the_documented_axis():
     n, angle = axis_angle(np.eye(3))
     assert angle == 0 and np.array_equal(n, [1.0, 0, 0])

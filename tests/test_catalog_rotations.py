@@ -15,7 +15,7 @@ import sympy as sp
 import rotkit as rk
 from rotkit.grading import check, check_axis_angle, exercise
 from rotkit.grading.catalog import rotations as catalog
-from rotkit.grading.functions import axis_angle_cases
+from rotkit.grading.functions import FRESH_COUNT, axis_angle_cases
 from tests.notebooks import SOLUTIONS
 
 PI = np.pi
@@ -352,7 +352,7 @@ def good_axis_angle(R):
 
 def test_a_correct_rodrigues_passes_on_every_input():
     passed, code, message = verdict("ex_rodrigues", good_rodrigues)
-    assert passed and "56" in message, message
+    assert passed and f"{56 + FRESH_COUNT} inputs" in message, message
 
 
 def test_rodrigues_with_the_sine_term_of_the_wrong_sign_is_the_inverse():
@@ -383,7 +383,7 @@ def test_rodrigues_blank_fails_with_a_message():
 
 def test_a_robust_axis_angle_passes_on_every_input():
     passed, code, message = verdict("ex_axis_angle", good_axis_angle)
-    assert passed and "42" in message, message
+    assert passed and f"{42 + FRESH_COUNT} inputs" in message, message
 
 
 def test_the_textbook_formula_fails_at_0_and_pi():

@@ -16,6 +16,7 @@ from rotkit.grading import (
     serialize_answer,
     verdict,
 )
+from rotkit.grading.functions import FRESH_COUNT, FRESH_LABEL
 from rotkit.grading.payload import make_payload
 
 R_32A = rk.rot_y(pi / 2) @ rk.rot_z(pi / 2)
@@ -213,3 +214,42 @@ def test_checks_never_raise_on_garbage():
             feedback = check(exercise_id, answer)
             assert not feedback.passed and feedback.code != "error", (exercise_id, answer, feedback)
     assert check_matrix(garbage, R_32A).code in ("not_numeric", "wrong_shape")
+
+
+# --- function exercises: computed, not tabulated -----------------------------------------------
+
+
+def _real_rodrigues(axis, angle):
+    axis = np.asarray(axis, dtype=float)
+    axis = axis / np.linalg.norm(axis)
+    K = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
+    return np.eye(3) + np.sin(angle) * K + (1 - np.cos(angle)) * K @ K
+
+
+def test_a_table_of_the_public_inputs_fails_on_the_fresh_ones():
+    """rotkit's answers to the fixed (public) inputs, tabulated outside the function, do not
+    pass: each run adds inputs drawn at random then."""
+    spec = get("ex_rodrigues").function
+    table = {json.dumps(args): rk.rodrigues(*args) for _, args in spec.cases()}
+
+    def tabulated(axis, angle):
+        return table.get(json.dumps([axis.tolist(), float(angle)]), np.eye(3))
+
+    feedback = check("ex_rodrigues", tabulated)
+    assert not feedback.passed
+    assert f"Wrong on {FRESH_COUNT} of" in feedback.message and FRESH_LABEL in feedback.message
+    assert check("ex_rodrigues", _real_rodrigues).passed
+
+
+def test_function_payloads_must_carry_well_formed_fresh_inputs():
+    good = payload_for("ex_rodrigues", _real_rodrigues)
+    assert verdict("ex_rodrigues", good).passed
+    cases = good["answer"]["cases"]
+    without_fresh = {**good, "answer": {**good["answer"], "cases": cases[:-FRESH_COUNT]}}
+    zero_axis = json.loads(json.dumps(good))
+    zero_axis["answer"]["cases"][-1]["args"][0] = [0.0, 0.0, 0.0]
+    reshaped = json.loads(json.dumps(good))
+    reshaped["answer"]["cases"][-1]["args"] = [[1.0, 0.0], 0.5]
+    for bad in (without_fresh, zero_axis, reshaped):
+        feedback = verdict("ex_rodrigues", bad)
+        assert not feedback.passed and feedback.code == "error", feedback

@@ -15,12 +15,19 @@ and in the function's globals wherever a name is bound to them (``from rotkit im
 rodrigues as r`` is caught); references held in default arguments or closures are caught
 statically. A call through any of them makes the verdict ``forbidden``. Not caught: a copy of
 the function's code, or another library (SciPy's ``Rotation``).
+
+Computed, not tabulated: the fixed inputs are public (they are in this module), so a table of
+rotkit's answers to them, built outside the function, would pass them. Each run therefore adds
+``FRESH_COUNT`` inputs drawn at random then (``FunctionSpec.fresh``, from the operating system's
+generator): no table made beforehand holds them. The trusted verdict accepts any well-formed
+fresh inputs (it recomputes their answers with rotkit) and refuses a payload without them.
 """
 
 from __future__ import annotations
 
 import functools
 import math
+import random
 import sys
 import warnings
 from collections.abc import Callable
@@ -35,6 +42,9 @@ from rotkit.grading.feedback import Feedback, fail, ok
 
 #: Most characters of an exception message kept in the record.
 MAX_ERROR = 200
+#: Inputs drawn at random at each run, beyond the fixed ones.
+FRESH_COUNT = 4
+FRESH_LABEL = "an input drawn at random"
 
 
 @dataclass(frozen=True)
@@ -46,7 +56,9 @@ class FunctionSpec:
     floats), passed to the student's function as float64 NumPy arrays (floats for scalars);
     ``compare(output_data, args, diagnose=True)``: a Feedback for one output (with
     ``diagnose=False`` only ``passed`` matters and it may skip the costly diagnosis);
-    ``forbidden``: other rotkit functions the student's function must not call either.
+    ``forbidden``: other rotkit functions the student's function must not call either;
+    ``fresh(rng)``: one more input ``args`` drawn with the ``random.Random`` given, shaped like
+    the fixed ones (:data:`FRESH_COUNT` are drawn at each run).
     """
 
     reference: str
@@ -54,6 +66,15 @@ class FunctionSpec:
     compare: Callable[..., Feedback]
     forbidden: tuple[str, ...] = ()
     signature: str = ""
+    fresh: Callable[[random.Random], list] | None = None
+
+    def run_cases(self) -> list:
+        """The fixed inputs, then the fresh ones drawn now."""
+        if self.fresh is None:
+            return self.cases()
+        rng = random.SystemRandom()
+        drawn = [(f"{FRESH_LABEL} ({k + 1})", self.fresh(rng)) for k in range(FRESH_COUNT)]
+        return self.cases() + drawn
 
 
 def _argument(value):
@@ -140,7 +161,7 @@ def run_function(spec: FunctionSpec, fn) -> dict:
     wires = _Tripwires(fn, objects)
     with wires, warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        for label, args in spec.cases():
+        for label, args in spec.run_cases():
             record = {"label": label, "args": args}
             try:
                 output = fn(*[_argument(a) for a in args])
@@ -161,12 +182,9 @@ def check_function_data(spec: FunctionSpec, data) -> Feedback:
         return fail(invalid.code, invalid.message[0].upper() + invalid.message[1:] + ".")
     if type(data) is not dict or type(data.get("cases")) is not list:
         return fail("error", "The payload of this function exercise is malformed.")
-    expected_cases = spec.cases()
     records = data["cases"]
-    if len(records) != len(expected_cases) or any(
-        type(r) is not dict or r.get("label") != label or r.get("args") != args
-        for r, (label, args) in zip(records, expected_cases, strict=True)
-    ):
+    expected_cases = _expected_cases(spec, records)
+    if expected_cases is None:
         return fail("error", "The recorded inputs are not this exercise's inputs.")
     calls = data.get("forbidden_calls")
     if type(calls) is not list or any(type(c) is not str for c in calls):
@@ -191,7 +209,10 @@ def check_function_data(spec: FunctionSpec, data) -> Feedback:
             )
             continue
         # only the first failure's diagnosis is shown: the others are just counted
-        verdict = spec.compare(record.get("output"), args, diagnose=not failures)
+        try:
+            verdict = spec.compare(record.get("output"), args, diagnose=not failures)
+        except (TypeError, ValueError):  # a forged fresh input rotkit refuses
+            return fail("error", "The recorded inputs are not this exercise's inputs.")
         if not verdict.passed:
             failures.append((label, verdict))
     total = len(expected_cases)
@@ -204,6 +225,37 @@ def check_function_data(spec: FunctionSpec, data) -> Feedback:
         first.code,
         f"Wrong on {len(failures)} of {total} inputs ({where}). For {label}: {message}",
     )
+
+
+def _expected_cases(spec: FunctionSpec, records: list) -> list | None:
+    """The inputs the records must hold: the fixed ones, then (if the spec draws any) exactly
+    :data:`FRESH_COUNT` fresh ones, each shaped like a fixed input; None if they do not."""
+    fixed = spec.cases()
+    extra = FRESH_COUNT if spec.fresh is not None else 0
+    if len(records) != len(fixed) + extra or any(type(r) is not dict for r in records):
+        return None
+    pairs = zip(records[: len(fixed)], fixed, strict=True)
+    if any(r.get("label") != label or r.get("args") != args for r, (label, args) in pairs):
+        return None
+    template = fixed[0][1]
+    drawn = []
+    for k, record in enumerate(records[len(fixed) :]):
+        args = record.get("args")
+        if record.get("label") != f"{FRESH_LABEL} ({k + 1})" or not _shaped_like(args, template):
+            return None
+        drawn.append((record["label"], args))
+    return fixed + drawn
+
+
+def _shaped_like(value, template) -> bool:
+    """Same nesting of lists as ``template``, with finite floats at the leaves."""
+    if type(template) is list:
+        return (
+            type(value) is list
+            and len(value) == len(template)
+            and all(_shaped_like(v, t) for v, t in zip(value, template, strict=True))
+        )
+    return type(value) in (float, int) and math.isfinite(value)
 
 
 def _returned_none(record) -> bool:
@@ -262,6 +314,18 @@ def rodrigues_cases() -> list:
     return [(label, [list(n), a]) for label, (n, a) in _rodrigues_cases()]
 
 
+def _random_axis(rng: random.Random) -> list[float]:
+    while True:
+        v = [rng.gauss(0.0, 1.0) for _ in range(3)]
+        if math.hypot(*v) > 1e-3:
+            return _unit(v)
+
+
+def rodrigues_fresh(rng: random.Random) -> list:
+    """A random axis and an angle in [−2π, 2π]."""
+    return [_random_axis(rng), rng.uniform(-2 * math.pi, 2 * math.pi)]
+
+
 def compare_rodrigues(output, args, diagnose: bool = True) -> Feedback:
     axis, angle = args
     factors = [(axis, angle)] if diagnose else None
@@ -281,6 +345,11 @@ def _axis_angle_cases() -> tuple:
 def axis_angle_cases() -> list:
     """Inputs R for a student's matrix → axis/angle (11): rotations by 0 … π about 7 axes."""
     return [(label, [[list(row) for row in R]]) for label, R in _axis_angle_cases()]
+
+
+def axis_angle_fresh(rng: random.Random) -> list:
+    """The matrix of a rotation by a random angle in [0, π] about a random axis."""
+    return [rk.rodrigues(_random_axis(rng), rng.uniform(0.0, math.pi)).tolist()]
 
 
 def compare_axis_angle(output, args, diagnose: bool = True) -> Feedback:
@@ -319,6 +388,11 @@ def _quat_cases() -> tuple:
 def quat_multiply_cases() -> list:
     """Inputs (q_m, q_l) for a student's Hamilton product (11g)."""
     return [(label, [list(a) for a in args]) for label, args in _quat_cases()]
+
+
+def quat_multiply_fresh(rng: random.Random) -> list:
+    """Two random unit quaternions."""
+    return [_unit([rng.gauss(0.0, 1.0) for _ in range(4)]) for _ in range(2)]
 
 
 def compare_quat_multiply(output, args, diagnose: bool = True) -> Feedback:

@@ -10,7 +10,12 @@ import numpy as np
 import rotkit as rk
 from rotkit.grading.catalog.rotations import W_PARAMS, _w
 from rotkit.grading.exercises import Exercise, register
-from rotkit.grading.functions import FunctionSpec, compare_quat_multiply, quat_multiply_cases
+from rotkit.grading.functions import (
+    FunctionSpec,
+    compare_quat_multiply,
+    quat_multiply_cases,
+    quat_multiply_fresh,
+)
 
 # The quaternion of a rotation by 120° about (1, 1, 1) (to be normalised by the student).
 register(
@@ -58,6 +63,7 @@ register(
             reference="quat_multiply",
             cases=quat_multiply_cases,
             compare=compare_quat_multiply,
+            fresh=quat_multiply_fresh,
             signature="def quat_multiply(q_m, q_l)",
         ),
         points=3,

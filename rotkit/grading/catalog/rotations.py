@@ -26,9 +26,11 @@ from rotkit.grading.exercises import Exercise, register
 from rotkit.grading.functions import (
     FunctionSpec,
     axis_angle_cases,
+    axis_angle_fresh,
     compare_axis_angle,
     compare_rodrigues,
     rodrigues_cases,
+    rodrigues_fresh,
 )
 
 #: The assignment's total (the points of its graded cells).
@@ -233,6 +235,7 @@ register(
             reference="rodrigues",
             cases=rodrigues_cases,
             compare=compare_rodrigues,
+            fresh=rodrigues_fresh,
             forbidden=("quat_to_matrix", "screw_to_transform"),
             signature="def rodrigues(axis, angle)",
         ),
@@ -248,6 +251,7 @@ register(
             reference="axis_angle",
             cases=axis_angle_cases,
             compare=compare_axis_angle,
+            fresh=axis_angle_fresh,
             forbidden=("quat_from_matrix", "quat_to_axis_angle", "screw_from_transform"),
             signature="def axis_angle(R)",
         ),
