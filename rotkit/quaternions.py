@@ -22,7 +22,10 @@ DEFAULT_AXIS = np.array([1.0, 0.0, 0.0])
 
 def canonical(q) -> np.ndarray:
     """The representative of ±q with λ0 ≥ 0 (ties at λ0 = 0: first nonzero λi > 0). (..., 4)."""
-    q = as_quaternion(q, unit=False)
+    return _canonical(as_quaternion(q, unit=False))
+
+
+def _canonical(q: np.ndarray) -> np.ndarray:
     # The sign is taken from the first nonzero component, scalar first.
     nonzero = q != 0.0
     first = np.argmax(nonzero, axis=-1)[..., None]
@@ -49,7 +52,7 @@ def quat_to_axis_angle(q) -> tuple[np.ndarray, np.ndarray]:
     θ = 2·arccos(λ0), which loses half the digits near 0. At θ = 0 the axis is undefined and
     ``DEFAULT_AXIS`` (x) is returned; at θ = π the axis of the canonical q is returned.
     """
-    q = canonical(as_quaternion(q))
+    q = _canonical(as_quaternion(q))
     vector = q[..., 1:]
     # Scaled by its largest component first: the squares of a vector part of 1e-162 (an angle
     # of 2e-162) would underflow, and the axis would come out of unit length.
@@ -124,7 +127,7 @@ def quat_from_matrix(R) -> np.ndarray:
     and the three others from the off-diagonal sums and differences divided by 4λi
     (the branches of :func:`rotkit.sym.quaternions.quat_from_matrix_branches`).
     """
-    return canonical(blockwise(_from_matrix_rows, [(as_rotation_matrix(R), 2)], (4,)))
+    return _canonical(blockwise(_from_matrix_rows, [(as_rotation_matrix(R), 2)], (4,)))
 
 
 def _from_matrix_rows(R: np.ndarray) -> np.ndarray:
