@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import math
 import sys
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -167,15 +168,21 @@ def to_plain(obj: Any):
         return Invalid(
             "not_numeric", "no answer yet: the answer is still None (replace the placeholder)"
         ).as_data()
+    return read_untrusted(lambda: _walk(obj, 0, _Budget()))
+
+
+def read_untrusted(read: Callable[[], Any], what: str = "the answer"):
+    """``read()``, with whatever a student's object raises on the way turned into an
+    ``{"invalid": code, "message": ...}`` record: never raises."""
     try:
-        return _walk(obj, 0, _Budget())
+        return read()
     except Invalid as invalid:
         return invalid.as_data()
     except RecursionError:
-        return Invalid("wrong_shape", "the answer is nested too deeply").as_data()
+        return Invalid("wrong_shape", f"{what} is nested too deeply").as_data()
     except Exception as error:  # noqa: BLE001 - a student's object may raise anything
         return Invalid(
-            "not_numeric", f"the answer could not be read ({type(error).__name__})"
+            "not_numeric", f"{what} could not be read ({type(error).__name__})"
         ).as_data()
 
 

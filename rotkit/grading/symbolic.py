@@ -28,7 +28,7 @@ from typing import Any
 import numpy as np
 import sympy
 
-from rotkit.grading.coerce import Invalid
+from rotkit.grading.coerce import Invalid, read_untrusted
 from rotkit.grading.feedback import Feedback, fail, ok
 
 #: Most nodes a symbolic answer may have.
@@ -176,33 +176,28 @@ def to_tree(answer: Any):
     Accepts SymPy expressions and matrices, Python/NumPy numbers, and nested lists/tuples or
     NumPy arrays of those (a list of rows becomes a matrix, a flat list a column).
     """
-    try:
-        count = _Count()
-        if isinstance(answer, np.ndarray):
-            answer = np.ndarray.tolist(answer)
-        if isinstance(answer, (list, tuple)):
-            rows = list(answer) if isinstance(answer, list) else list(answer[:])
-            if len(rows) > MAX_NODES:
-                raise Invalid("wrong_shape", "the answer is too large")
-            if rows and all(isinstance(r, (list, tuple)) for r in rows):
-                widths = {len(r) for r in rows}
-                if len(widths) != 1:
-                    raise Invalid("wrong_shape", "the rows of the matrix have different lengths")
-                cols = widths.pop()
-                entries = [_tree(e, count) for r in rows for e in list(r)]
-                return ["M", len(rows), cols, entries]
-            if any(isinstance(r, (list, tuple, np.ndarray)) for r in rows):
-                raise Invalid("wrong_shape", "the answer is a ragged list")
-            return ["M", len(rows), 1, [_tree(e, count) for e in rows]]
-        return _tree(answer, count)
-    except Invalid as invalid:
-        return invalid.as_data()
-    except RecursionError:
-        return Invalid("wrong_shape", "the expression is nested too deeply").as_data()
-    except Exception as error:  # noqa: BLE001 - a student's object may raise anything
-        return Invalid(
-            "not_numeric", f"the answer could not be read ({type(error).__name__})"
-        ).as_data()
+    return read_untrusted(lambda: _read_tree(answer))
+
+
+def _read_tree(answer: Any):
+    count = _Count()
+    if isinstance(answer, np.ndarray):
+        answer = np.ndarray.tolist(answer)
+    if isinstance(answer, (list, tuple)):
+        rows = list(answer) if isinstance(answer, list) else list(answer[:])
+        if len(rows) > MAX_NODES:
+            raise Invalid("wrong_shape", "the answer is too large")
+        if rows and all(isinstance(r, (list, tuple)) for r in rows):
+            widths = {len(r) for r in rows}
+            if len(widths) != 1:
+                raise Invalid("wrong_shape", "the rows of the matrix have different lengths")
+            cols = widths.pop()
+            entries = [_tree(e, count) for r in rows for e in list(r)]
+            return ["M", len(rows), cols, entries]
+        if any(isinstance(r, (list, tuple, np.ndarray)) for r in rows):
+            raise Invalid("wrong_shape", "the answer is a ragged list")
+        return ["M", len(rows), 1, [_tree(e, count) for e in rows]]
+    return _tree(answer, count)
 
 
 def _digits(text, count: _Count) -> int:

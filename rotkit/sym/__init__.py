@@ -32,6 +32,7 @@ from .counts import (
     cost_table,
     count_ops,
 )
+from .display import latex, show
 from .elementary import angle_table, rot, rot_x, rot_y, rot_z, rotation_from_angles
 from .frames import dcm, dcm_passive, dcm_symbolic, dot_symbol, project_onto_frame1
 from .hamilton import derive_unit_products, reduce_word, unit_table
@@ -87,6 +88,7 @@ __all__ = [
     "dot_symbol",
     "equal_modulo",
     "is_zero_modulo",
+    "latex",
     "homogeneous",
     "matrix_symbols",
     "product_terms",
@@ -118,6 +120,7 @@ __all__ = [
     "screw_axis_point",
     "screw_from_transform",
     "screw_to_transform",
+    "show",
     "sign_ambiguity",
     "singularity_examples",
     "skew",
