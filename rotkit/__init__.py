@@ -12,7 +12,16 @@ composition R = R_n ⋯ R_1, body-axis composition R = R_1 ⋯ R_n.
 from importlib import import_module
 
 from rotkit.axis_angle import axis_angle, rodrigues, skew
-from rotkit.elementary import compose, dcm_from_frames, rot_x, rot_y, rot_z
+from rotkit.elementary import (
+    axis_vector,
+    compose,
+    dcm_from_frames,
+    rot_x,
+    rot_y,
+    rot_z,
+    rotation_from_factors,
+    successive_frames,
+)
 from rotkit.quaternions import (
     canonical,
     quat_conjugate,
@@ -35,6 +44,7 @@ __version__ = "0.1.0"
 
 __all__ = [
     "axis_angle",
+    "axis_vector",
     "canonical",
     "compose",
     "dcm_from_frames",
@@ -51,10 +61,12 @@ __all__ = [
     "rot_y",
     "rot_z",
     "rotation_about_point",
+    "rotation_from_factors",
     "screw_from_transform",
     "screw_to_transform",
     "skew",
     "slerp",
+    "successive_frames",
 ]
 
 _LAZY_SUBMODULES = {"sym", "grading", "plot", "textbook"}

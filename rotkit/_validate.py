@@ -12,10 +12,13 @@ import numpy as np
 
 from rotkit._blocks import blockwise
 
+#: The course's one tolerance (absolute): what float64 hand work reaches, and what rounding
+#: to three decimals does not. Every other module imports it from here.
+TOL = 1e-6
 #: Tolerance on ‖RᵀR − I‖ (largest entry) and on |det R − 1| for a matrix to count as a rotation.
-ORTHOGONALITY_TOL = 1e-6
+ORTHOGONALITY_TOL = TOL
 #: Tolerance on | ‖q‖ − 1 | for a quaternion to count as a rotation.
-UNIT_TOL = 1e-6
+UNIT_TOL = TOL
 #: An axis shorter than this cannot be normalised and is refused.
 MIN_AXIS_NORM = 1e-12
 

@@ -12,9 +12,9 @@ import numpy as np
 
 from rotkit._validate import as_axis, as_rotation_matrix, as_vectors
 from rotkit.axis_angle import rodrigues
+from rotkit.elementary import AXIS_NAMES, axis_vector, successive_frames
 
 AXIS_COLOURS = ("tab:red", "tab:green", "tab:blue")
-AXIS_NAMES = ("x", "y", "z")
 
 
 def axes3d(ax=None, limit: float = 1.2, title: str | None = None, figsize=(5.0, 5.0)):
@@ -186,34 +186,11 @@ def show_figure(fig) -> None:
     plt.close(fig)
 
 
-def _axis_vector(axis) -> np.ndarray:
-    if isinstance(axis, str):
-        return np.eye(3)[AXIS_NAMES.index(axis.strip().lower())]
-    return as_axis(axis)
-
-
 def _axis_text(axis) -> str:
     if isinstance(axis, str):
         return axis
     n = as_axis(axis)
     return "(" + ", ".join(f"{c:.2g}" for c in n) + ")"
-
-
-def successive_frames(factors, frame: str = "fixed") -> list[np.ndarray]:
-    """The frame after each step of successive rotations: ``[I, R after 1, ..., R after n]``.
-
-    ``factors``: ``[(axis, angle), ...]`` in the order performed. ``frame="fixed"``: each
-    turn is about the fixed axis, R_k = Rot_k R_(k−1); ``"body"``: about the body's own axis
-    as it stands, R_k = R_(k−1) Rot_k. The last item is the composed rotation
-    (R_n ⋯ R_1 for fixed axes, R_1 ⋯ R_n for body axes).
-    """
-    if frame not in ("fixed", "body"):
-        raise ValueError(f"frame: expected 'fixed' or 'body', got {frame!r}")
-    frames = [np.eye(3)]
-    for axis, angle in factors:
-        turn = rodrigues(_axis_vector(axis), float(angle))
-        frames.append(turn @ frames[-1] if frame == "fixed" else frames[-1] @ turn)
-    return frames
 
 
 def _bare3d(ax, limit: float, title: str | None):
@@ -227,7 +204,7 @@ def _bare3d(ax, limit: float, title: str | None):
 
 def _step_axis(axis, previous: np.ndarray, frame: str) -> np.ndarray:
     """The axis of a step in fixed coordinates: itself (fixed), or carried by the body."""
-    n = _axis_vector(axis)
+    n = axis_vector(axis)
     return n if frame == "fixed" else previous @ n
 
 

@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 from hypothesis import given
 
+import rotkit as rk
 from rotkit import compose, dcm_from_frames, rodrigues, rot_x, rot_y, rot_z
 from tests.strategies import angles
 
@@ -74,3 +75,45 @@ def test_dcm_from_frames_maps_frame2_coordinates_to_frame1():
     assert np.allclose(R[0, 1], frame2[:, 1] @ frame1[:, 0])  # y2 · x1
     # The passive transform is the transpose.
     assert np.allclose(R.T @ (R @ v2), v2)
+
+
+# --- the one rule of successive rotations -------------------------------------------------------
+
+
+def test_rotation_from_factors_is_compose_of_the_turns():
+    turns = [("z", 0.3), ("Y", -1.1), ((1.0, 2.0, -0.5), 0.7)]
+    matrices = [rk.elementary.factor_rotation(a, t) for a, t in turns]
+    for frame in ("fixed", "body"):
+        np.testing.assert_allclose(
+            rk.rotation_from_factors(turns, frame), rk.compose(*matrices, frame=frame), atol=1e-15
+        )
+    # fixed: the last turn on the left; body = the same turns about fixed axes, reversed
+    np.testing.assert_allclose(
+        rk.rotation_from_factors(turns, "fixed"), matrices[2] @ matrices[1] @ matrices[0]
+    )
+    np.testing.assert_allclose(
+        rk.rotation_from_factors(turns, "body"), rk.rotation_from_factors(turns[::-1], "fixed")
+    )
+
+
+def test_successive_frames_start_at_identity_and_end_on_the_rotation():
+    turns = [("x", 0.4), ("z", 1.3)]
+    frames = rk.successive_frames(turns, "body")
+    assert len(frames) == 3
+    np.testing.assert_array_equal(frames[0], np.eye(3))
+    np.testing.assert_allclose(frames[-1], rk.rot_x(0.4) @ rk.rot_z(1.3))
+    np.testing.assert_array_equal(rk.rotation_from_factors([], "fixed"), np.eye(3))
+
+
+@pytest.mark.parametrize("bad", ["w", "", "xy", 3, None])
+def test_axis_names_are_read_in_one_place(bad):
+    with pytest.raises(ValueError, match="expected 'x', 'y' or 'z'"):
+        rk.elementary.axis_index(bad)
+    assert rk.elementary.axis_index(" Z ") == 2
+    np.testing.assert_array_equal(rk.axis_vector("y"), [0.0, 1.0, 0.0])
+    np.testing.assert_allclose(rk.axis_vector((0, 0, 2)), [0.0, 0.0, 1.0])
+
+
+def test_rotation_from_factors_refuses_an_unknown_frame():
+    with pytest.raises(ValueError, match="'fixed' or 'body'"):
+        rk.rotation_from_factors([("x", 1.0)], "moving")

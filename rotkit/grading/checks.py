@@ -24,6 +24,7 @@ import unicodedata
 import numpy as np
 
 import rotkit as rk
+from rotkit._validate import UNIT_TOL
 from rotkit.grading.coerce import (
     Invalid,
     as_array,
@@ -42,8 +43,6 @@ from rotkit.grading.diagnose import (
     structure,
 )
 from rotkit.grading.feedback import Feedback, fail, ok
-
-UNIT_TOL = 1e-6
 
 
 def _invalid(invalid: Invalid) -> Feedback:
@@ -164,7 +163,7 @@ def check_axis_angle_data(data, expected_axis, expected_angle, *, atol=ATOL) -> 
         return fail("half_angle", "The angle is doubled: give θ, not 2θ.")
     two_pi = 2 * math.pi
     reduced = math.remainder(theta, two_pi)
-    if float(rk.axis_angle(E)[1]) > 1e-6 and abs(abs(reduced) - float(rk.axis_angle(E)[1])) < 1e-6:
+    if float(rk.axis_angle(E)[1]) > ATOL and abs(abs(reduced) - float(rk.axis_angle(E)[1])) < ATOL:
         return fail("wrong_axis", "The angle is right, but the axis is not.")
     if _close(A, E, NEAR_TOL):
         return near_miss()

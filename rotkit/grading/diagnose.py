@@ -24,22 +24,21 @@ the mistake, never the expected answer.
 from __future__ import annotations
 
 from collections.abc import Iterator, Sequence
-from functools import reduce
 
 import numpy as np
 
 import rotkit as rk
+from rotkit._validate import TOL
+from rotkit.elementary import AXIS_NAMES, axis_index
 from rotkit.grading.feedback import Feedback, fail, ok
 
 #: Entry-wise tolerance for "A is this matrix / quaternion".
-ATOL = 1e-6
+ATOL = TOL
 #: Tolerance on max |AᵀA − I| for "A is orthogonal", looser than ATOL for hand-rounded values.
 ORTHO_TOL = 1e-5
 #: A near miss within this tolerance gets the "keep all the digits" hint.
 NEAR_TOL = 2e-3
 
-_AXIS_INDEX = {"x": 0, "y": 1, "z": 2}
-_ELEMENTARY = (rk.rot_x, rk.rot_y, rk.rot_z)
 _UNIT = np.eye(3)
 
 
@@ -63,37 +62,27 @@ def normalize_factors(factors) -> list[tuple[object, float]]:
     out = []
     for axis, angle in factors:
         if isinstance(axis, str):
-            key = axis.strip().lower()
-            if key not in _AXIS_INDEX:
-                raise ValueError(f"factor axis must be 'x', 'y', 'z' or a 3-vector, got {axis!r}")
-            out.append((key, float(angle)))
+            out.append((AXIS_NAMES[axis_index(axis)], float(angle)))
         else:
-            vector = np.asarray(axis, dtype=np.float64).reshape(3)
-            out.append((vector, float(angle)))
+            out.append((np.asarray(axis, dtype=np.float64).reshape(3), float(angle)))
     return out
 
 
-def factor_matrix(axis, angle: float, *, raw: bool = False) -> np.ndarray:
-    """The rotation of one factor; ``raw``: Rodrigues (10) applied to the axis as given,
-    unnormalised (what a student gets who forgets to normalise)."""
+def _raw_turn(axis, angle: float) -> np.ndarray:
+    """Rodrigues (10) applied to the axis as given, unnormalised (what a student gets who
+    forgets to normalise); a named axis is already unit."""
     if isinstance(axis, str):
-        return _ELEMENTARY[_AXIS_INDEX[axis]](angle)
-    if raw:
-        w = np.asarray(axis, dtype=np.float64)
-        return (
-            (1 - np.cos(angle)) * np.outer(w, w)
-            + np.cos(angle) * _UNIT
-            + np.sin(angle) * rk.skew(w)
-        )
-    return rk.rodrigues(axis, angle)
+        return rk.elementary.factor_rotation(axis, angle)
+    w = np.asarray(axis, dtype=np.float64)
+    return (1 - np.cos(angle)) * np.outer(w, w) + np.cos(angle) * _UNIT + np.sin(angle) * rk.skew(w)
 
 
 def compose_factors(factors, frame: str = "fixed", *, raw: bool = False) -> np.ndarray:
-    """R of the factors performed in order: fixed axes R = Rₙ⋯R₁, body axes R = R₁⋯Rₙ."""
-    matrices = [factor_matrix(a, t, raw=raw) for a, t in factors]
-    if frame == "fixed":
-        matrices = matrices[::-1]
-    return reduce(np.matmul, matrices, _UNIT)
+    """R of the factors performed in order (:func:`rotkit.rotation_from_factors`);
+    ``raw``: with each vector axis left unnormalised."""
+    if raw:
+        return rk.rotation_from_factors(factors, frame, turn=_raw_turn)
+    return rk.rotation_from_factors(factors, frame)
 
 
 def _order_message(frame: str) -> str:
@@ -276,7 +265,7 @@ def generic_candidates(E: np.ndarray, rep: str = "matrix") -> Iterator[tuple[str
     yield "inverse", _inverse_message(rep), E.T
     axis, angle = rk.axis_angle(E)
     angle = float(angle)
-    if angle > 1e-6:
+    if angle > ATOL:
         yield "degrees", _degrees_message("The angle"), rk.rodrigues(axis, angle * 180 / np.pi)
         yield "half_angle", _half_message(rep, True, "The angle"), rk.rodrigues(axis, 2 * angle)
         yield "half_angle", _half_message(rep, False, "The angle"), rk.rodrigues(axis, angle / 2)
@@ -287,9 +276,9 @@ def _axis_angle_hint(A: np.ndarray, E: np.ndarray) -> Feedback | None:
     axis_a, angle_a = rk.axis_angle(A)
     axis_e, angle_e = rk.axis_angle(E)
     angle_a, angle_e = float(angle_a), float(angle_e)
-    if angle_e < 1e-6 or angle_a < 1e-6:
+    if angle_e < ATOL or angle_a < ATOL:
         return None
-    if abs(angle_a - angle_e) <= 1e-6:
+    if abs(angle_a - angle_e) <= ATOL:
         return fail("wrong_axis", "The rotation angle is right, but the axis is not.")
     if abs(abs(float(np.dot(axis_a, axis_e))) - 1.0) <= 1e-9:
         return fail("wrong", "The axis of rotation is right, but the angle is not.")
@@ -364,7 +353,7 @@ def diagnose_quaternion(
         )
     norm = float(np.linalg.norm(q))
     E = rk.quat_to_matrix(e)
-    if abs(norm - 1.0) <= 1e-6:
+    if abs(norm - 1.0) <= ATOL:
         A = rk.quat_to_matrix(q / norm)
         sources = []
         if factors:

@@ -8,6 +8,7 @@ from math import pi
 import numpy as np
 
 import rotkit as rk
+from rotkit.grading import checks
 from rotkit.grading.catalog.rotations import W_PARAMS, _w
 from rotkit.grading.exercises import Exercise, register
 from rotkit.grading.functions import (
@@ -131,7 +132,7 @@ class DiagnosedExercise(Exercise):
             answer = as_array(data, shape, "the answer")
         except Invalid:
             return feedback
-        atol = self.options.get("atol", 1e-6)
+        atol = self.options.get("atol", checks.ATOL)
         signs = (1.0, -1.0) if self.kind == "quaternion" else (1.0,)
         for wrong, code, message in (
             self.diagnoses(**self._resolve(params)) if self.diagnoses else ()
