@@ -1,6 +1,6 @@
 """Axis/angle ↔ rotation matrix: the Rodrigues formula (10) and its inverse (11), made robust.
 
-Conventions (DESIGN.md): unit axis n, angle θ in radians; (n, θ) ≡ (−n, −θ) ≡ (n, θ + 2πk);
+Conventions (docs/DESIGN.md): unit axis n, angle θ in radians; (n, θ) ≡ (−n, −θ) ≡ (n, θ + 2πk);
 the inverse returns θ ∈ [0, π]. Shapes: axes (..., 3), angles (...), matrices (..., 3, 3).
 """
 

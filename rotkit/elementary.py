@@ -4,7 +4,7 @@ The rule of successive rotations lives here and only here: :func:`compose` for m
 :func:`rotation_from_factors` / :func:`successive_frames` for turns given as
 ``(axis, angle)``, and :func:`axis_vector` / :func:`axis_index` to read an axis name.
 
-Conventions (DESIGN.md): active rotations, right-hand rule, angles in radians. Every function
+Conventions (docs/DESIGN.md): active rotations, right-hand rule, angles in radians. Every function
 broadcasts over leading axes: an angle of shape ``(...)`` gives matrices of shape ``(..., 3, 3)``.
 The matrices are the ones derived in :mod:`rotkit.sym.elementary` from the cosines of the
 angles between the axes; ``tests/test_sym_vs_numeric.py`` checks them entry by entry.

@@ -1,6 +1,6 @@
 """Unit quaternions as rotations (eqs. 11a–11g, "Passage entre quaternions et matrice").
 
-Conventions (DESIGN.md): scalar first, q = (λ0, λ1, λ2, λ3) = λ0 + iλ1 + jλ2 + kλ3 with
+Conventions (docs/DESIGN.md): scalar first, q = (λ0, λ1, λ2, λ3) = λ0 + iλ1 + jλ2 + kλ3 with
 Hamilton's rules i² = j² = k² = ijk = −1; λ0 = cos(θ/2), (λ1, λ2, λ3) = sin(θ/2) n (11b');
 q and −q are the same rotation, and the canonical form returned here has λ0 ≥ 0 (where
 λ0 = 0 exactly, the first nonzero of λ1, λ2, λ3 is made positive). Q_M Q_L applies Q_L
@@ -121,7 +121,7 @@ def _matrix_rows(q: np.ndarray) -> np.ndarray:
 def quat_from_matrix(R) -> np.ndarray:
     """Canonical unit quaternion (λ0 ≥ 0) of a rotation matrix (..., 3, 3) → (..., 4).
 
-    Robust over all of SO(3) (erratum 6 of DESIGN.md): the slide's λ0 = ½√(tr R + 1) with
+    Robust over all of SO(3) (erratum 6 of docs/DESIGN.md): the slide's λ0 = ½√(tr R + 1) with
     sgn(…) signs fails near θ = π, where λ0 → 0 and the signs are those of ≈ 0. Here the
     component of largest magnitude is computed from the diagonal, 4λi² = 1 ± r11 ± r22 ± r33,
     and the three others from the off-diagonal sums and differences divided by 4λi

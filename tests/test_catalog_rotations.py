@@ -15,7 +15,8 @@ import sympy as sp
 import rotkit as rk
 from rotkit.grading import check, check_axis_angle, exercise
 from rotkit.grading.catalog import rotations as catalog
-from rotkit.grading.functions import FRESH_COUNT, axis_angle_cases
+from rotkit.grading.catalog.rotations import axis_angle_cases
+from rotkit.grading.functions import FRESH_COUNT
 from tests.notebooks import SOLUTIONS
 
 PI = np.pi

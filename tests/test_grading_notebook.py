@@ -10,8 +10,9 @@ import sympy as sp
 
 import rotkit as rk
 from rotkit.grading import MIME, check, exercise, get, grade, ids, verdict
-from rotkit.grading.exercises import Exercise, register
+from rotkit.grading.exercises import Exercise
 from rotkit.grading.payload import make_payload
+from rotkit.grading.registry import register
 
 R_32A = rk.rot_y(pi / 2) @ rk.rot_z(pi / 2)
 

@@ -16,6 +16,7 @@ Exercises are defined once in :mod:`rotkit.grading.catalog` (:class:`Exercise`,
 :func:`verdict`.
 """
 
+from rotkit.grading.catalog import get, ids
 from rotkit.grading.checks import (
     check_axis_angle,
     check_choice,
@@ -26,12 +27,15 @@ from rotkit.grading.checks import (
     check_transform,
     check_vector,
 )
-from rotkit.grading.exercises import KINDS, Exercise, get, ids, register
+from rotkit.grading.exercises import Exercise
 from rotkit.grading.feedback import CODES, Feedback
 from rotkit.grading.functions import FunctionSpec
+from rotkit.grading.kinds import KINDS
 from rotkit.grading.notebook import check, exercise, grade
-from rotkit.grading.payload import MIME, deserialize_answer, serialize_answer, verdict
+from rotkit.grading.payload import MIME, deserialize_answer, serialize_answer
+from rotkit.grading.registry import register
 from rotkit.grading.symbolic import check_symbolic
+from rotkit.grading.verdict import verdict
 
 __all__ = [
     "CODES",

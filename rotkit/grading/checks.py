@@ -8,32 +8,23 @@ raises on a malformed answer: it returns a Feedback with ``not_numeric``, ``wron
 ``not_finite``. Messages never contain the expected answer.
 
 Tolerances: entries of matrices, quaternions, transforms and vectors must agree to an
-absolute ``atol = 1e-6`` (what float64 hand work gives; rounded decimals such as 0.707 are
-refused with a "keep all the digits" hint); orthogonality is tested as max |AᵀA − I| ≤ 1e-5;
-a unit axis or quaternion must have norm 1 within 1e-6.
+absolute ``atol`` = :data:`rotkit._validate.TOL` (what float64 hand work gives; rounded
+decimals such as 0.707 are refused with a "keep all the digits" hint); orthogonality is
+tested as max |AᵀA − I| ≤ 1e-5; a unit axis or quaternion must have norm 1 within TOL.
 
 Each ``check_x(answer, ...)`` has a ``check_x_data(data, ...)`` twin taking the plain data of
-:func:`rotkit.grading.coerce.to_plain` (what the payload holds); the former calls the latter.
+:func:`rotkit.grading.reading.to_plain` (what the payload holds); the former calls the latter.
 """
 
 from __future__ import annotations
 
 import math
-import unicodedata
 
 import numpy as np
 
 import rotkit as rk
 from rotkit._validate import UNIT_TOL
-from rotkit.grading.coerce import (
-    Invalid,
-    as_array,
-    as_parts,
-    plain,
-    raise_if_invalid,
-    shape_of,
-    to_plain,
-)
+from rotkit.grading.coerce import Invalid, as_array, as_parts, raise_if_invalid, shape_of
 from rotkit.grading.diagnose import (
     ATOL,
     NEAR_TOL,
@@ -43,6 +34,7 @@ from rotkit.grading.diagnose import (
     structure,
 )
 from rotkit.grading.feedback import Feedback, fail, ok
+from rotkit.grading.reading import choice_plain, normalize_choice, plain, to_plain
 
 
 def _invalid(invalid: Invalid) -> Feedback:
@@ -62,7 +54,7 @@ def check_matrix(answer, expected, factors=None, *, frame: str = "fixed", atol: 
     ``expected``: the rotation (3, 3), any numeric form. ``factors``: the elementary
     rotations in the order performed, ``[(axis, angle), ...]``, axis ``"x"``, ``"y"``,
     ``"z"`` or a 3-vector, angle in radians; ``frame``: ``"fixed"`` (R = Rₙ⋯R₁) or
-    ``"body"`` (R = R₁⋯Rₙ). Entries must agree within ``atol`` (1e-6). Codes: ok,
+    ``"body"`` (R = R₁⋯Rₙ). Entries must agree within ``atol`` (``TOL``). Codes: ok,
     not_numeric, wrong_shape, not_finite, wrong_order, inverse, degrees, half_angle,
     wrong_axis, not_unit, reflection, not_orthogonal, wrong.
     """
@@ -85,7 +77,7 @@ def check_quaternion(answer, expected, factors=None, *, frame: str = "fixed", at
     """A unit quaternion, scalar first (λ0, λ1, λ2, λ3); q and −q are the same rotation.
 
     ``expected``: (4,) scalar first; ``factors``/``frame`` as for :func:`check_matrix` (the
-    quaternion of the composed rotation). Components must agree within ``atol`` (1e-6), up to
+    quaternion of the composed rotation). Components must agree within ``atol`` (``TOL``), up to
     the global sign. Codes: ok, not_numeric, wrong_shape, not_finite, scalar_last, inverse
     (conjugate), half_angle, degrees, wrong_order, wrong_axis, not_unit, wrong.
     """
@@ -108,8 +100,8 @@ def check_axis_angle(axis, angle, expected_axis, expected_angle, *, atol: float 
     """A unit axis (3,) and an angle (radians) of a rotation.
 
     Equal as rotations: (n, θ) ≡ (−n, −θ) ≡ (n, θ + 2πk); at θ = π, n ≡ −n; at θ = 0 any
-    unit axis. Compared through their Rodrigues matrices, entries within ``atol`` (1e-6); the
-    axis must have norm 1 within 1e-6. Codes: ok, not_numeric, wrong_shape, not_finite,
+    unit axis. Compared through their Rodrigues matrices, entries within ``atol`` (``TOL``); the
+    axis must have norm 1 within ``UNIT_TOL``. Codes: ok, not_numeric, wrong_shape, not_finite,
     not_unit, degrees, half_angle, inverse, wrong_axis, wrong.
     """
     return check_axis_angle_data(
@@ -177,7 +169,7 @@ def check_transform(answer, expected, factors=None, *, atol: float = ATOL):
     """A 4×4 homogeneous transform T = [[R, t], [0 0 0, 1]] (eq. 12).
 
     ``factors``: optional list of the 4×4 transforms in the order performed (T = Tₙ⋯T₁),
-    to recognise the reversed product. Entries within ``atol`` (1e-6). Codes: ok,
+    to recognise the reversed product. Entries within ``atol`` (``TOL``). Codes: ok,
     not_numeric, wrong_shape, not_finite, wrong_order, inverse, the codes of the rotation
     part (reflection, not_orthogonal, ...), wrong.
     """
@@ -246,7 +238,7 @@ def check_screw(answer, expected, *, atol: float = ATOL):
 
     axis: unit (3,); point: any point of the screw axis (3,); angle in radians; translation
     d along the axis. Equal as motions: the point may be anywhere on the axis, (n, θ, d) ≡
-    (−n, −θ, −d), θ mod 2π; compared through their 4×4 transforms within ``atol`` (1e-6).
+    (−n, −θ, −d), θ mod 2π; compared through their 4×4 transforms within ``atol`` (``TOL``).
     ``expected``: the same 4-tuple. Codes: ok, not_numeric, wrong_shape, not_finite,
     not_unit, degrees, inverse, wrong_axis, wrong.
     """
@@ -306,7 +298,7 @@ def check_screw_data(data, expected, *, atol=ATOL) -> Feedback:
 
 
 def check_number(answer, expected, *, atol: float = ATOL, rtol: float = 1e-9, angle: bool = False):
-    """A single number within ``atol`` (1e-6) + ``rtol`` (1e-9) × |expected|.
+    """A single number within ``atol`` (``TOL``) + ``rtol`` (1e-9) × |expected|.
 
     ``angle=True``: the number is an angle in radians, and degrees or a halved/doubled angle
     are diagnosed. Codes: ok, not_numeric, wrong_shape, not_finite, degrees, half_angle, wrong.
@@ -335,7 +327,7 @@ def check_number_data(data, expected, *, atol=ATOL, rtol=1e-9, angle=False) -> F
 
 def check_vector(answer, expected, *, atol: float = ATOL):
     """An array of numbers of the expected shape (e.g. a rotated vector, operation counts),
-    entries within ``atol`` (1e-6). Codes: ok, not_numeric, wrong_shape, not_finite, wrong."""
+    entries within ``atol`` (``TOL``). Codes: ok, not_numeric, wrong_shape, not_finite, wrong."""
     return check_vector_data(to_plain(answer), expected, atol=atol)
 
 
@@ -354,41 +346,6 @@ def check_vector_data(data, expected, *, atol=ATOL) -> Feedback:
     if e.size > 1:
         return fail("wrong", f"{wrong} of the {e.size} numbers are not right.")
     return fail("wrong", "This is not the value asked for.")
-
-
-def normalize_choice(name: str) -> str:
-    """Case, accents, spaces and hyphens do not matter: "Angular velocity" → "angular_velocity"."""
-    text = unicodedata.normalize("NFKD", name).encode("ascii", "ignore").decode()
-    return "_".join(text.casefold().replace("-", " ").replace("_", " ").split())
-
-
-def choice_plain(answer):
-    """A set/list/tuple of names (or one name) as a sorted list of normalised names."""
-    try:
-        if isinstance(answer, str):
-            items = [str.__str__(answer)]
-        elif isinstance(answer, (set, frozenset)):
-            items = list(
-                set.__iter__(answer) if isinstance(answer, set) else frozenset.__iter__(answer)
-            )
-        elif isinstance(answer, list):
-            items = list.copy(answer)
-        elif isinstance(answer, tuple):
-            items = list(tuple.__getitem__(answer, slice(None)))
-        else:
-            raise Invalid(
-                "wrong_shape", "give your choice as a set of names, e.g. {'force', 'moment'}"
-            )
-        if len(items) > 1000:
-            raise Invalid("wrong_shape", "too many names")
-        out = set()
-        for item in items:
-            if not isinstance(item, str):
-                raise Invalid("wrong_shape", "each choice must be a name, as a string")
-            out.add(normalize_choice(str.__str__(item))[:200])
-        return sorted(out)
-    except Invalid as invalid:
-        return invalid.as_data()
 
 
 def check_choice(answer, expected, choices=None):

@@ -391,3 +391,34 @@ def diagnose_quaternion(
     if hint is not None:
         return hint
     return fail("wrong", "This is a unit quaternion, but not of the rotation asked for.")
+
+
+def ambiguous_mistakes(
+    factors, frame: str = "fixed", rep: str = "matrix", separation: float = 1e-3
+) -> list[str]:
+    """Why these factors make a poor exercise: the diagnosable mistakes (of
+    :func:`factor_candidates`) that give the right rotation, or that give the same rotation
+    as another mistake with another message (the first would hide the second). Empty when
+    every mistake stays distinct by more than ``separation`` (entry-wise). For a quaternion
+    exercise, also a rotation whose quaternion reads the same scalar-first and scalar-last."""
+    factors = normalize_factors(factors)
+    E = compose_factors(factors, frame)
+    found = []
+    seen: list[tuple[str, str, np.ndarray]] = []
+    for code, message, M in factor_candidates(factors, frame, rep):
+        if _close(M, E, separation):
+            found.append(f"{code} ({message[:40]}…) gives the right rotation")
+        for code2, message2, M2 in seen:
+            if message2 != message and _close(M, M2, separation):
+                found.append(f"{code} ({message[:40]}…) looks like {code2} ({message2[:40]}…)")
+                break
+        seen.append((code, message, M))
+    if rep == "quaternion":
+        q = rk.quat_from_matrix(E)
+        last = np.roll(q, -1)
+        if np.max(np.abs(np.abs(last) - np.abs(q))) < separation:
+            found.append("scalar_last: the quaternion reads the same scalar first and last")
+        conj = rk.quat_conjugate(q)
+        if min(np.max(np.abs(conj - q)), np.max(np.abs(conj + q))) < separation:
+            found.append("inverse: the conjugate is the same rotation")
+    return found

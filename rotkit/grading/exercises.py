@@ -3,8 +3,9 @@
 An :class:`Exercise` holds no answer, only how to compute it from its parameters, so the
 same definition serves the self-check cell, the graded cell and the trusted grader, and the
 parameters (angles, axes) can later be drawn per student (``draw``) with the expected answer
-recomputed from them. Exercises live in the catalog modules (:mod:`rotkit.grading.catalog`)
-and are found by id with :func:`get`.
+recomputed from them. Exercises live in the catalog modules (:mod:`rotkit.grading.catalog`),
+one per assignment, and are found by id with :func:`rotkit.grading.catalog.get`. How each
+kind of answer travels and is checked is the table of :mod:`rotkit.grading.kinds`.
 
 Adding one (in a catalog module)::
 
@@ -20,30 +21,20 @@ With ``factors`` and no ``expected``, the expected rotation is their composition
 
 from __future__ import annotations
 
-import hashlib
 import random
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
-from rotkit.grading import checks
-from rotkit.grading.coerce import to_plain
-from rotkit.grading.diagnose import compose_factors, normalize_factors
-from rotkit.grading.feedback import Feedback, fail
+import numpy as np
 
-#: The kinds of answer, and what the student gives.
-KINDS: dict[str, str] = {
-    "matrix": "a 3×3 rotation matrix",
-    "quaternion": "a unit quaternion (λ0, λ1, λ2, λ3), scalar first",
-    "axis_angle": "a tuple (axis, angle)",
-    "transform": "a 4×4 homogeneous transform",
-    "screw": "a tuple (axis, point, angle, translation)",
-    "symbolic": "a SymPy expression or matrix",
-    "number": "a single number",
-    "vector": "an array of numbers (shape of the expected one)",
-    "choice": "a set of names",
-    "function": "a Python function, run on many inputs",
-}
+from rotkit.grading import checks, variants
+from rotkit.grading.coerce import Invalid, as_array, raise_if_invalid
+from rotkit.grading.diagnose import ambiguous_mistakes, compose_factors, normalize_factors
+from rotkit.grading.feedback import Feedback, fail
+from rotkit.grading.kinds import KINDS, kind
+from rotkit.grading.reading import to_plain
+from rotkit.quaternions import quat_from_matrix
 
 
 @dataclass(frozen=True, eq=False)
@@ -61,7 +52,11 @@ class Exercise:
     ``function``: for kind ``function``, a :class:`rotkit.grading.functions.FunctionSpec`;
     ``mistakes(**params)``: known wrong answers specific to this exercise, a list of
     ``(wrong_answer, code, message)``: an answer that fails the generic check and equals one
-    of them (entries within ``atol``; ±q for a quaternion) gets that code and message.
+    of them (entries within ``atol``; ±q for a quaternion) gets that code and message. For
+    kind ``vector``, ``options["rows"]`` names the rows of the expected array, and an answer
+    of the right shape matching no known mistake is told which rows are wrong.
+    ``statement(**params)``: the exercise as the student reads it, with their numbers
+    (Markdown with ``$…$`` LaTeX), e.g. "a rotation by 35° about z, then by −70° about y".
     """
 
     id: str
@@ -75,6 +70,7 @@ class Exercise:
     draw: Callable[[random.Random], Mapping[str, Any]] | None = None
     function: Any = None
     mistakes: Callable[..., Sequence] | None = None
+    statement: Callable[..., str] | None = None
 
     def __post_init__(self):
         if self.kind not in KINDS:
@@ -88,15 +84,44 @@ class Exercise:
 
     # parameters ---------------------------------------------------------------------------
 
-    def params_for(self, student: str | None = None) -> dict[str, Any]:
-        """The parameters: the defaults, or (with ``draw`` and a student id) drawn for that
-        student from a seed derived from (exercise id, student id), so always the same."""
+    def params_for(self, student: str | None = None, salt: str = variants.DEFAULT_SALT):
+        """The parameters of ``student``'s variant: the defaults (the lecture's numbers) for
+        ``student=None`` or an exercise without ``draw``; otherwise drawn from the seed of
+        (salt, exercise id, student id), so always the same for the same three. A draw whose
+        diagnosable mistakes would look alike (:meth:`ambiguities`) is drawn again."""
         if student is None or self.draw is None:
             return dict(self.params)
-        digest = hashlib.sha256(f"{self.id}\0{student}".encode()).digest()
-        drawn = dict(self.params)
-        drawn.update(self.draw(random.Random(int.from_bytes(digest[:8], "big"))))
-        return drawn
+        return self.draw_params(variants.rng_for(salt, self.id, student))
+
+    def draw_params(self, rng: random.Random) -> dict[str, Any]:
+        """Parameters drawn with ``rng`` (also a practice variant's), well posed."""
+        for _ in range(variants.MAX_REDRAWS):
+            drawn = dict(self.params)
+            drawn.update(self.draw(rng))
+            if not self.ambiguities(drawn):
+                return drawn
+        raise RuntimeError(f"{self.id}: no well-posed variant in {variants.MAX_REDRAWS} draws")
+
+    def ambiguities(self, params) -> list[str]:
+        """Why these parameters make a poor variant (empty when they are fine): two of the
+        diagnosable mistakes give the same answer, or one gives the right answer."""
+        found = []
+        if self.factors is not None and self.kind in ("matrix", "quaternion"):
+            frame = self.options.get("frame", "fixed")
+            found += ambiguous_mistakes(self.factors(**params), frame, self.kind)
+        if self.mistakes is not None and kind(self.kind).arrays:
+            expected = np.asarray(to_numbers(self.expected_for(params)), dtype=np.float64)
+            for wrong, code, _ in self.mistakes(**params):
+                wrong = np.asarray(to_numbers(wrong), dtype=np.float64)
+                if wrong.shape == expected.shape and np.allclose(wrong, expected, atol=1e-3):
+                    found.append(f"the known mistake {code!r} gives the right answer")
+        return found
+
+    def statement_for(self, params=None) -> str:
+        """The student's statement (Markdown), or the title when there is no template."""
+        if self.statement is None:
+            return self.title
+        return self.statement(**self._resolve(params))
 
     def _resolve(self, params) -> dict[str, Any]:
         merged = dict(self.params)
@@ -124,90 +149,58 @@ class Exercise:
         return self._cached("expected", params, self._compute_expected)
 
     def _compute_expected(self, p):
+        if self.kind == "function":
+            return self.function
         if self.expected is not None:
             return self.expected(**p)
         frame = self.options.get("frame", "fixed")
         R = compose_factors(normalize_factors(self.factors(**p)), frame)
-        if self.kind == "quaternion":
-            import rotkit as rk
-
-            return rk.quat_from_matrix(R)
-        return R
+        return quat_from_matrix(R) if self.kind == "quaternion" else R
 
     # checking -----------------------------------------------------------------------------
 
     def serialize(self, answer, params=None):
         """The student's answer as plain JSON data (runs the function, for kind "function")."""
-        if self.kind == "function":
-            from rotkit.grading.functions import run_function
-
-            return run_function(self.function, answer)
-        from rotkit.grading.payload import serialize_answer
-
-        return serialize_answer(self.kind, answer)
-
-    def _check_data(self, data, params=None) -> Feedback:
-        kind, opts = self.kind, dict(self.options)
-        if kind == "function":
-            from rotkit.grading.functions import check_function_data
-
-            return check_function_data(self.function, data)
-        expected = self.expected_for(params)
-        factors = self.factors_for(params)
-        atol = opts.get("atol", checks.ATOL)
-        frame = opts.get("frame", "fixed")
-        if kind == "matrix":
-            return checks.check_matrix_data(data, expected, factors, frame=frame, atol=atol)
-        if kind == "quaternion":
-            return checks.check_quaternion_data(data, expected, factors, frame=frame, atol=atol)
-        if kind == "axis_angle":
-            axis, angle = expected
-            return checks.check_axis_angle_data(data, axis, angle, atol=atol)
-        if kind == "transform":
-            return checks.check_transform_data(data, expected, factors, atol=atol)
-        if kind == "screw":
-            return checks.check_screw_data(data, expected, atol=atol)
-        if kind == "number":
-            return checks.check_number_data(
-                data, expected, atol=atol, angle=opts.get("angle", False)
-            )
-        if kind == "vector":
-            return checks.check_vector_data(data, expected, atol=atol)
-        if kind == "choice":
-            return checks.check_choice_data(data, expected, opts.get("choices"))
-        if kind == "symbolic":
-            from rotkit.grading.symbolic import check_symbolic_data
-
-            return check_symbolic_data(
-                data, expected, opts.get("symbols"), factors=factors, frame=frame
-            )
-        return fail("error", f"no check for kind {kind!r}")
+        return kind(self.kind).serialize(answer, self.function)
 
     def check_data(self, data, params=None) -> Feedback:
         """The verdict on plain data (from :meth:`serialize` or a payload)."""
-        feedback = self._check_data(data, params)
-        if feedback.passed or self.mistakes is None:
+        expected = self.expected_for(params)
+        feedback = kind(self.kind).check(
+            data, expected, self.factors_for(params), dict(self.options)
+        )
+        if feedback.passed or self.kind == "function":
             return feedback
-        known = self._known_mistake(data, params)
+        known = self._known_mistake(data, expected, params)
         return feedback if known is None else known
 
-    def _known_mistake(self, data, params) -> Feedback | None:
-        import numpy as np
-
-        from rotkit.grading.coerce import Invalid, as_array, shape_of
-
+    def _known_mistake(self, data, expected, params) -> Feedback | None:
+        """The exercise's own diagnosis of a wrong answer: a listed mistake, or wrong rows."""
+        rows = self.options.get("rows")
+        if not kind(self.kind).arrays or (self.mistakes is None and not rows):
+            return None
+        expected = np.asarray(to_numbers(expected), dtype=np.float64)
+        shape = kind(self.kind).shape
         try:
-            answer = as_array(data, shape_of(data))
+            answer = as_array(data, expected.shape if shape is None else shape)
         except Invalid:
             return None
         atol = self.options.get("atol", checks.ATOL)
         signs = (1.0, -1.0) if self.kind == "quaternion" else (1.0,)
-        for wrong, code, message in self.mistakes(**self._resolve(params)):
+        known = self.mistakes(**self._resolve(params)) if self.mistakes else ()
+        for wrong, code, message in known:
             wrong = np.asarray(to_numbers(wrong), dtype=np.float64)
             if wrong.shape == answer.shape and any(
                 np.all(np.abs(answer - s * wrong) <= atol) for s in signs
             ):
                 return fail(code, message)
+        if rows and self.kind == "vector" and expected.ndim == 2:
+            bad = [
+                name
+                for name, a, e in zip(rows, answer, expected, strict=True)
+                if not np.all(np.abs(a - e) <= atol)
+            ]
+            return fail("wrong", f"Not right: {', '.join(bad)} (the other rows are right).")
         return None
 
     def check(self, answer, params=None) -> Feedback:
@@ -215,47 +208,8 @@ class Exercise:
         return self.check_data(self.serialize(answer, params), params)
 
 
-# --- the registry --------------------------------------------------------------------------------
-
-_REGISTRY: dict[str, Exercise] = {}
-
-
-def register(exercise: Exercise, *, replace: bool = False) -> Exercise:
-    """Add an exercise to the catalog. Ids are unique: registering a second exercise under
-    an id already taken raises ValueError, unless ``replace=True``."""
-    if not isinstance(exercise, Exercise):
-        raise TypeError("register() takes an Exercise")
-    if exercise.id in _REGISTRY and _REGISTRY[exercise.id] is not exercise and not replace:
-        raise ValueError(f"exercise id {exercise.id!r} is already in the catalog")
-    _REGISTRY[exercise.id] = exercise
-    return exercise
-
-
-def get(exercise_id: str) -> Exercise:
-    """The exercise with this id; raises KeyError with the known ids if there is none."""
-    from rotkit.grading import catalog
-
-    catalog.load()
-    try:
-        return _REGISTRY[exercise_id]
-    except KeyError:
-        raise KeyError(
-            f"no exercise {exercise_id!r}; known: {', '.join(sorted(_REGISTRY))}"
-        ) from None
-
-
-def ids() -> list[str]:
-    """All exercise ids in the catalog."""
-    from rotkit.grading import catalog
-
-    catalog.load()
-    return sorted(_REGISTRY)
-
-
 def to_numbers(value):
     """A trusted value (expected answer, known mistake) as nested lists of floats."""
-    from rotkit.grading.coerce import raise_if_invalid
-
     data = to_plain(value)
     raise_if_invalid(data)
     return data
@@ -266,4 +220,4 @@ def plain_params(params: Mapping[str, Any]) -> dict:
     return {k: (to_plain(v) if not isinstance(v, str) else v) for k, v in params.items()}
 
 
-__all__ = ["Exercise", "KINDS", "register", "get", "ids", "plain_params"]
+__all__ = ["Exercise", "KINDS", "plain_params", "to_numbers"]

@@ -36,9 +36,9 @@ from dataclasses import dataclass
 import numpy as np
 
 import rotkit as rk
-from rotkit.grading import checks
-from rotkit.grading.coerce import Invalid, as_array, is_invalid, raise_if_invalid, to_plain
+from rotkit.grading.coerce import Invalid, is_invalid, raise_if_invalid
 from rotkit.grading.feedback import Feedback, fail, ok
+from rotkit.grading.reading import to_plain
 
 #: Most characters of an exception message kept in the record.
 MAX_ERROR = 200
@@ -267,15 +267,16 @@ def _returned_none(record) -> bool:
     )
 
 
-# --- inputs ----------------------------------------------------------------------------------
+# --- building blocks of the inputs (each exercise's own inputs stand beside it in the catalog)
 
 
-def _unit(v) -> list[float]:
+def unit(v) -> list[float]:
     v = np.asarray(v, dtype=np.float64)
     return (v / np.linalg.norm(v)).tolist()
 
 
-_ANGLES = [
+#: Angles every function exercise meets: 0, tiny, π/2, 2π/3, near π, π, negative, beyond π.
+EDGE_ANGLES = [
     ("0", 0.0),
     ("1e-12", 1e-12),
     ("π/2", math.pi / 2),
@@ -287,130 +288,23 @@ _ANGLES = [
 ]
 
 
-def _axes() -> list[tuple[str, list[float]]]:
+def edge_axes() -> list[tuple[str, list[float]]]:
+    """Axes along and 1e-9 from the coordinate axes, (1, 1, 1)/√3 and two fixed random ones."""
     rng = np.random.default_rng(3)
     axes = [
         ("x", [1.0, 0.0, 0.0]),
         ("y", [0.0, 1.0, 0.0]),
         ("z", [0.0, 0.0, 1.0]),
-        ("(1, 1, 1)/√3", _unit([1, 1, 1])),
-        ("an axis 1e-9 from z", _unit([1e-9, -1e-9, 1.0])),
+        ("(1, 1, 1)/√3", unit([1, 1, 1])),
+        ("an axis 1e-9 from z", unit([1e-9, -1e-9, 1.0])),
     ]
-    axes += [(f"random axis {k + 1}", _unit(rng.normal(size=3))) for k in range(2)]
+    axes += [(f"random axis {k + 1}", unit(rng.normal(size=3))) for k in range(2)]
     return axes
 
 
-@functools.cache
-def _rodrigues_cases() -> tuple:
-    return tuple(
-        (f"angle {a_label} about {n_label}", [n, angle])
-        for n_label, n in _axes()
-        for a_label, angle in _ANGLES
-    )
-
-
-def rodrigues_cases() -> list:
-    """Inputs (axis, angle) for a student's Rodrigues formula: 7 axes × 8 angles."""
-    return [(label, [list(n), a]) for label, (n, a) in _rodrigues_cases()]
-
-
-def _random_axis(rng: random.Random) -> list[float]:
+def random_axis(rng: random.Random) -> list[float]:
+    """A random unit axis (rejecting the near-zero vectors)."""
     while True:
         v = [rng.gauss(0.0, 1.0) for _ in range(3)]
         if math.hypot(*v) > 1e-3:
-            return _unit(v)
-
-
-def rodrigues_fresh(rng: random.Random) -> list:
-    """A random axis and an angle in [−2π, 2π]."""
-    return [_random_axis(rng), rng.uniform(-2 * math.pi, 2 * math.pi)]
-
-
-def compare_rodrigues(output, args, diagnose: bool = True) -> Feedback:
-    axis, angle = args
-    factors = [(axis, angle)] if diagnose else None
-    return checks.check_matrix_data(output, rk.rodrigues(axis, angle), factors)
-
-
-@functools.cache
-def _axis_angle_cases() -> tuple:
-    out = []
-    for n_label, n in _axes():
-        for a_label, angle in _ANGLES[:6]:
-            R = rk.rodrigues(n, angle).tolist()
-            out.append((f"R = rotation by {a_label} about {n_label}", R))
-    return tuple(out)
-
-
-def axis_angle_cases() -> list:
-    """Inputs R for a student's matrix → axis/angle (11): rotations by 0 … π about 7 axes."""
-    return [(label, [[list(row) for row in R]]) for label, R in _axis_angle_cases()]
-
-
-def axis_angle_fresh(rng: random.Random) -> list:
-    """The matrix of a rotation by a random angle in [0, π] about a random axis."""
-    return [rk.rodrigues(_random_axis(rng), rng.uniform(0.0, math.pi)).tolist()]
-
-
-def compare_axis_angle(output, args, diagnose: bool = True) -> Feedback:
-    (R,) = args
-    axis, angle = rk.axis_angle(np.array(R))
-    return checks.check_axis_angle_data(output, axis, angle)
-
-
-@functools.cache
-def _quat_cases() -> tuple:
-    rng = np.random.default_rng(5)
-    one, i, j, k = np.eye(4)
-    out = [
-        ("1·q", [one, rk.quat_from_axis_angle([1, 2, 3], 0.7)]),
-        ("i·j", [i, j]),
-        ("j·i", [j, i]),
-        ("k·k", [k, k]),
-        ("j·k", [j, k]),
-    ]
-    for n in range(5):
-        q_m, q_l = rng.normal(size=(2, 4))
-        out.append(
-            (
-                f"random unit quaternions {n + 1}",
-                [q_m / np.linalg.norm(q_m), q_l / np.linalg.norm(q_l)],
-            )
-        )
-    q = rk.quat_from_axis_angle([0, 1, 1], 2.0)
-    out.append(("q·q*", [q, rk.quat_conjugate(q)]))
-    out.append(
-        ("non-unit quaternions", [np.array([1.0, 2.0, -1.0, 0.5]), np.array([0.3, 0.0, 4.0, -2.0])])
-    )
-    return tuple((label, tuple(tuple(float(x) for x in a) for a in args)) for label, args in out)
-
-
-def quat_multiply_cases() -> list:
-    """Inputs (q_m, q_l) for a student's Hamilton product (11g)."""
-    return [(label, [list(a) for a in args]) for label, args in _quat_cases()]
-
-
-def quat_multiply_fresh(rng: random.Random) -> list:
-    """Two random unit quaternions."""
-    return [_unit([rng.gauss(0.0, 1.0) for _ in range(4)]) for _ in range(2)]
-
-
-def compare_quat_multiply(output, args, diagnose: bool = True) -> Feedback:
-    q_m, q_l = args
-    try:
-        q = as_array(output, (4,), "the product")
-    except Invalid as invalid:
-        return fail(invalid.code, invalid.message[0].upper() + invalid.message[1:] + ".")
-    e = rk.quat_multiply(q_m, q_l)
-    if np.all(np.abs(q - e) <= checks.ATOL):
-        return ok("Correct.")
-    if np.all(np.abs(q - rk.quat_multiply(q_l, q_m)) <= checks.ATOL):
-        return fail(
-            "wrong_order",
-            "This is Q_L Q_M, not Q_M Q_L: the cross product μ × λ has the wrong sign (11g).",
-        )
-    if np.all(np.abs(q - rk.quat_conjugate(e)) <= checks.ATOL):
-        return fail("inverse", "This is the conjugate of the product.")
-    if np.all(np.abs(q + e) <= checks.ATOL):
-        return fail("wrong", "This is −(Q_M Q_L): as a rotation the same, as a product wrong.")
-    return fail("wrong", "This is not the Hamilton product Q_M Q_L (11g).")
+            return unit(v)

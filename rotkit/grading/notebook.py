@@ -17,9 +17,10 @@ from __future__ import annotations
 
 import sys
 
-from rotkit.grading.exercises import Exercise, get
+from rotkit.grading.catalog import get
+from rotkit.grading.exercises import Exercise
 from rotkit.grading.feedback import Feedback, fail
-from rotkit.grading.payload import MIME, make_payload
+from rotkit.grading.payload import MIME, blank_payload, make_payload
 
 
 def exercise(exercise_id: str) -> Exercise:
@@ -76,7 +77,7 @@ def grade(exercise_id: str, answer, *, params=None) -> None:
         payload = make_payload(ex, data)
         feedback = ex.check_data(payload["answer"], params).with_points(ex.points)
     except Exception as error:  # noqa: BLE001
-        payload = {"exercise": ex.id, "kind": ex.kind, "version": 1, "answer": None}
+        payload = blank_payload(ex)
         feedback = fail(
             "error", f"The checker failed ({type(error).__name__}: {error}); tell the instructor."
         )

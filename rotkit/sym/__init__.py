@@ -1,6 +1,6 @@
 """rotkit.sym: the lecture's formulas derived in SymPy, step by step.
 
-Conventions (DESIGN.md): right-handed orthonormal frames, column vectors; the direction
+Conventions (docs/DESIGN.md): right-handed orthonormal frames, column vectors; the direction
 cosine matrix maps frame-{2} coordinates to frame {1}, V1 = R V2; active rotations, right-hand
 rule; successive rotations about fixed axes R = R_n ⋯ R_1, about body axes R = R_1 ⋯ R_n;
 quaternions scalar first, Q = λ0 + iλ1 + jλ2 + kλ3, Q_M Q_L applies Q_L first;

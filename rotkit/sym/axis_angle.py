@@ -9,7 +9,7 @@ With the slide's letters R = [[a, d, g], [b, e, h], [c, f, i]]:
 
 Defects: (1) the root's sign is free, and (n, θ) and (−n, −θ) are the same rotation;
 (2) at sin θ = 0 (θ = 0 or π) the axis is 0/0: undefined ("Blocage de Cardan" on the slide;
-DESIGN.md erratum 4: gimbal lock proper belongs to Euler angles).
+docs/DESIGN.md erratum 4: gimbal lock proper belongs to Euler angles).
 """
 
 from dataclasses import dataclass

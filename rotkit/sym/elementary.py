@@ -15,7 +15,7 @@ other pair is perpendicular (π/2). The angles are written as functions of φ va
 
 import sympy as sp
 
-AXIS_INDEX = {"x": 0, "y": 1, "z": 2}
+from rotkit.elementary import axis_index
 
 
 def angle_table(axis, phi):
@@ -24,7 +24,7 @@ def angle_table(axis, phi):
     ``axis`` is "x", "y" or "z"; ``phi`` a SymPy symbol or any expression (numbers too).
     """
     phi = sp.sympify(phi)
-    k = AXIS_INDEX[axis]
+    k = axis_index(axis)
     a, b = (k + 1) % 3, (k + 2) % 3
     half_pi = sp.pi / 2
     angles = sp.Matrix(3, 3, [half_pi] * 9)
@@ -54,7 +54,7 @@ def rot_y(phi):
 def rot_z(phi):
     """R_z(φ) = [[c, −s, 0], [s, c, 0], [0, 0, 1]], active, derived from the angle table.
 
-    The slide prints only two rows; the third is [0, 0, 1] (DESIGN.md, erratum 1).
+    The slide prints only two rows; the third is [0, 0, 1] (docs/DESIGN.md, erratum 1).
     """
     return rotation_from_angles(angle_table("z", phi))
 

@@ -182,7 +182,7 @@ def quat_from_matrix_sgn(R):
 
     λ0 = ½√(r11 + r22 + r33 + 1) ≥ 0 and λ_m = sgn(4 λ0 λ_m) √(λ_m²), i.e.
     λ1 = ½ sgn(r32 − r23) √(r11 − r22 − r33 + 1), and so on. Fails near θ = π, where λ0 → 0
-    and the signs become sgn(≈ 0) (DESIGN.md erratum 6).
+    and the signs become sgn(≈ 0) (docs/DESIGN.md erratum 6).
     """
     products = quadratic_products(R)
     lambda0 = _half_root(products[0, 0])

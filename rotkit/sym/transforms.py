@@ -3,7 +3,7 @@
 
 T = [[R, t], [0 0 0, 1]] (4x4) maps a point p to R p + t (12). A rotation about an axis that
 does not pass through the origin but through the point p is T(p) [R 0; 0 1] T(−p) =
-[[R, p − R p], [0, 1]] (13; the slide prints it as two broken lines, DESIGN.md erratum 7).
+[[R, p − R p], [0, 1]] (13; the slide prints it as two broken lines, docs/DESIGN.md erratum 7).
 
 The most general rigid motion is a screw: a rotation by θ about an axis (unit direction n,
 through the point c) followed by a translation d along that same axis. For T = [R t; 0 1]

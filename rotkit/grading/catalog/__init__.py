@@ -1,16 +1,23 @@
-"""The catalog of exercises, one module per part of the course.
+"""The catalog of exercises: one module per nbgrader assignment, named like it.
 
-Each module registers its exercises with :func:`rotkit.grading.exercises.register` when
-imported; :func:`load` imports them all, once, the first time an exercise is looked up.
-To add a module, write it next to these and add its name to :data:`MODULES`.
+``catalog/rotations.py`` holds the exercises graded in ``solutions/rotations/*.ipynb``,
+``catalog/quaternions.py`` those of ``solutions/quaternions/*.ipynb``, registered in the
+order of the notebooks, each with the ``registrar`` of its assignment
+(:func:`rotkit.grading.registry.registrar`). An assignment's ids and total are computed from
+what is registered (:func:`assignment_ids`, :func:`total`), never typed; a test checks them
+against the notebooks' nbgrader metadata. To add an assignment, write its module here and add
+its name to :data:`MODULES`.
 """
 
 from __future__ import annotations
 
 from importlib import import_module
 
-#: Catalog modules, in course order.
-MODULES = ("rotations", "quaternions", "transforms")
+from rotkit.grading import registry
+from rotkit.grading.exercises import Exercise
+
+#: Catalog modules (= assignments), in course order.
+MODULES = ("rotations", "quaternions")
 
 _loaded = False
 
@@ -23,3 +30,26 @@ def load() -> None:
     for name in MODULES:
         import_module(f"{__name__}.{name}")
     _loaded = True
+
+
+def get(exercise_id: str) -> Exercise:
+    """The exercise with this id; raises KeyError with the known ids if there is none."""
+    load()
+    return registry.lookup(exercise_id)
+
+
+def ids() -> list[str]:
+    """All exercise ids in the catalog, sorted."""
+    load()
+    return registry.all_ids()
+
+
+def assignment_ids(assignment: str) -> tuple[str, ...]:
+    """The ids graded in an assignment's notebooks, in notebook order."""
+    load()
+    return registry.assignment_ids(assignment)
+
+
+def total(assignment: str) -> float:
+    """An assignment's points: the sum of its exercises' points."""
+    return sum(get(i).points for i in assignment_ids(assignment))

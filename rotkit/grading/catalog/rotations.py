@@ -5,53 +5,35 @@ rotations about fixed and body axes (Exercices 3.2, 3.3), rotation about an axis
 
 Every exercise is defined by its parameters; the expected answer is computed from them
 (``expected`` or the composition of ``factors``), so the notebooks never spell it out and
-the parameters can later be drawn per student. Points sum to :data:`TOTAL_POINTS`.
-
-Notebook 01-direction-cosines: ``ex_dcm_frames`` (2), ``ex_passive`` (1),
-``ex3_1_angles`` (1), ``ex3_1`` (2). Notebook 02-successive-rotations: ``ex3_2a`` (1),
-``ex3_2b`` (1), ``ex3_3a`` (1), ``ex3_3b`` (1), ``ex3_4`` (2). Notebook 03-axis-angle:
-``ex_rodrigues`` (3), ``ex3_2a_axis_angle`` (1), ``ex3_2b_axis_angle`` (1),
-``ex_axis_angle`` (3).
+the parameters can later be drawn per student. Exercises are registered in the order of
+the notebooks (01-direction-cosines, 02-successive-rotations, 03-axis-angle); the ids and the
+total are computed from them (:data:`IDS`, :data:`TOTAL_POINTS`). The inputs of the
+write-your-own-function exercises stand beside those exercises.
 """
 
 from __future__ import annotations
 
+import functools
+import math
+import random
 from math import pi, sqrt
 
 import numpy as np
 import sympy
 
 import rotkit as rk
-from rotkit.grading.exercises import Exercise, register
+from rotkit.grading import registry
+from rotkit.grading.checks import check_axis_angle_data, check_matrix_data
+from rotkit.grading.exercises import Exercise
+from rotkit.grading.feedback import Feedback
 from rotkit.grading.functions import (
+    EDGE_ANGLES,
     FunctionSpec,
-    axis_angle_cases,
-    axis_angle_fresh,
-    compare_axis_angle,
-    compare_rodrigues,
-    rodrigues_cases,
-    rodrigues_fresh,
+    edge_axes,
+    random_axis,
 )
 
-#: The assignment's total (the points of its graded cells).
-TOTAL_POINTS = 20
-
-#: The ids of this part's exercises, in the order of the notebooks.
-IDS = (
-    "ex_dcm_frames",
-    "ex_passive",
-    "ex3_1_angles",
-    "ex3_1",
-    "ex3_2a",
-    "ex3_2b",
-    "ex3_3a",
-    "ex3_3b",
-    "ex3_4",
-    "ex_rodrigues",
-    "ex3_2a_axis_angle",
-    "ex3_2b_axis_angle",
-    "ex_axis_angle",
-)
+register = registry.registrar("rotations")
 
 phi = sympy.Symbol("phi")
 
@@ -203,6 +185,78 @@ register(
     )
 )
 
+# --- inputs of the write-your-own-function exercises (10), (11) ----------------------------
+
+
+@functools.cache
+def _rodrigues_cases() -> tuple:
+    return tuple(
+        (f"angle {a_label} about {n_label}", [n, angle])
+        for n_label, n in edge_axes()
+        for a_label, angle in EDGE_ANGLES
+    )
+
+
+def rodrigues_cases() -> list:
+    """Inputs (axis, angle) for a student's Rodrigues formula: 7 axes × 8 angles."""
+    return [(label, [list(n), a]) for label, (n, a) in _rodrigues_cases()]
+
+
+def rodrigues_fresh(rng: random.Random) -> list:
+    """A random axis and an angle in [−2π, 2π]."""
+    return [random_axis(rng), rng.uniform(-2 * math.pi, 2 * math.pi)]
+
+
+def compare_rodrigues(output, args, diagnose: bool = True) -> Feedback:
+    axis, angle = args
+    factors = [(axis, angle)] if diagnose else None
+    return check_matrix_data(output, rk.rodrigues(axis, angle), factors)
+
+
+@functools.cache
+def _axis_angle_cases() -> tuple:
+    out = []
+    for n_label, n in edge_axes():
+        for a_label, angle in EDGE_ANGLES[:6]:
+            R = rk.rodrigues(n, angle).tolist()
+            out.append((f"R = rotation by {a_label} about {n_label}", R))
+    return tuple(out)
+
+
+def axis_angle_cases() -> list:
+    """Inputs R for a student's matrix → axis/angle (11): rotations by 0 … π about 7 axes."""
+    return [(label, [[list(row) for row in R]]) for label, R in _axis_angle_cases()]
+
+
+def axis_angle_fresh(rng: random.Random) -> list:
+    """The matrix of a rotation by a random angle in [0, π] about a random axis."""
+    return [rk.rodrigues(random_axis(rng), rng.uniform(0.0, math.pi)).tolist()]
+
+
+def compare_axis_angle(output, args, diagnose: bool = True) -> Feedback:
+    (R,) = args
+    axis, angle = rk.axis_angle(np.array(R))
+    return check_axis_angle_data(output, axis, angle)
+
+
+# --- The student's own Rodrigues formula (10) and matrix → axis/angle (11), robust at 0 and π --
+register(
+    Exercise(
+        id="ex_rodrigues",
+        kind="function",
+        title="Your Rodrigues formula (10): rodrigues(axis, angle) → 3×3",
+        function=FunctionSpec(
+            reference="rodrigues",
+            cases=rodrigues_cases,
+            compare=compare_rodrigues,
+            fresh=rodrigues_fresh,
+            forbidden=("quat_to_matrix", "screw_to_transform"),
+            signature="def rodrigues(axis, angle)",
+        ),
+        points=3,
+    )
+)
+
 # --- Application de (11) à l'ex. 3.2: axis and angle of the rotations of 3.2 a) and b) ----------
 register(
     Exercise(
@@ -225,23 +279,7 @@ register(
     )
 )
 
-# --- The student's own Rodrigues formula (10) and matrix → axis/angle (11), robust at 0 and π --
-register(
-    Exercise(
-        id="ex_rodrigues",
-        kind="function",
-        title="Your Rodrigues formula (10): rodrigues(axis, angle) → 3×3",
-        function=FunctionSpec(
-            reference="rodrigues",
-            cases=rodrigues_cases,
-            compare=compare_rodrigues,
-            fresh=rodrigues_fresh,
-            forbidden=("quat_to_matrix", "screw_to_transform"),
-            signature="def rodrigues(axis, angle)",
-        ),
-        points=3,
-    )
-)
+
 register(
     Exercise(
         id="ex_axis_angle",
@@ -258,3 +296,8 @@ register(
         points=3,
     )
 )
+
+#: The ids of this assignment's exercises, in the order of the notebooks (computed).
+IDS = registry.assignment_ids("rotations")
+#: The assignment's total: the points of its graded cells (computed).
+TOTAL_POINTS = sum(registry.lookup(i).points for i in IDS)

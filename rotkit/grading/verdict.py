@@ -1,0 +1,46 @@
+"""The verdict: a graded cell's published payload, judged on the trusted side (layer 6).
+
+:func:`verdict` reads nothing but the payload's plain data and the catalog, so a grader
+process can recompute every grade without the student's kernel.
+"""
+
+from __future__ import annotations
+
+import json
+
+from rotkit.grading.catalog import get
+from rotkit.grading.feedback import Feedback, fail
+from rotkit.grading.payload import MAX_PAYLOAD
+
+
+def verdict(exercise_id: str, payload, params=None) -> Feedback:
+    """The Feedback for a published payload, recomputed from data alone (the trusted side).
+
+    ``payload``: the dict published by ``grade`` (or its JSON text). ``params``: the
+    exercise's parameters for this student (defaults if None). Points are filled in.
+    """
+    try:
+        exercise = get(exercise_id)
+    except KeyError as error:
+        return fail("error", str(error))
+    if isinstance(payload, str):
+        if len(payload) > MAX_PAYLOAD:
+            return fail("error", "The payload is too large.").with_points(exercise.points)
+        try:
+            payload = json.loads(payload)
+        except (ValueError, RecursionError):
+            return fail("error", "The payload is not JSON.").with_points(exercise.points)
+    if (
+        type(payload) is not dict
+        or payload.get("exercise") != exercise_id
+        or payload.get("kind") != exercise.kind
+        or "answer" not in payload
+    ):
+        return fail("error", "The payload is not an answer to this exercise.").with_points(
+            exercise.points
+        )
+    try:
+        feedback = exercise.check_data(payload["answer"], params)
+    except Exception as error:  # noqa: BLE001 - malformed data must give a verdict, not a crash
+        feedback = fail("error", f"The answer could not be checked ({type(error).__name__}).")
+    return feedback.with_points(exercise.points)

@@ -1,0 +1,193 @@
+"""The package's layering: no import cycle (function-local imports included), one home for
+each shared rule and constant, no reference that points outside the repository."""
+
+from __future__ import annotations
+
+import ast
+import re
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+PACKAGE = ROOT / "rotkit"
+
+
+def module_name(path: Path) -> str:
+    parts = path.relative_to(ROOT).with_suffix("").parts
+    return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
+
+
+MODULES = {module_name(p): p for p in PACKAGE.rglob("*.py")}
+
+
+def imports_of(name: str) -> set[str]:
+    """Every rotkit module ``name`` imports, anywhere in its code (inside functions too)."""
+    path = MODULES[name]
+    package = name if path.name == "__init__.py" else name.rpartition(".")[0]
+    found = set()
+    for node in ast.walk(ast.parse(path.read_text(), str(path))):
+        if isinstance(node, ast.Import):
+            targets = [alias.name for alias in node.names]
+        elif isinstance(node, ast.ImportFrom):
+            base = node.module or ""
+            if node.level:
+                anchor = package.split(".")
+                anchor = anchor[: len(anchor) - (node.level - 1)]
+                base = ".".join(anchor + ([base] if base else []))
+            # `from pkg import sub` imports the module pkg.sub when there is one
+            targets = [
+                f"{base}.{alias.name}" if f"{base}.{alias.name}" in MODULES else base
+                for alias in node.names
+            ]
+        else:
+            continue
+        found.update(t for t in targets if t in MODULES and t != name)
+    return found
+
+
+GRAPH = {name: imports_of(name) for name in MODULES}
+
+
+def find_cycle() -> list[str] | None:
+    state: dict[str, int] = {}
+    stack: list[str] = []
+
+    def visit(node):
+        state[node] = 1
+        stack.append(node)
+        for nxt in sorted(GRAPH[node]):
+            if state.get(nxt) == 1:
+                return stack[stack.index(nxt) :] + [nxt]
+            if nxt not in state:
+                cycle = visit(nxt)
+                if cycle:
+                    return cycle
+        stack.pop()
+        state[node] = 2
+        return None
+
+    for node in sorted(GRAPH):
+        if node not in state:
+            cycle = visit(node)
+            if cycle:
+                return cycle
+    return None
+
+
+def test_the_walker_sees_function_local_and_relative_imports():
+    assert "rotkit.grading.catalog" in GRAPH["rotkit.grading.verdict"]
+    assert "rotkit.sym.hamilton" in GRAPH["rotkit.sym"]
+
+
+def test_no_import_cycle_in_rotkit():
+    cycle = find_cycle()
+    assert cycle is None, "import cycle: " + " → ".join(cycle)
+
+
+def test_the_cycle_finder_finds_a_cycle():
+    GRAPH["rotkit.elementary"].add("rotkit.grading.verdict")
+    try:
+        assert find_cycle() is not None
+    finally:
+        GRAPH["rotkit.elementary"].discard("rotkit.grading.verdict")
+
+
+# --- grading: the layers point one way ----------------------------------------------------------
+
+LAYERS = [
+    {"feedback", "coerce"},
+    {"exprtree"},
+    {"reading"},
+    {"diagnose", "checks", "symbolic", "functions"},
+    {"kinds", "exercises", "variants"},
+    {"registry", "catalog", "catalog.rotations", "catalog.quaternions"},
+    {"payload", "notebook"},
+    {"verdict"},
+]
+
+
+def _layer(module: str) -> int:
+    short = module.removeprefix("rotkit.grading.")
+    for k, names in enumerate(LAYERS):
+        if short in names or (short.startswith("catalog.") and "catalog" in names):
+            return k
+    raise AssertionError(f"{module} is in no layer of rotkit.grading: add it to LAYERS")
+
+
+@pytest.mark.parametrize("module", sorted(m for m in MODULES if m.startswith("rotkit.grading.")))
+def test_grading_modules_import_only_their_own_layer_or_below(module):
+    mine = _layer(module)
+    for other in GRAPH[module]:
+        if other.startswith("rotkit.grading."):
+            assert _layer(other) <= mine, f"{module} (layer {mine}) imports {other}"
+    assert "rotkit.classroom" not in {o.rpartition(".")[0] for o in GRAPH[module]}
+
+
+# --- one home for each rule and constant ---------------------------------------------------------
+
+
+def _sources():
+    for path in PACKAGE.rglob("*.py"):
+        yield path, path.read_text()
+
+
+@pytest.mark.parametrize(
+    "pattern, home",
+    [
+        (r'"application/vnd\.rotkit\.answer\+json"', "rotkit/grading/payload.py"),
+        (r"\b2_000_000\b", "rotkit/grading/payload.py"),
+        (r'"version":\s*1\b', None),
+        (r"(?<![\w.])1e-6(?![\d])", "rotkit/_validate.py"),
+        (r'\{"x": 0, "y": 1, "z": 2\}', None),
+    ],
+)
+def test_each_shared_constant_is_written_once(pattern, home):
+    places = [
+        str(path.relative_to(ROOT))
+        for path, text in _sources()
+        for line in text.splitlines()
+        if re.search(pattern, line) and not line.lstrip().startswith(("#", '"', "``", "-", ":"))
+    ]
+    expected = [] if home is None else [home]
+    assert places == expected, places
+
+
+def test_the_rule_of_successive_rotations_has_one_home():
+    """Only rotkit/elementary.py multiplies turns in the fixed/body order (rotkit.sym derives
+    the same rule symbolically, and tests/test_sym_vs_numeric.py holds the two together)."""
+    rule = r"\w+\s*@\s*\w+\[-1\]|\[-1\]\s*@|matrices\.reverse\(\)|reduce\(np\.matmul"
+    offenders = [
+        str(path.relative_to(ROOT))
+        for path, text in _sources()
+        if path.relative_to(PACKAGE).parts[0] not in ("elementary.py", "sym")
+        and re.search(rule, text)
+    ]
+    assert offenders == []
+
+
+# --- the project carries its own design ---------------------------------------------------------
+
+
+def test_no_reference_points_outside_the_repository():
+    """DESIGN.md is the repository's own docs/DESIGN.md, and every mention says so."""
+    design = ROOT / "docs/DESIGN.md"
+    assert design.exists()
+    text = design.read_text().split("## Slide errata", 1)[1].split("\n## ", 1)[0]
+    for number in range(1, 9):
+        assert re.search(rf"^{number}\. ", text, re.M), f"erratum {number} missing"
+    bad = []
+    for path in [
+        *ROOT.glob("rotkit/**/*.py"),
+        *ROOT.glob("**/README.md"),
+        *ROOT.glob("tests/*.py"),
+    ]:
+        if ".venv" in path.parts:
+            continue
+        for k, line in enumerate(path.read_text().splitlines(), 1):
+            if "DESIGN.md" in line and "docs/DESIGN.md" not in line:
+                bad.append(f"{path.relative_to(ROOT)}:{k}")
+    for nb in [*ROOT.glob("solutions/**/*.ipynb"), *ROOT.glob("notebooks/**/*.ipynb")]:
+        if "DESIGN.md" in nb.read_text() and "docs/DESIGN.md" not in nb.read_text():
+            bad.append(str(nb.relative_to(ROOT)))
+    assert bad == [], "say docs/DESIGN.md: " + ", ".join(bad)
