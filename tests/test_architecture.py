@@ -99,10 +99,10 @@ LAYERS = [
     {"feedback", "coerce"},
     {"exprtree"},
     {"reading"},
-    {"diagnose", "checks", "symbolic", "functions"},
+    {"diagnose", "checks", "symbolic", "functions", "tools"},
     {"kinds", "exercises", "variants"},
     {"registry", "catalog", "catalog.rotations", "catalog.quaternions"},
-    {"payload", "notebook"},
+    {"payload", "notebook", "student"},
     {"verdict"},
 ]
 

@@ -31,9 +31,10 @@ from rotkit.grading.exercises import Exercise
 from rotkit.grading.feedback import CODES, Feedback
 from rotkit.grading.functions import FunctionSpec
 from rotkit.grading.kinds import KINDS
-from rotkit.grading.notebook import check, exercise, grade
+from rotkit.grading.notebook import check, exercise, grade, params, practice, statement
 from rotkit.grading.payload import MIME, deserialize_answer, serialize_answer
 from rotkit.grading.registry import register
+from rotkit.grading.student import me
 from rotkit.grading.symbolic import check_symbolic
 from rotkit.grading.verdict import verdict
 
@@ -59,7 +60,11 @@ __all__ = [
     "get",
     "grade",
     "ids",
+    "me",
+    "params",
+    "practice",
     "register",
     "serialize_answer",
+    "statement",
     "verdict",
 ]

@@ -34,6 +34,7 @@ from rotkit.grading.diagnose import ambiguous_mistakes, compose_factors, normali
 from rotkit.grading.feedback import Feedback, fail
 from rotkit.grading.kinds import KINDS, kind
 from rotkit.grading.reading import to_plain
+from rotkit.grading.tools import forbidden_in_answer
 from rotkit.quaternions import quat_from_matrix
 
 
@@ -57,6 +58,8 @@ class Exercise:
     of the right shape matching no known mistake is told which rows are wrong.
     ``statement(**params)``: the exercise as the student reads it, with their numbers
     (Markdown with ``$…$`` LaTeX), e.g. "a rotation by 35° about z, then by −70° about y".
+    ``tools``: a :class:`rotkit.grading.tools.Tools`, what the answer may not use (checked
+    on the answer's source by the self-check and by the grader: :meth:`forbidden`).
     """
 
     id: str
@@ -71,6 +74,7 @@ class Exercise:
     function: Any = None
     mistakes: Callable[..., Sequence] | None = None
     statement: Callable[..., str] | None = None
+    tools: Any = None
 
     def __post_init__(self):
         if self.kind not in KINDS:
@@ -206,6 +210,33 @@ class Exercise:
     def check(self, answer, params=None) -> Feedback:
         """Serialize, then check the data: exactly what the graded cell and the grader do."""
         return self.check_data(self.serialize(answer, params), params)
+
+    def forbidden(self, cells: list[str], current: int) -> Feedback | None:
+        """The ``forbidden`` Feedback if the cells that made the answer checked in
+        ``cells[current]`` use a tool this exercise does not allow; None otherwise."""
+        if self.tools is None:
+            return None
+        used = forbidden_in_answer(cells, current, self.id, self.tools.forbid)
+        if not used:
+            return None
+        shown = ", ".join(f"`{u.strip('<>')}`" for u in used[:3])
+        return fail("forbidden", f"{self.tools.why} (your answer uses {shown}.)")
+
+    def judge(self, data, params=None, others=()) -> Feedback:
+        """:meth:`check_data`, and for a wrong answer whether it is right for one of the
+        ``others``, ``(label, params)`` pairs of other variants (the lecture's numbers, other
+        students'): then the code is ``other_variant``, and the answer still scores zero."""
+        feedback = self.check_data(data, params)
+        if feedback.passed or self.kind == "function":
+            return feedback
+        for label, other in others:
+            if other != params and self.check_data(data, other).passed:
+                return fail(
+                    "other_variant",
+                    f"This is the right answer for {label}, not for your own numbers: "
+                    "work with the numbers of your exercise statement.",
+                )
+        return feedback
 
 
 def to_numbers(value):

@@ -26,7 +26,11 @@ CODES: dict[str, str] = {
     "wrong_axis": "a rotation about another axis",
     "not_unit": "an axis or quaternion that is not of unit length",
     "not_equivalent": "a symbolic answer not equal to the expected expression",
-    "forbidden": "a function exercise that calls the rotkit function it should re-implement",
+    "forbidden": "a tool the exercise does not allow (the function it asks you to write, a "
+    "library call that does the work)",
+    "other_variant": "the right answer to another variant (the lecture's numbers, another "
+    "student's), not to the student's own",
+    "no_identity": "no student id yet, so the exercise does not know the student's numbers",
     "wrong": "wrong, with no more specific diagnosis",
     "error": "the checker itself failed (not the student's fault): tell the instructor",
 }

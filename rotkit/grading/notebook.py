@@ -1,31 +1,100 @@
-"""The notebook-facing API: ``check`` for self-check cells, ``grade`` for graded cells.
+"""The notebook-facing API: the student's own variant, self-checks, graded cells, practice.
 
-Both run the same path: the answer is serialized to plain data
-(:func:`rotkit.grading.payload.serialize_answer`) and the verdict computed from that data
-(:meth:`Exercise.check_data`), exactly what the trusted grader does with the published
-payload, so the self-check, the graded cell and the class grading agree.
+- ``me(STUDENT_ID)`` (first cell, :mod:`rotkit.grading.student`): whose numbers to draw.
+- ``statement(id)`` shows the exercise with the student's numbers; ``params(id)`` gives them
+  (a dict, angles in radians) to compute with.
+- ``check(id, answer)`` returns the :class:`Feedback` (a green ✓ or red ✗ line), never raises.
+- ``grade(id, answer)`` publishes the payload (MIME :data:`~rotkit.grading.payload.MIME`, with
+  the ✓/✗ line as its text and HTML forms) and raises ``AssertionError(message)`` if the
+  answer is wrong, so nbgrader's feedback says what was wrong. Outside IPython nothing is
+  published; the ✓ line is printed.
+- ``practice(id)``: a fresh variant to practise on, as many as wanted, never graded.
 
-- ``check(id, answer)`` returns the :class:`Feedback` (shown as a green ✓ or red ✗ line),
-  never raises.
-- ``grade(id, answer)`` publishes the payload (MIME ``application/vnd.rotkit.answer+json``,
-  with the ✓/✗ line as its text and HTML forms) and raises ``AssertionError(message)`` if the
-  answer is wrong, so nbgrader's feedback says what was wrong; it returns None. Outside
-  IPython nothing is published; the ✓ line is printed.
+``check`` and ``grade`` run the same path as the trusted grader: the answer is serialized to
+plain data and the verdict computed from that data (:meth:`Exercise.judge`), so the
+self-check, the graded cell and the class grading agree. An answer that is right for the
+lecture's numbers but not for the student's own is told so (``other_variant``).
 """
 
 from __future__ import annotations
 
+import random
 import sys
 
+from rotkit.grading import student as _student
 from rotkit.grading.catalog import get
 from rotkit.grading.exercises import Exercise
 from rotkit.grading.feedback import Feedback, fail
 from rotkit.grading.payload import MIME, blank_payload, make_payload
 
+LECTURE = "the lecture's numbers"
+
 
 def exercise(exercise_id: str) -> Exercise:
-    """The exercise (``.params``, ``.points``, ``.title``, ``.kind``), e.g. to word a prompt."""
+    """The exercise (``.params``: the lecture's numbers, ``.points``, ``.title``, ``.kind``)."""
     return get(exercise_id)
+
+
+class NoIdentity(RuntimeError):
+    """The exercise has numbers per student and the notebook does not know the student yet."""
+
+
+def _params_or_problem(ex: Exercise):
+    """(params, None), or (None, the no-identity Feedback) for a drawn exercise without id."""
+    if ex.draw is None:
+        return dict(ex.params), None
+    who = _student.current()
+    if who.student is None:
+        return None, fail(
+            "no_identity", f"No student id yet, so no numbers of yours. {who.problem}"
+        )
+    return ex.params_for(who.student, who.salt), None
+
+
+def params(exercise_id: str) -> dict:
+    """The student's own parameters of an exercise (angles in radians, axes as names or
+    tuples), to compute the answer from. Raises :class:`NoIdentity` before ``me(...)``."""
+    ex = get(exercise_id)
+    values, problem = _params_or_problem(ex)
+    if problem is not None:
+        raise NoIdentity(problem.message)
+    return values
+
+
+class Statement:
+    """The exercise as the student reads it; displays as Markdown (LaTeX in ``$…$``)."""
+
+    def __init__(self, text: str):
+        self.text = text
+
+    def _repr_markdown_(self) -> str:
+        return self.text
+
+    def __repr__(self) -> str:
+        return self.text
+
+
+def statement(exercise_id: str) -> Statement:
+    """The student's statement of the exercise, with their numbers."""
+    ex = get(exercise_id)
+    values, problem = _params_or_problem(ex)
+    if problem is not None:
+        return Statement(f"**{ex.title}**: *{problem.message}*")
+    return Statement(f"**Your numbers** ({ex.title}): {ex.statement_for(values)}")
+
+
+def _kernel_forbidden(ex: Exercise) -> Feedback | None:
+    """The tools rule, on the cells this kernel ran (IPython's ``In``): the self-check's
+    early word; the grader decides again on the submitted notebook."""
+    shell = _ipython()
+    if ex.tools is None or shell is None:
+        return None
+    cells = [c for c in list(shell.user_ns.get("In", []))[1:] if isinstance(c, str)]
+    return ex.forbidden(cells, len(cells) - 1) if cells else None
+
+
+def _others(ex: Exercise, values) -> list:
+    return [(LECTURE, dict(ex.params))] if ex.draw is not None else []
 
 
 def check(exercise_id: str, answer, *, params=None) -> Feedback:
@@ -35,7 +104,12 @@ def check(exercise_id: str, answer, *, params=None) -> Feedback:
     except KeyError as error:
         return fail("error", str(error.args[0]))
     try:
-        return ex.check(answer, params).with_points(ex.points)
+        values, problem = (params, None) if params is not None else _params_or_problem(ex)
+        if problem is not None:
+            return problem.with_points(ex.points)
+        data = ex.serialize(answer, values)
+        feedback = _kernel_forbidden(ex) or ex.judge(data, values, _others(ex, values))
+        return feedback.with_points(ex.points)
     except Exception as error:  # noqa: BLE001 - a checker bug must not look like the student's
         return fail(
             "error", f"The checker failed ({type(error).__name__}: {error}); tell the instructor."
@@ -73,9 +147,17 @@ def grade(exercise_id: str, answer, *, params=None) -> None:
     __tracebackhide__ = True  # IPython and pytest show the student the message, not our frames
     ex = get(exercise_id)  # an unknown id is the author's error: let it raise
     try:
-        data = ex.serialize(answer, params)
-        payload = make_payload(ex, data)
-        feedback = ex.check_data(payload["answer"], params).with_points(ex.points)
+        values, problem = (params, None) if params is not None else _params_or_problem(ex)
+        if problem is not None:
+            payload, feedback = blank_payload(ex), problem
+        else:
+            payload = make_payload(ex, ex.serialize(answer, values))
+            feedback = _kernel_forbidden(ex) or ex.judge(
+                payload["answer"], values, _others(ex, values)
+            )
+        who = _student.current()
+        payload["typed_student"] = who.typed  # information for the instructor, never trusted
+        feedback = feedback.with_points(ex.points)
     except Exception as error:  # noqa: BLE001
         payload = blank_payload(ex)
         feedback = fail(
@@ -87,3 +169,33 @@ def grade(exercise_id: str, answer, *, params=None) -> None:
     if not shown:
         print(str(feedback))
     return None
+
+
+class Practice:
+    """A practice variant: its own numbers (``.params``), statement and :meth:`check`;
+    never graded, and never the student's graded variant."""
+
+    def __init__(self, ex: Exercise, values: dict):
+        self.exercise, self.params = ex, values
+
+    def check(self, answer) -> Feedback:
+        try:
+            data = self.exercise.serialize(answer, self.params)
+            feedback = self.exercise.check_data(data, self.params)
+        except Exception as error:  # noqa: BLE001
+            return fail("error", f"The checker failed ({type(error).__name__}: {error}).")
+        return type(feedback)(feedback.passed, feedback.code, "Practice: " + feedback.message)
+
+    def _repr_markdown_(self) -> str:
+        return (
+            f"**Practice variant** ({self.exercise.title}, not graded): "
+            f"{self.exercise.statement_for(self.params)}"
+        )
+
+
+def practice(exercise_id: str) -> Practice:
+    """A fresh variant of a drawn exercise to practise on (new numbers at every call)."""
+    ex = get(exercise_id)
+    if ex.draw is None:
+        raise ValueError(f"{exercise_id} has the same numbers for everyone: nothing to draw")
+    return Practice(ex, ex.draw_params(random.Random(random.SystemRandom().getrandbits(64))))

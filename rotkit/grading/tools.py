@@ -1,0 +1,273 @@
+"""The tools an exercise allows, checked on the source the student wrote.
+
+An exercise that asks for "the product of elementary rotations" is not passed by calling
+``compose``, nor "your own Rodrigues formula" by SciPy's ``Rotation``. :class:`Tools` states
+what is not allowed, as data in the catalog; :func:`forbidden_uses` reads a piece of source
+code (the answer cell) with :mod:`ast`, never running it, and lists the forbidden names it
+uses. What it sees, with the imports of the earlier cells (the ``context``) to resolve names:
+
+- names bound by imports, in the cell or before it (``import scipy``,
+  ``from scipy.spatial.transform import Rotation as R``), when they are used;
+- attribute chains on imported names: ``rk.compose``, ``rotkit.quaternions.quat_to_matrix``;
+- names bound by an import: ``compose(...)`` after ``from rotkit import compose``, and
+  aliases made of them (``c = rk.compose`` is the chain ``rk.compose``);
+- ``getattr(rk, "compose")`` with a literal name; ``__import__("scipy")``,
+  ``importlib.import_module("scipy")`` with a literal module;
+- code built from strings at run time (``exec``, ``eval``, ``compile``, ``getattr`` or
+  ``__import__`` with a computed name): not readable, so refused in an answer with rules.
+
+What it cannot see: a forbidden function reached through an object the cell did not name
+(a variable set in an earlier cell to ``rk.compose``, or a function defined elsewhere that
+calls it). Earlier cells are the course's, or the student's own answers to other exercises;
+function exercises, where this matters most, also trip the rotkit functions they
+re-implement at run time (:mod:`rotkit.grading.functions`). Layer 3 of :mod:`rotkit.grading`.
+"""
+
+from __future__ import annotations
+
+import ast
+from dataclasses import dataclass
+
+#: Names that run code built from strings.
+_DYNAMIC = {"exec", "eval", "compile"}
+
+#: The libraries that do a rotation's work for you (NumPy-only exercises refuse them all).
+ROTATION_LIBRARIES = (
+    "rotkit",
+    "scipy",
+    "transforms3d",
+    "pytransform3d",
+    "sympy",
+    "quaternion",
+    "pyquaternion",
+    "spatialmath",
+)
+
+
+@dataclass(frozen=True)
+class Tools:
+    """What an exercise does not allow. ``forbid``: dotted names; a use of the name or of
+    anything below it is refused (``"rotkit.compose"``, ``"scipy"``); ``why``: the sentence
+    the student reads, in plain words (e.g. "3.2 asks for the product of elementary rotations
+    written by you: compose does the ordering for you")."""
+
+    forbid: tuple[str, ...]
+    why: str
+
+    def __post_init__(self):
+        if not self.forbid or not all(isinstance(n, str) and n for n in self.forbid):
+            raise ValueError(f"Tools.forbid: expected dotted names, got {self.forbid!r}")
+
+
+def numpy_only(what: str) -> Tools:
+    """The rule of the write-your-own-function exercises: NumPy and math, nothing that
+    already does ``what``."""
+    return Tools(
+        ROTATION_LIBRARIES,
+        f"This exercise asks you to write {what} yourself, with NumPy and math only: no "
+        "rotkit, SciPy's Rotation, transforms3d, pytransform3d or SymPy's Quaternion.",
+    )
+
+
+def _aliases(trees) -> dict[str, str]:
+    """name → the dotted thing an import bound it to, over the given module trees."""
+    names: dict[str, str] = {}
+    for tree in trees:
+        for node in ast.walk(tree):
+            if isinstance(node, ast.Import):
+                for alias in node.names:
+                    if alias.asname:
+                        names[alias.asname] = alias.name
+                    else:
+                        top = alias.name.partition(".")[0]
+                        names[top] = top
+            elif isinstance(node, ast.ImportFrom) and node.module and not node.level:
+                for alias in node.names:
+                    names[alias.asname or alias.name] = f"{node.module}.{alias.name}"
+            elif isinstance(node, ast.Assign) and len(node.targets) == 1:
+                target = node.targets[0]
+                module = _imported_module(node.value, names)
+                if isinstance(target, ast.Name) and module:
+                    names[target.id] = module
+    return names
+
+
+def _imported_module(node, names) -> str | None:
+    """The literal module of ``__import__("m")`` / ``importlib.import_module("m")``."""
+    if isinstance(node, ast.Call) and node.args:
+        func = node.func
+        fname = func.id if isinstance(func, ast.Name) else _dotted(func, names)
+        if fname in ("__import__", "importlib.import_module"):
+            return _literal(node.args[0])
+    return None
+
+
+def _dotted(node, names) -> str | None:
+    """The dotted name an expression stands for (``rk.compose`` → ``rotkit.compose``)."""
+    parts = []
+    while isinstance(node, ast.Attribute):
+        parts.append(node.attr)
+        node = node.value
+    if isinstance(node, ast.Name) and node.id in names:
+        return ".".join([names[node.id], *reversed(parts)])
+    module = _imported_module(node, names) if parts else None
+    if module:
+        return ".".join([module, *reversed(parts)])
+    return None
+
+
+def _literal(node) -> str | None:
+    return node.value if isinstance(node, ast.Constant) and isinstance(node.value, str) else None
+
+
+def _uses(tree, names) -> set[str]:
+    uses: set[str] = set()
+    for node in ast.walk(tree):
+        # an import alone does nothing: what counts is a use of what it bound
+        if isinstance(node, (ast.Attribute, ast.Name)):
+            dotted = _dotted(node, names)
+            if dotted:
+                uses.add(dotted)
+            if isinstance(node, ast.Name) and node.id in _DYNAMIC:
+                uses.add(f"<{node.id}>")
+        elif isinstance(node, ast.Call):
+            func = node.func
+            fname = func.id if isinstance(func, ast.Name) else _dotted(func, names)
+            args = node.args
+            if fname == "getattr" and len(args) >= 2:
+                base, attr = _dotted(args[0], names), _literal(args[1])
+                if base and attr:
+                    uses.add(f"{base}.{attr}")
+                elif base:
+                    uses.add(f"<getattr on {base}>")
+            elif fname in ("__import__", "importlib.import_module") and args:
+                module = _literal(args[0])
+                uses.add(module if module else f"<{fname}>")
+    return uses
+
+
+def _resolve(dotted: str):
+    """The object a dotted name of rotkit's stands for, to compare functions reached by
+    another path (``rotkit.elementary.compose`` is ``rotkit.compose``); None otherwise."""
+    if dotted.partition(".")[0] != "rotkit":
+        return None
+    import importlib
+
+    parts = dotted.split(".")
+    for cut in range(len(parts), 0, -1):
+        try:
+            obj = importlib.import_module(".".join(parts[:cut]))
+        except ImportError:
+            continue
+        try:
+            for attr in parts[cut:]:
+                obj = getattr(obj, attr)
+        except AttributeError:
+            return None
+        return obj
+    return None
+
+
+def _matches(use: str, forbidden: str) -> bool:
+    if use == forbidden or use.startswith(forbidden + "."):
+        return True
+    target = _resolve(forbidden)
+    if target is None or isinstance(target, type(ast)):  # a module is matched by prefix only
+        return False
+    return callable(target) and _resolve(use) is target
+
+
+def forbidden_uses(source: str, forbid, context: str = "") -> list[str]:
+    """The forbidden names ``source`` uses (sorted), resolving names with the imports of
+    ``source`` and ``context``. Code built at run time counts as forbidden ("<exec>").
+    Source that does not parse gives ``[]`` (running it will say what is wrong)."""
+    try:
+        tree = ast.parse(source)
+    except SyntaxError:
+        return []
+    try:
+        context_tree = ast.parse(context)
+    except SyntaxError:
+        context_tree = ast.Module(body=[], type_ignores=[])
+    names = _aliases([context_tree, tree])
+    found = set()
+    for use in _uses(tree, names):
+        if use.startswith("<"):
+            found.add(use)
+        elif any(_matches(use, f) for f in forbid):
+            found.add(use)
+    return sorted(found)
+
+
+def _bound(tree) -> set[str]:
+    """Names a cell binds other than by import (assignments, defs, loop targets…)."""
+    out = set()
+    for node in ast.walk(tree):
+        if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef)):
+            out.add(node.name)
+        elif isinstance(node, ast.Name) and isinstance(node.ctx, ast.Store):
+            out.add(node.id)
+    return out
+
+
+def _read(tree) -> set[str]:
+    return {n.id for n in ast.walk(tree) if isinstance(n, ast.Name) and isinstance(n.ctx, ast.Load)}
+
+
+def answer_names(call_source: str, functions=("check", "grade")) -> dict[str, set[str]]:
+    """exercise id → the variable names of its answer, from the cell that calls
+    ``check("id", answer)`` or ``grade("id", answer)``."""
+    try:
+        tree = ast.parse(call_source)
+    except SyntaxError:
+        return {}
+    found: dict[str, set[str]] = {}
+    for node in ast.walk(tree):
+        if not (isinstance(node, ast.Call) and len(node.args) >= 2):
+            continue
+        name = node.func.id if isinstance(node.func, ast.Name) else getattr(node.func, "attr", "")
+        exercise_id = _literal(node.args[0])
+        if name in functions and exercise_id:
+            found.setdefault(exercise_id, set()).update(
+                n.id for n in ast.walk(node.args[1]) if isinstance(n, ast.Name)
+            )
+    return found
+
+
+def answer_cells(cells: list[str], current: int, exercise_id: str) -> list[int]:
+    """The indices of the cells that made the answer ``cells[current]`` checks: the latest
+    cell before it that binds each name of the answer, then, for every name such a cell
+    reads, the latest cell before it that binds that name, and so on (so ``R_a = R_a + 0``
+    after ``R_a = rk.compose(…)`` brings both in). Names bound only by imports end the chain."""
+    trees = []
+    for source in cells[:current]:
+        try:
+            trees.append(ast.parse(source))
+        except SyntaxError:
+            trees.append(None)
+    bound = [_bound(t) if t is not None else set() for t in trees]
+    wanted = [(n, current) for n in answer_names(cells[current]).get(exercise_id, set())]
+    found: set[int] = set()
+    seen: set[tuple[str, int]] = set()
+    while wanted:
+        name, before = wanted.pop()
+        if (name, before) in seen:
+            continue
+        seen.add((name, before))
+        for k in range(before - 1, -1, -1):
+            if name in bound[k]:
+                if k not in found:
+                    found.add(k)
+                    wanted.extend((n, k + 1) for n in _read(trees[k]))
+                break
+    return sorted(found)
+
+
+def forbidden_in_answer(cells: list[str], current: int, exercise_id: str, forbid) -> list[str]:
+    """The forbidden names used by the cells that made the answer checked in
+    ``cells[current]`` (:func:`answer_cells`), names resolved with every cell before it."""
+    context = "\n".join(c for c in cells[:current])
+    found = set()
+    for k in answer_cells(cells, current, exercise_id):
+        found.update(forbidden_uses(cells[k], forbid, context))
+    return sorted(found)
