@@ -6,7 +6,9 @@ in :mod:`rotkit.plot`, each imported on first use so that ``import rotkit`` stay
 
 Conventions (see README): active rotations, right-hand rule, radians; V1 = R V2 for the
 direction cosine matrix; quaternions scalar first, Q_M Q_L applies Q_L first; fixed-axis
-composition R = R_n ⋯ R_1, body-axis composition R = R_1 ⋯ R_n.
+composition R = R_n ⋯ R_1, body-axis composition R = R_1 ⋯ R_n. Euler angles (``euler``),
+exp/log on SO(3) (``so3``) and angular velocity and integration (``kinematics``) go beyond
+the slides and say so in their docstrings.
 """
 
 from importlib import import_module
@@ -22,6 +24,8 @@ from rotkit.elementary import (
     rotation_from_factors,
     successive_frames,
 )
+from rotkit.euler import euler_rates_matrix, euler_to_matrix, matrix_to_euler
+from rotkit.kinematics import angular_velocity, integrate_step, quat_derivative
 from rotkit.quaternions import (
     canonical,
     quat_conjugate,
@@ -33,6 +37,7 @@ from rotkit.quaternions import (
     quat_to_matrix,
     slerp,
 )
+from rotkit.so3 import project_to_so3, quat_normalize, so3_exp, so3_log, vee
 from rotkit.transforms import (
     homogeneous,
     rotation_about_point,
@@ -43,16 +48,24 @@ from rotkit.transforms import (
 __version__ = "0.1.0"
 
 __all__ = [
+    "angular_velocity",
     "axis_angle",
     "axis_vector",
     "canonical",
     "compose",
     "dcm_from_frames",
+    "euler_rates_matrix",
+    "euler_to_matrix",
     "homogeneous",
+    "integrate_step",
+    "matrix_to_euler",
+    "project_to_so3",
     "quat_conjugate",
+    "quat_derivative",
     "quat_from_axis_angle",
     "quat_from_matrix",
     "quat_multiply",
+    "quat_normalize",
     "quat_rotate",
     "quat_to_axis_angle",
     "quat_to_matrix",
@@ -66,7 +79,10 @@ __all__ = [
     "screw_to_transform",
     "skew",
     "slerp",
+    "so3_exp",
+    "so3_log",
     "successive_frames",
+    "vee",
 ]
 
 _LAZY_SUBMODULES = {"sym", "grading", "plot", "textbook"}

@@ -1,0 +1,120 @@
+"""SO(3) as a group you move on: exp, log, and the way back onto it (beyond the slides).
+
+Named after the rotation group SO(3) and its Lie algebra so(3) (the skew matrices [v]×):
+everything here maps between the two, or brings a matrix or quaternion that has drifted off
+the group (numerical integration, rounding) back onto it.
+
+- :func:`so3_exp`: rotation vector v = θ n (..., 3) → R = exp([v]×) (..., 3, 3). This is
+  Rodrigues (10) read as a matrix exponential, exp(θ[n]×) = I + sin θ [n]× + (1 − cos θ)[n]×²
+  (Cayley–Hamilton: [n]×³ = −[n]× for a unit n; derived in :mod:`rotkit.sym.kinematics`).
+- :func:`so3_log`: R → v with ‖v‖ = θ ∈ [0, π], the inverse of (11) times θ.
+- :func:`vee`: the inverse of :func:`rotkit.skew`, [v]× → v.
+- :func:`project_to_so3`: the nearest rotation to any 3×3 matrix (SVD, det forced to +1).
+- :func:`quat_normalize`: q/‖q‖, the quaternion's way back to the unit sphere.
+
+Conventions (DESIGN.md): active rotations, right-hand rule, radians; quaternions scalar first.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from rotkit._validate import MIN_AXIS_NORM, as_float_array, as_quaternion, as_vectors
+from rotkit.axis_angle import axis_angle, skew
+
+#: Below this angle, sin θ/θ and (1 − cos θ)/θ² are taken from their Taylor series
+#: (the first omitted term, θ⁶/5040, is below 1e-28 there).
+SERIES_ANGLE = 1e-4
+
+
+def _exp_coefficients(theta: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """A = sin θ/θ and B = (1 − cos θ)/θ², exact to rounding at every θ ≥ 0, including 0."""
+    small = theta < SERIES_ANGLE
+    t2 = theta * theta
+    safe = np.where(small, 1.0, theta)
+    a = np.where(small, 1.0 - t2 / 6.0 + t2 * t2 / 120.0, np.sin(safe) / safe)
+    # 1 − cos θ = 2 sin²(θ/2): no cancellation at small θ.
+    half = np.sin(0.5 * safe) / safe
+    b = np.where(small, 0.5 - t2 / 24.0 + t2 * t2 / 720.0, 2.0 * half * half)
+    return a, b
+
+
+def so3_exp(rotvec) -> np.ndarray:
+    """R = exp([v]×) for rotation vectors v = θ n, (..., 3) → (..., 3, 3) (beyond the slides).
+
+    Rodrigues (10) with the axis and angle folded into v: R = I + A [v]× + B [v]×², with
+    A = sin θ/θ and B = (1 − cos θ)/θ², θ = ‖v‖. The coefficients come from their series near
+    θ = 0, so exp(0) = I exactly and a tiny v gives I + [v]× to full relative precision (no
+    division by ‖v‖, no undefined axis). Equals ``rodrigues(v/‖v‖, ‖v‖)`` and SciPy's
+    ``Rotation.from_rotvec(v).as_matrix()``; checked against ``scipy.linalg.expm`` in the tests.
+    """
+    v = as_vectors(rotvec, 3, "rotvec")
+    theta = np.sqrt(np.einsum("...i,...i->...", v, v))
+    a, b = _exp_coefficients(theta)
+    K = skew(v)
+    return np.eye(3) + a[..., None, None] * K + b[..., None, None] * (K @ K)
+
+
+def so3_log(R) -> np.ndarray:
+    """The rotation vector v = θ n of rotation matrices, (..., 3, 3) → (..., 3), ‖v‖ ∈ [0, π].
+
+    The principal logarithm: [v]× = log R (beyond the slides; (11) gives n and θ, this is their
+    product). Computed from :func:`rotkit.axis_angle` (through the quaternion, robust at every
+    angle), so it keeps its digits near θ = 0 (where v → 0 and the axis of (11) is 0/0) and
+    near θ = π. At θ = π, v and −v are both logarithms; the one of the canonical quaternion
+    is returned. ``so3_exp(so3_log(R)) == R`` for every rotation, and
+    ``so3_log(so3_exp(v)) == v`` for ‖v‖ < π. A matrix that is not a rotation is refused.
+    """
+    axis, angle = axis_angle(R)
+    return axis * angle[..., None]
+
+
+def vee(W) -> np.ndarray:
+    """The vector w of a skew matrix [w]×, (..., 3, 3) → (..., 3): the inverse of ``skew``.
+
+    The skew part ½(W − Wᵀ) is read, w = ½(W32 − W23, W13 − W31, W21 − W12), so a matrix with
+    a (small) symmetric part, such as a finite-difference Ṙ Rᵀ, gives its nearest skew matrix's
+    vector. No check that W is skew.
+    """
+    W = as_float_array(W, "W")
+    if W.ndim < 2 or W.shape[-2:] != (3, 3):
+        raise ValueError(f"W: expected a matrix of shape (..., 3, 3), got shape {W.shape}")
+    return 0.5 * np.stack(
+        [W[..., 2, 1] - W[..., 1, 2], W[..., 0, 2] - W[..., 2, 0], W[..., 1, 0] - W[..., 0, 1]],
+        axis=-1,
+    )
+
+
+def project_to_so3(M) -> np.ndarray:
+    """The rotation nearest to M (Frobenius norm), (..., 3, 3) → (..., 3, 3) (beyond the slides).
+
+    With the SVD M = U S Vᵀ, R = U diag(1, 1, d) Vᵀ where d = det(U Vᵀ) = ±1: for det M > 0
+    this is the orthogonal polar factor M (MᵀM)^(−1/2); for det M < 0 (a reflection) the
+    direction of the smallest singular value is flipped, which makes det R = +1. Idempotent,
+    and the identity (to rounding) on rotations. Used to re-orthonormalise a matrix that has
+    drifted off SO(3), e.g. after explicit Euler steps. Any finite 3×3 is accepted; for a
+    matrix of rank < 2 the nearest rotation is not unique and one of them is returned.
+    """
+    M = as_float_array(M, "M")
+    if M.ndim < 2 or M.shape[-2:] != (3, 3):
+        raise ValueError(f"M: expected a matrix of shape (..., 3, 3), got shape {M.shape}")
+    U, _, Vt = np.linalg.svd(M)
+    d = np.sign(np.linalg.det(U @ Vt))
+    d = np.where(d == 0.0, 1.0, d)
+    U = np.concatenate([U[..., :2], U[..., 2:] * d[..., None, None]], axis=-1)
+    return U @ Vt
+
+
+def quat_normalize(q) -> np.ndarray:
+    """q/‖q‖, (..., 4) → (..., 4): back onto the unit sphere (11c) after drift.
+
+    Keeps the sign (no canonical form: q and −q stay apart, so a trajectory q(t) stays
+    continuous). A quaternion of norm below 1e-12 has no direction and is refused.
+    """
+    q = as_quaternion(q, unit=False)
+    norm = np.sqrt(np.einsum("...i,...i->...", q, q))[..., None]
+    if np.any(norm < MIN_AXIS_NORM):
+        raise ValueError(
+            f"q: expected a nonzero quaternion, got one of norm {float(norm.min()):.3g}"
+        )
+    return q / norm
