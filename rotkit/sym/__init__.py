@@ -8,7 +8,9 @@ homogeneous T = [[R, t], [0, 1]].
 
 Modules: frames (direction cosines), elementary (R_x, R_y, R_z), composition, rodrigues (10),
 axis_angle (11), hamilton (unit table from 11e), quaternions (11a–11g), transforms (12, 13,
-screw), counts ("Effort de calcul"), identities (exact checks under |n| = 1, |Q| = 1).
+screw), counts ("Effort de calcul"), identities (exact checks under |n| = 1, |Q| = 1), and,
+beyond the slides, euler (Euler angles, their rate Jacobian, gimbal lock) and kinematics
+(Ṙ Rᵀ = [ω]×, q̇ = ½ ω ⊗ q, Rodrigues as exp(θ[n]×) and its logarithm).
 :func:`derive_all` runs every derivation once.
 """
 
@@ -34,9 +36,33 @@ from .counts import (
 )
 from .display import latex, show
 from .elementary import angle_table, rot, rot_x, rot_y, rot_z, rotation_from_angles
+from .euler import (
+    EulerRates,
+    GimbalLock,
+    euler_matrix,
+    euler_rates_jacobian,
+    euler_symbols,
+    gimbal_lock,
+)
 from .frames import dcm, dcm_passive, dcm_symbolic, dot_symbol, project_onto_frame1
 from .hamilton import derive_unit_products, reduce_word, unit_table
-from .identities import equal_modulo, is_zero_modulo, unit_norm
+from .identities import equal_modulo, is_zero_modulo, trig_reduce, unit_norm
+from .kinematics import (
+    AngularVelocity,
+    ExpDerivation,
+    LogDerivation,
+    QuatRate,
+    angular_velocity,
+    exp_coefficients,
+    exp_derivation,
+    log_derivation,
+    quat_derivative,
+    quat_rate_derivation,
+    rate_symbols,
+    so3_log,
+    time_derivative,
+    vee,
+)
 from .quaternions import (
     matrix_symbols,
     product_terms,
@@ -67,10 +93,17 @@ from .transforms import (
 )
 
 __all__ = [
+    "AngularVelocity",
     "AxisAngle",
+    "EulerRates",
+    "ExpDerivation",
+    "GimbalLock",
+    "LogDerivation",
     "OpCount",
+    "QuatRate",
     "Screw",
     "angle_table",
+    "angular_velocity",
     "axis_angle_eq11",
     "compose",
     "cost_matrix_composition",
@@ -87,26 +120,36 @@ __all__ = [
     "derive_unit_products",
     "dot_symbol",
     "equal_modulo",
+    "euler_matrix",
+    "euler_rates_jacobian",
+    "euler_symbols",
+    "exp_coefficients",
+    "exp_derivation",
+    "gimbal_lock",
+    "homogeneous",
     "is_zero_modulo",
     "latex",
-    "homogeneous",
+    "log_derivation",
     "matrix_symbols",
     "product_terms",
     "project_onto_frame1",
     "pure",
     "quadratic_products",
     "quat_conjugate",
+    "quat_derivative",
     "quat_from_axis_angle",
     "quat_from_matrix_branches",
     "quat_from_matrix_sgn",
     "quat_norm_squared",
     "quat_product",
     "quat_product_slide",
+    "quat_rate_derivation",
     "quat_rotate",
     "quat_symbols",
     "quat_to_matrix",
     "quat_to_matrix_slide",
     "quaternion",
+    "rate_symbols",
     "reduce_word",
     "rodrigues",
     "rodrigues_derivation",
@@ -125,9 +168,13 @@ __all__ = [
     "singularity_examples",
     "skew",
     "slide_matrix",
+    "so3_log",
+    "time_derivative",
     "translation",
+    "trig_reduce",
     "unit_norm",
     "unit_table",
+    "vee",
 ]
 
 
@@ -176,5 +223,14 @@ def derive_all():
             "quaternion": cost_quaternion_rotate_vector(),
         },
         "cost_quaternion_to_matrix": cost_quaternion_to_matrix(),
+        "euler_zyx": euler_matrix(convention="ZYX"),
+        "euler_zyz": euler_matrix(convention="ZYZ"),
+        "euler_rates_zyx": euler_rates_jacobian(convention="ZYX"),
+        "euler_rates_zyz": euler_rates_jacobian(convention="ZYZ"),
+        "gimbal_lock_zyx": gimbal_lock("ZYX"),
+        "angular_velocity_rot_z": angular_velocity(rot_z(phi), [phi]),
+        "quaternion_rate": quat_rate_derivation(),
+        "exp_rodrigues": exp_derivation(axis, theta),
+        "log_rodrigues": log_derivation(axis, theta),
     }
     return results

@@ -73,3 +73,23 @@ def equal_modulo(a, b, constraints=()):
         if a.shape != b.shape:
             return False
     return is_zero_modulo(a - b, constraints)
+
+
+def trig_reduce(expr_or_matrix):
+    """The normal form of an expression (or of each matrix entry) modulo sin²u + cos²u = 1.
+
+    Expanded, with every sin u of power 2 or more rewritten through 1 − cos²u, so two
+    expressions equal under the Pythagorean identities get the same form, and an expression
+    that is zero under them becomes 0: e.g. sin²θ cos φ + cos²θ cos φ → cos φ. Polynomial in
+    the cos/sin of each argument (as :func:`is_zero_modulo`); arguments are not related.
+    """
+    if isinstance(expr_or_matrix, sp.MatrixBase):
+        return expr_or_matrix.applyfunc(trig_reduce)
+    expr = sp.expand(sp.sympify(expr_or_matrix))
+    (replaced,), _, replacements = _trig_as_symbols([expr])
+    symbols = list(replacements.values())
+    for c, s in zip(symbols[0::2], symbols[1::2], strict=True):
+        if replaced.has(s):
+            replaced = sp.expand(sp.rem(replaced, s**2 + c**2 - 1, s))
+    back = {symbol: function for function, symbol in replacements.items()}
+    return sp.expand(replaced.xreplace(back))
