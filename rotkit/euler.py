@@ -40,8 +40,9 @@ from rotkit.quaternions import quat_from_matrix
 
 #: A conversion is treated as exactly at gimbal lock when the middle angle is within this of
 #: the singular value: the matrix then determines the outer angles' split only to rounding,
-#: and setting the third to 0 changes the matrix by less than ~3e-14.
-LOCK_ANGLE = 1e-14
+#: and setting the third to 0 changes the matrix by less than ~3e-15 (a lock computed in
+#: floating point, e.g. with cos(π/2) = 6e-17, is within it).
+LOCK_ANGLE = 1e-15
 FRAMES = ("space", "body")
 
 
@@ -103,7 +104,7 @@ def matrix_to_euler(R, convention: str = "ZYX") -> np.ndarray:
     1 where it matters (Bernardes & Viollet 2022, the method SciPy uses): the middle angle
     from 2·atan2(‖(c, d)‖, ‖(a, b)‖), the outer ones from atan2(b, a) ± atan2(d, c). Near the
     lock one of the two atan2 loses digits, but only in the combination the matrix no longer
-    depends on. Only within ``LOCK_ANGLE`` = 1e-14 of the lock is the third angle set to 0
+    depends on. Only within ``LOCK_ANGLE`` = 1e-15 of the lock is the third angle set to 0
     (see the module docstring); SciPy snaps from 1e-7 on, which costs it ~1e-9 in the round
     trip there.
     """
@@ -178,7 +179,8 @@ def euler_rates_matrix(angles, convention: str = "ZYX", frame: str = "space") ->
     order = [0, 1, 2] if intrinsic else [2, 1, 0]
     ordered_axes = [axes[n] for n in order]
     frames = successive_frames(_factors(angles[..., order], ordered_axes), "body")
-    columns = [frames[n][..., :, ordered_axes[n]] for n in range(3)]
+    lead = angles.shape[:-1] + (3,)
+    columns = [np.broadcast_to(frames[n][..., :, ordered_axes[n]], lead) for n in range(3)]
     J = np.stack([columns[order.index(n)] for n in range(3)], axis=-1)
     if frame == "body":
         J = np.swapaxes(frames[3], -1, -2) @ J
