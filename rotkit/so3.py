@@ -19,24 +19,32 @@ from __future__ import annotations
 
 import numpy as np
 
+from rotkit._blocks import blockwise
 from rotkit._validate import MIN_AXIS_NORM, as_float_array, as_quaternion, as_vectors
-from rotkit.axis_angle import axis_angle, skew
+from rotkit.axis_angle import axis_angle
 
 #: Below this angle, sin θ/θ and (1 − cos θ)/θ² are taken from their Taylor series
 #: (the first omitted term, θ⁶/5040, is below 1e-28 there).
 SERIES_ANGLE = 1e-4
 
 
-def _exp_coefficients(theta: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """A = sin θ/θ and B = (1 − cos θ)/θ², exact to rounding at every θ ≥ 0, including 0."""
+def _exp_coefficients(theta: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """A = sin θ/θ, B = (1 − cos θ)/θ² and cos θ, exact to rounding at every θ ≥ 0, even 0.
+
+    From the half angle only (two transcendental calls): sin θ = 2 sin(θ/2) cos(θ/2),
+    1 − cos θ = 2 sin²(θ/2) (no cancellation at small θ), cos θ = 1 − 2 sin²(θ/2).
+    """
     small = theta < SERIES_ANGLE
-    t2 = theta * theta
     safe = np.where(small, 1.0, theta)
-    a = np.where(small, 1.0 - t2 / 6.0 + t2 * t2 / 120.0, np.sin(safe) / safe)
-    # 1 − cos θ = 2 sin²(θ/2): no cancellation at small θ.
-    half = np.sin(0.5 * safe) / safe
-    b = np.where(small, 0.5 - t2 / 24.0 + t2 * t2 / 720.0, 2.0 * half * half)
-    return a, b
+    s, c = np.sin(0.5 * theta), np.cos(0.5 * theta)
+    half = s / safe
+    a = 2.0 * c * half
+    b = 2.0 * half * half
+    if small.any():
+        t2 = theta[small] ** 2
+        a[small] = 1.0 - t2 / 6.0 + t2 * t2 / 120.0
+        b[small] = 0.5 - t2 / 24.0 + t2 * t2 / 720.0
+    return a, b, 1.0 - 2.0 * s * s
 
 
 def so3_exp(rotvec) -> np.ndarray:
@@ -48,11 +56,21 @@ def so3_exp(rotvec) -> np.ndarray:
     division by ‖v‖, no undefined axis). Equals ``rodrigues(v/‖v‖, ‖v‖)`` and SciPy's
     ``Rotation.from_rotvec(v).as_matrix()``; checked against ``scipy.linalg.expm`` in the tests.
     """
-    v = as_vectors(rotvec, 3, "rotvec")
-    theta = np.sqrt(np.einsum("...i,...i->...", v, v))
-    a, b = _exp_coefficients(theta)
-    K = skew(v)
-    return np.eye(3) + a[..., None, None] * K + b[..., None, None] * (K @ K)
+    return blockwise(_exp_rows, [(as_vectors(rotvec, 3, "rotvec"), 1)], (3, 3))
+
+
+def _exp_rows(v: np.ndarray) -> np.ndarray:
+    # [v]×² = v vᵀ − θ² I, so R = cos θ I + B v vᵀ + A [v]× entry by entry (no 3×3 products).
+    x, y, z = v.T
+    theta = np.sqrt(x * x + y * y + z * z)
+    a, b, c = _exp_coefficients(theta)
+    ax, ay, az = a * x, a * y, a * z
+    bxy, bxz, byz = b * x * y, b * x * z, b * y * z
+    R = np.empty((len(x), 3, 3))
+    R[:, 0, 0], R[:, 0, 1], R[:, 0, 2] = c + b * x * x, bxy - az, bxz + ay
+    R[:, 1, 0], R[:, 1, 1], R[:, 1, 2] = bxy + az, c + b * y * y, byz - ax
+    R[:, 2, 0], R[:, 2, 1], R[:, 2, 2] = bxz - ay, byz + ax, c + b * z * z
+    return R
 
 
 def so3_log(R) -> np.ndarray:

@@ -71,7 +71,8 @@ def test_textbook_zyx_angles_agree_away_from_the_lock():
 def test_so3_exp_series_coefficients_are_the_derived_ones():
     a, b = (lambdify([sym.exp_derivation().theta], c) for c in sym.exp_coefficients(6))
     theta = np.array([0.0, 1e-12, 1e-8, 5e-5, 9.99e-5, 1e-4, 1e-3, 0.5, 3.0, np.pi])
-    A, B = _exp_coefficients(theta)
+    A, B, C = _exp_coefficients(theta)
+    np.testing.assert_allclose(C, np.cos(theta), rtol=0, atol=4e-16)
     small = theta < 1e-4
     np.testing.assert_allclose(A[small], a(theta[small]), rtol=1e-15, atol=0)
     np.testing.assert_allclose(B[small], b(theta[small]), rtol=1e-15, atol=0)
