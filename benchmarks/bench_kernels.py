@@ -42,6 +42,10 @@ def inputs():
 def cases():
     qa, qb, sa, sb, v, R = inputs()
     ra = Rotation.from_quat(sa)
+    rng = np.random.default_rng(1)
+    e = rng.uniform(-np.pi, np.pi, size=(N, 3))
+    rv = rng.normal(size=(N, 3))
+    M = R + 1e-3 * rng.normal(size=(N, 3, 3))  # drifted off SO(3)
     return [
         (
             "compose quaternions",
@@ -79,7 +83,62 @@ def cases():
             lambda: Rotation.from_matrix(R).as_rotvec(),
             0.5,
         ),
+        (
+            "euler ZYX → matrix",
+            lambda: rotkit.euler_to_matrix(e, "ZYX"),
+            lambda: Rotation.from_euler("ZYX", e).as_matrix(),
+            0.5,
+        ),
+        (
+            "matrix → euler ZYX",
+            lambda: rotkit.matrix_to_euler(R, "ZYX"),
+            lambda: Rotation.from_matrix(R).as_euler("ZYX"),
+            0.5,
+        ),
+        (
+            "so3_exp (rotvec → matrix)",
+            lambda: rotkit.so3_exp(rv),
+            lambda: Rotation.from_rotvec(rv).as_matrix(),
+            0.5,
+        ),
+        (
+            "so3_log (matrix → rotvec)",
+            lambda: rotkit.so3_log(R),
+            lambda: Rotation.from_matrix(R).as_rotvec(),
+            0.5,
+        ),
+        (
+            "project_to_so3 (SciPy: from_matrix)",
+            lambda: rotkit.project_to_so3(M),
+            lambda: Rotation.from_matrix(M).as_matrix(),
+            0.5,
+        ),
+        (
+            "quat_derivative (SciPy: ω ⊗ q)",
+            lambda: rotkit.quat_derivative(qa, v),
+            lambda: pure_times(v, sa),
+            0.5,
+        ),
+        (
+            "exact step, quaternion",
+            lambda: rotkit.integrate_step(qa, v, 0.01, "exact"),
+            lambda: (Rotation.from_rotvec(0.01 * v) * Rotation.from_quat(sa)).as_quat(),
+            0.5,
+        ),
+        (
+            "exact step, matrix",
+            lambda: rotkit.integrate_step(R, v, 0.01, "exact"),
+            lambda: (Rotation.from_rotvec(0.01 * v) * Rotation.from_matrix(R)).as_matrix(),
+            0.5,
+        ),
     ]
+
+
+def pure_times(omega, q_scalar_last):
+    """½ {0, ω} ⊗ q with SciPy's quaternion product (its nearest operation to q̇)."""
+    pure = np.concatenate([omega, np.zeros((len(omega), 1))], axis=-1)
+    product = Rotation.from_quat(pure) * Rotation.from_quat(q_scalar_last)
+    return 0.5 * product.as_quat(canonical=False)
 
 
 def import_time():
