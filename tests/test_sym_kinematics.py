@@ -6,9 +6,9 @@ import sympy as sp
 from rotkit.sym import (
     angular_velocity,
     equal_modulo,
-    euler_matrix,
     euler_rates_jacobian,
     euler_symbols,
+    euler_to_matrix,
     exp_coefficients,
     exp_derivation,
     gimbal_lock,
@@ -39,16 +39,16 @@ def test_trig_reduce():
 
 
 def test_euler_matrices_are_the_products_of_elementary_rotations():
-    assert euler_matrix(convention="ZYX") == rot_z(psi) * rot_y(theta) * rot_x(phi)
-    assert euler_matrix(convention="ZYZ") == rot_z(alpha) * rot_y(beta) * rot_z(gamma)
+    assert euler_to_matrix(convention="ZYX") == rot_z(psi) * rot_y(theta) * rot_x(phi)
+    assert euler_to_matrix(convention="ZYZ") == rot_z(alpha) * rot_y(beta) * rot_z(gamma)
     # extrinsic = intrinsic with the sequence and the angles reversed
-    assert euler_matrix((phi, theta, psi), "xyz") == euler_matrix((psi, theta, phi), "ZYX")
+    assert euler_to_matrix((phi, theta, psi), "xyz") == euler_to_matrix((psi, theta, phi), "ZYX")
 
 
 @pytest.mark.parametrize("bad", ["ZY", "ZZX", "Zyx", "abc", "XYZX"])
 def test_bad_convention_refused(bad):
     with pytest.raises(ValueError, match="convention"):
-        euler_matrix(convention=bad)
+        euler_to_matrix(convention=bad)
 
 
 @pytest.mark.parametrize(
@@ -69,7 +69,7 @@ def test_R_dot_R_transpose_is_the_skew_of_omega(R, variables, omega):
 
 
 def test_body_and_space_omega_differ_by_R():
-    R = euler_matrix(convention="ZYX")
+    R = euler_to_matrix(convention="ZYX")
     space = angular_velocity(R, (psi, theta, phi), "space")
     body = angular_velocity(R, (psi, theta, phi), "body")
     assert space.is_skew and body.is_skew

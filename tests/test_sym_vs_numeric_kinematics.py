@@ -33,7 +33,7 @@ def angle_cases(convention):
 @pytest.mark.parametrize("convention", ["ZYX", "ZYZ"])
 def test_euler_to_matrix(convention):
     symbols = sym.euler_symbols(convention)
-    derived = lambdify(symbols, sym.euler_matrix(symbols, convention))
+    derived = lambdify(symbols, sym.euler_to_matrix(symbols, convention))
     angles = angle_cases(convention)
     expected = np.stack([np.asarray(derived(*a), dtype=float) for a in angles])
     np.testing.assert_allclose(rotkit.euler_to_matrix(angles, convention), expected, atol=TOL)
@@ -119,7 +119,7 @@ def test_quat_derivative(frame):
 def test_angular_velocity_of_euler_angles(frame):
     """ω of the derived Ṙ Rᵀ (Rᵀ Ṙ) equals the kernel's on the derived R and Ṙ."""
     symbols = sym.euler_symbols("ZYX")
-    velocity = sym.angular_velocity(sym.euler_matrix(symbols, "ZYX"), symbols, frame)
+    velocity = sym.angular_velocity(sym.euler_to_matrix(symbols, "ZYX"), symbols, frame)
     arguments = [*symbols, *velocity.rates]
     R_f = lambdify(arguments, velocity.R)
     R_dot_f = lambdify(arguments, velocity.R_dot)

@@ -39,9 +39,9 @@ from .elementary import angle_table, rot, rot_x, rot_y, rot_z, rotation_from_ang
 from .euler import (
     EulerRates,
     GimbalLock,
-    euler_matrix,
     euler_rates_jacobian,
     euler_symbols,
+    euler_to_matrix,
     gimbal_lock,
 )
 from .frames import dcm, dcm_passive, dcm_symbolic, dot_symbol, project_onto_frame1
@@ -120,9 +120,9 @@ __all__ = [
     "derive_unit_products",
     "dot_symbol",
     "equal_modulo",
-    "euler_matrix",
     "euler_rates_jacobian",
     "euler_symbols",
+    "euler_to_matrix",
     "exp_coefficients",
     "exp_derivation",
     "gimbal_lock",
@@ -223,8 +223,8 @@ def derive_all():
             "quaternion": cost_quaternion_rotate_vector(),
         },
         "cost_quaternion_to_matrix": cost_quaternion_to_matrix(),
-        "euler_zyx": euler_matrix(convention="ZYX"),
-        "euler_zyz": euler_matrix(convention="ZYZ"),
+        "euler_zyx": euler_to_matrix(convention="ZYX"),
+        "euler_zyz": euler_to_matrix(convention="ZYZ"),
         "euler_rates_zyx": euler_rates_jacobian(convention="ZYX"),
         "euler_rates_zyz": euler_rates_jacobian(convention="ZYZ"),
         "gimbal_lock_zyx": gimbal_lock("ZYX"),

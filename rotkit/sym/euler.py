@@ -5,11 +5,11 @@ liés au corps): R = R_1 R_2 R_3; lower case is extrinsic (fixed axes): R = R_3 
 angles are in the order of the letters. "ZYX" is yaw–pitch–roll (ψ, θ, φ),
 R = R_z(ψ) R_y(θ) R_x(φ); "ZYZ" is (α, β, γ), R = R_z(α) R_y(β) R_z(γ).
 
-- :func:`euler_matrix`: the product of the elementary rotations of :mod:`rotkit.sym.elementary`
+- :func:`euler_to_matrix`: the product of the elementary rotations of :mod:`rotkit.sym.elementary`
   by the rule of successive rotations (:func:`rotkit.sym.compose`).
 - :func:`euler_rates_jacobian`: J with ω = J · (angle rates), derived from Ṙ Rᵀ = [ω]×
   (:func:`rotkit.sym.kinematics.angular_velocity`), and its determinant: −cos θ for "ZYX",
-  sin β for "ZYZ", which vanishes at gimbal lock.
+  −sin β for "ZYZ", which vanishes at gimbal lock.
 - :func:`gimbal_lock`: at the singular middle angle the first and third axes align; the
   matrix depends on one combination of the outer angles only, J drops to rank 2, and its
   null space is the pair of rates that cancel. (DESIGN.md erratum 4: the slide's « Blocage
@@ -52,7 +52,7 @@ def euler_symbols(convention="ZYX"):
     return sp.symbols(names, real=True)
 
 
-def euler_matrix(angles=None, convention="ZYX"):
+def euler_to_matrix(angles=None, convention="ZYX"):
     """R (3x3) of the Euler angles (in the order of the letters): R_1 R_2 R_3 for an
     intrinsic (upper-case) convention, R_3 R_2 R_1 for an extrinsic one."""
     letters, intrinsic = _parse(convention)
@@ -64,7 +64,7 @@ def euler_matrix(angles=None, convention="ZYX"):
 @dataclass
 class EulerRates:
     """``angles``, ``rates`` (symbols), ``omega`` (3x1, linear in the rates), ``jacobian``
-    J = ∂ω/∂rates (3x3), ``det`` (reduced: −cos θ for "ZYX" and sin β for "ZYZ", either
+    J = ∂ω/∂rates (3x3), ``det`` (reduced: −cos θ for "ZYX" and −sin β for "ZYZ", either
     frame)."""
 
     angles: tuple
@@ -81,7 +81,7 @@ def euler_rates_jacobian(angles=None, convention="ZYX", frame="space"):
     (−sψ θ̇ + cψ cθ φ̇, cψ θ̇ + sψ cθ φ̇, ψ̇ − sθ φ̇); det J = −cos θ.
     """
     angles = euler_symbols(convention) if angles is None else tuple(angles)
-    velocity = angular_velocity(euler_matrix(angles, convention), angles, frame)
+    velocity = angular_velocity(euler_to_matrix(angles, convention), angles, frame)
     jacobian = velocity.omega.jacobian(velocity.rates)
     det = sp.factor(trig_reduce(jacobian.det()))
     return EulerRates(tuple(angles), velocity.rates, velocity.omega, jacobian, det)
@@ -117,11 +117,11 @@ def gimbal_lock(convention="ZYX", middle=None, frame="space"):
     proper = letters[0] == letters[2]
     middle = (sp.Integer(0) if proper else sp.pi / 2) if middle is None else sp.sympify(middle)
     first, mid, third = euler_symbols(convention)
-    matrix = euler_matrix((first, middle, third), convention)
+    matrix = euler_to_matrix((first, middle, third), convention)
     combination, same = None, False
     for sign in (1, -1):
         candidate = first + sign * third
-        reduced = euler_matrix((candidate, middle, 0), convention).applyfunc(sp.expand_trig)
+        reduced = euler_to_matrix((candidate, middle, 0), convention).applyfunc(sp.expand_trig)
         if trig_reduce(matrix - reduced) == sp.zeros(3):
             combination, same = candidate, True
             break
