@@ -166,7 +166,7 @@ def euler_rates_matrix(angles, convention: str = "ZYX", frame: str = "space") ->
     are in the order of the angles. Each column is the axis of one turn, in the position the
     turns before it (intrinsic) or after it (extrinsic) have put it: for "ZYX" (ψ, θ, φ),
     ω_space = ψ̇ z + θ̇ R_z(ψ) y + φ̇ R_z(ψ) R_y(θ) x. det J = −cos θ for "ZYX" and
-    det J = −sin β for "ZYZ" (derived in :mod:`rotkit.sym.kinematics`): J drops to rank 2 at
+    det J = −sin β for "ZYZ" (derived in :mod:`rotkit.sym.euler`): J drops to rank 2 at
     gimbal lock, where no angle rates give an ω along the missing direction and two rates
     give the same ω (the first and third axes are aligned).
     """
