@@ -3,7 +3,7 @@
 Beyond the slides (they stop at successive rotations, "Rotations successives" and "Rotation
 autour d'axes liés au corps"); built on that rule, :func:`rotkit.rotation_from_factors`.
 
-Conventions (DESIGN.md; the same strings as SciPy's ``Rotation.from_euler``):
+Conventions (docs/DESIGN.md; the same strings as SciPy's ``Rotation.from_euler``):
 
 - ``convention`` is three axis letters, consecutive ones different. **Upper case** ("ZYX",
   "ZYZ") is *intrinsic*: each turn is about an axis of the body as moved by the turns before
@@ -20,7 +20,7 @@ Conventions (DESIGN.md; the same strings as SciPy's ``Rotation.from_euler``):
 - Every other sequence of x, y, z works the same way (Tait–Bryan: three different letters,
   middle angle in [−π/2, π/2]; proper Euler: first = last, middle angle in [0, π]).
 
-Gimbal lock (DESIGN.md erratum 4: the slide's « Blocage de Cardan » names the axis/angle
+Gimbal lock (docs/DESIGN.md erratum 4: the slide's « Blocage de Cardan » names the axis/angle
 singularity; gimbal lock proper is this one). At the singular middle angle the first and
 third axes coincide and only the sum (or difference) of the outer angles is defined: at
 θ = +π/2, R_z(ψ) R_y(π/2) R_x(φ) depends only on ψ − φ. There :func:`matrix_to_euler` sets
@@ -35,7 +35,7 @@ from __future__ import annotations
 import numpy as np
 
 from rotkit._validate import as_rotation_matrix, as_vectors
-from rotkit.elementary import AXIS_NAMES, rotation_from_factors, successive_frames
+from rotkit.elementary import AXIS_NAMES, FRAMES, rotation_from_factors, successive_frames
 from rotkit.quaternions import quat_from_matrix
 
 #: A conversion is treated as exactly at gimbal lock when the middle angle is within this of
@@ -43,7 +43,6 @@ from rotkit.quaternions import quat_from_matrix
 #: and setting the third to 0 changes the matrix by less than ~3e-15 (a lock computed in
 #: floating point, e.g. with cos(π/2) = 6e-17, is within it).
 LOCK_ANGLE = 1e-15
-FRAMES = ("space", "body")
 
 
 def _parse(convention) -> tuple[list[int], bool]:
@@ -158,20 +157,20 @@ def _wrap(angles: np.ndarray) -> np.ndarray:
     return np.where(angles <= -np.pi, angles + two_pi, angles)
 
 
-def euler_rates_matrix(angles, convention: str = "ZYX", frame: str = "space") -> np.ndarray:
+def euler_rates_matrix(angles, convention: str = "ZYX", frame: str = "fixed") -> np.ndarray:
     """The Jacobian J(angles) with ω = J · (α̇1, α̇2, α̇3), (..., 3) → (..., 3, 3) (beyond the slides).
 
-    ``frame="space"``: ω in the fixed frame (repère fixe), [ω]× = Ṙ Rᵀ; ``frame="body"``:
-    ω in the body frame (axes liés au corps), [ω]× = Rᵀ Ṙ, so J_body = Rᵀ J_space. The rates
+    ``frame="fixed"``: ω in the fixed frame (repère fixe), [ω]× = Ṙ Rᵀ; ``frame="body"``:
+    ω in the body frame (axes liés au corps), [ω]× = Rᵀ Ṙ, so J_body = Rᵀ J_fixed. The rates
     are in the order of the angles. Each column is the axis of one turn, in the position the
     turns before it (intrinsic) or after it (extrinsic) have put it: for "ZYX" (ψ, θ, φ),
-    ω_space = ψ̇ z + θ̇ R_z(ψ) y + φ̇ R_z(ψ) R_y(θ) x. det J = −cos θ for "ZYX" and
+    ω_fixed = ψ̇ z + θ̇ R_z(ψ) y + φ̇ R_z(ψ) R_y(θ) x. det J = −cos θ for "ZYX" and
     det J = −sin β for "ZYZ" (derived in :mod:`rotkit.sym.euler`): J drops to rank 2 at
     gimbal lock, where no angle rates give an ω along the missing direction and two rates
     give the same ω (the first and third axes are aligned).
     """
     if frame not in FRAMES:
-        raise ValueError(f"frame: expected 'space' or 'body', got {frame!r}")
+        raise ValueError(f"frame: expected 'fixed' or 'body', got {frame!r}")
     axes, intrinsic = _parse(convention)
     angles = as_vectors(angles, 3, "angles")
     # The columns of the intrinsic order: turn n is about axis a_n of the frame after the

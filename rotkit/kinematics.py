@@ -1,15 +1,15 @@
 """Angular velocity, the quaternion rate, and one step of integration (beyond the slides).
 
-Conventions (DESIGN.md): active rotations; R(t) maps body coordinates to fixed ones,
+Conventions (docs/DESIGN.md): active rotations; R(t) maps body coordinates to fixed ones,
 V_fixed = R V_body; radians and seconds (any consistent unit of time); quaternions scalar
 first, products as :func:`rotkit.quat_multiply` (Q_M Q_L applies Q_L first).
 
 ``frame`` says in which frame ω is written:
 
-- ``"space"``: ω in the fixed frame (repère fixe): Ṙ = [ω]× R, i.e. [ω]× = Ṙ Rᵀ,
+- ``"fixed"``: ω in the fixed frame (repère fixe): Ṙ = [ω]× R, i.e. [ω]× = Ṙ Rᵀ,
   and q̇ = ½ {0, ω} ⊗ q;
 - ``"body"``: ω in the body frame (axes liés au corps): Ṙ = R [ω]×, i.e. [ω]× = Rᵀ Ṙ,
-  and q̇ = ½ q ⊗ {0, ω}. The two are related by ω_space = R ω_body.
+  and q̇ = ½ q ⊗ {0, ω}. The two are related by ω_fixed = R ω_body.
 
 Derived in :mod:`rotkit.sym.kinematics` (Ṙ Rᵀ is skew because R Rᵀ = I; q̇ = ½ ω ⊗ q from
 q(t + dt) = {1, ½ ω dt} ⊗ q(t)).
@@ -21,16 +21,16 @@ import numpy as np
 
 from rotkit._validate import as_float_array, as_quaternion, as_rotation_matrix, as_vectors
 from rotkit.axis_angle import skew
+from rotkit.elementary import FRAMES
 from rotkit.quaternions import quat_multiply
 from rotkit.so3 import SERIES_ANGLE, project_to_so3, quat_normalize, so3_exp, vee
 
-FRAMES = ("space", "body")
 METHODS = ("euler", "exact")
 
 
 def _check_frame(frame: str) -> None:
     if frame not in FRAMES:
-        raise ValueError(f"frame: expected 'space' or 'body', got {frame!r}")
+        raise ValueError(f"frame: expected 'fixed' or 'body', got {frame!r}")
 
 
 def _as_matrix(M, name: str) -> np.ndarray:
@@ -44,32 +44,32 @@ def _pure(omega: np.ndarray) -> np.ndarray:
     return np.concatenate([np.zeros(omega.shape[:-1] + (1,)), omega], axis=-1)
 
 
-def angular_velocity(R, R_dot, frame: str = "space") -> np.ndarray:
+def angular_velocity(R, R_dot, frame: str = "fixed") -> np.ndarray:
     """ω from a rotation R (..., 3, 3) and its time derivative Ṙ (..., 3, 3) → (..., 3).
 
-    ``frame="space"``: ω = vee(Ṙ Rᵀ); ``frame="body"``: ω = vee(Rᵀ Ṙ) (module docstring).
+    ``frame="fixed"``: ω = vee(Ṙ Rᵀ); ``frame="body"``: ω = vee(Rᵀ Ṙ) (module docstring).
     Differentiating R Rᵀ = I gives Ṙ Rᵀ + (Ṙ Rᵀ)ᵀ = 0: Ṙ Rᵀ is skew for a true derivative.
     The skew part is read, so a finite-difference Ṙ (with a small symmetric part) gives the
-    nearest ω. R must be a rotation (within 1e-6); Ṙ any finite 3×3; the two broadcast.
+    nearest ω. R must be a rotation (within TOL); Ṙ any finite 3×3; the two broadcast.
     """
     _check_frame(frame)
     R = as_rotation_matrix(R)
     R_dot = _as_matrix(R_dot, "R_dot")
     Rt = np.swapaxes(R, -1, -2)
-    return vee(R_dot @ Rt if frame == "space" else Rt @ R_dot)
+    return vee(R_dot @ Rt if frame == "fixed" else Rt @ R_dot)
 
 
-def quat_derivative(q, omega, frame: str = "space") -> np.ndarray:
+def quat_derivative(q, omega, frame: str = "fixed") -> np.ndarray:
     """q̇ of a quaternion q (..., 4) turning at ω (..., 3) → (..., 4).
 
-    ``frame="space"``: q̇ = ½ {0, ω} ⊗ q; ``frame="body"``: q̇ = ½ q ⊗ {0, ω} (Hamilton
+    ``frame="fixed"``: q̇ = ½ {0, ω} ⊗ q; ``frame="body"``: q̇ = ½ q ⊗ {0, ω} (Hamilton
     product, scalar first). Linear in q, so any finite q is accepted (a drifted one too), and
     q · q̇ = 0: the exact flow keeps ‖q‖.
     """
     _check_frame(frame)
     q = as_quaternion(q, unit=False)
     w = _pure(as_vectors(omega, 3, "omega"))
-    product = quat_multiply(w, q) if frame == "space" else quat_multiply(q, w)
+    product = quat_multiply(w, q) if frame == "fixed" else quat_multiply(q, w)
     return 0.5 * product
 
 
@@ -85,19 +85,19 @@ def _quat_exp(rotvec: np.ndarray) -> np.ndarray:
 
 
 def integrate_step(
-    state, omega, dt, method: str = "exact", frame: str = "space", normalize: bool = False
+    state, omega, dt, method: str = "exact", frame: str = "fixed", normalize: bool = False
 ) -> np.ndarray:
     """One step of Ṙ = [ω]× R (or q̇ = ½ ω ⊗ q) at constant ω over ``dt`` (beyond the slides).
 
     ``state``: rotation matrices (..., 3, 3) or quaternions (..., 4), told apart by shape;
-    ``omega`` (..., 3) in rad per unit of time, in ``frame`` ("space" or "body", module
+    ``omega`` (..., 3) in rad per unit of time, in ``frame`` ("fixed" or "body", module
     docstring); ``dt`` (...) a time step; all broadcast. Returns the new state, same kind.
 
-    ``method="euler"`` (explicit Euler): R + dt Ṙ, i.e. (I + dt[ω]×) R (space) or
+    ``method="euler"`` (explicit Euler): R + dt Ṙ, i.e. (I + dt[ω]×) R (fixed) or
     R (I + dt[ω]×) (body); q + dt q̇. It leaves SO(3): each step multiplies det R by
     1 + dt²‖ω‖² and ‖q‖ by √(1 + dt²‖ω‖²/4), so det R and ‖RᵀR − I‖ grow with the steps.
-    ``method="exact"``: the exact solution for constant ω, exp(dt[ω]×) R (space) or
-    R exp(dt[ω]×) (body) with :func:`rotkit.so3_exp`; q ← {cos(θ/2), sin(θ/2) n} ⊗ q (space)
+    ``method="exact"``: the exact solution for constant ω, exp(dt[ω]×) R (fixed) or
+    R exp(dt[ω]×) (body) with :func:`rotkit.so3_exp`; q ← {cos(θ/2), sin(θ/2) n} ⊗ q (fixed)
     or q ⊗ {…} (body), θ n = dt ω. It stays on SO(3) to rounding.
 
     ``normalize=True`` brings the result back afterwards: :func:`rotkit.project_to_so3` for a
@@ -117,7 +117,7 @@ def integrate_step(
             increment = np.eye(3) + skew(step)
         else:
             increment = so3_exp(step)
-        new = increment @ state if frame == "space" else state @ increment
+        new = increment @ state if frame == "fixed" else state @ increment
         return project_to_so3(new) if normalize else new
     if state.ndim >= 1 and state.shape[-1] == 4:
         if method == "euler":
@@ -126,7 +126,7 @@ def integrate_step(
             increment = _quat_exp(dt[..., None] * omega)
             new = (
                 quat_multiply(increment, state)
-                if frame == "space"
+                if frame == "fixed"
                 else quat_multiply(state, increment)
             )
         return quat_normalize(new) if normalize else new

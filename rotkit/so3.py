@@ -12,7 +12,7 @@ the group (numerical integration, rounding) back onto it.
 - :func:`project_to_so3`: the nearest rotation to any 3×3 matrix (SVD, det forced to +1).
 - :func:`quat_normalize`: q/‖q‖, the quaternion's way back to the unit sphere.
 
-Conventions (DESIGN.md): active rotations, right-hand rule, radians; quaternions scalar first.
+Conventions (docs/DESIGN.md): active rotations, right-hand rule, radians; quaternions scalar first.
 """
 
 from __future__ import annotations

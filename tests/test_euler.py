@@ -160,7 +160,7 @@ def test_rates_jacobian_matches_finite_differences(triple, rates):
         (lambda: matrix_to_euler(2 * np.eye(3)), ValueError, "orthogonal"),
         (lambda: matrix_to_euler(np.diag([1.0, 1, -1])), ValueError, "det"),
         (lambda: matrix_to_euler(np.eye(4)), ValueError, r"\(\.\.\., 3, 3\)"),
-        (lambda: euler_rates_matrix([1, 2, 3], frame="fixed"), ValueError, "'space' or 'body'"),
+        (lambda: euler_rates_matrix([1, 2, 3], frame="space"), ValueError, "'fixed' or 'body'"),
     ],
 )
 def test_refusals(call, error, words):

@@ -43,14 +43,14 @@ def test_space_and_body_omega(axis, theta, w):
     body = angular_velocity(R, skew(w) @ R, "body")
     np.testing.assert_allclose(space, w, atol=1e-14)
     np.testing.assert_allclose(R @ body, w, atol=1e-14)
-    np.testing.assert_allclose(angular_velocity(R, R @ skew(body), "space"), w, atol=1e-14)
+    np.testing.assert_allclose(angular_velocity(R, R @ skew(body), "fixed"), w, atol=1e-14)
 
 
 @given(unit_quaternions, axes)
 def test_quat_derivative_matches_R_dot(q, w):
     """q̇ = ½ ω ⊗ q gives, through R(q), Ṙ = [ω]× R; the body form gives R [ω_b]×."""
     h = 1e-6
-    for frame, expected in (("space", skew(w) @ quat_to_matrix(q)), ("body", None)):
+    for frame, expected in (("fixed", skew(w) @ quat_to_matrix(q)), ("body", None)):
         q_dot = quat_derivative(q, w, frame)
         assert abs(np.dot(q, q_dot)) < 1e-15  # the flow keeps ‖q‖
         R_dot = (quat_to_matrix(q + h * q_dot) - quat_to_matrix(q - h * q_dot)) / (2 * h)
@@ -65,13 +65,13 @@ def test_quat_derivative_vectorized_and_body_is_conjugated_space():
     q /= np.linalg.norm(q, axis=-1, keepdims=True)
     w = rng.normal(size=(5, 3))
     body = quat_derivative(q, w, "body")
-    # ω_space = R ω_body gives the same q̇
+    # ω_fixed = R ω_body gives the same q̇
     w_space = np.einsum("nij,nj->ni", quat_to_matrix(q), w)
-    np.testing.assert_allclose(quat_derivative(q, w_space, "space"), body, atol=1e-15)
+    np.testing.assert_allclose(quat_derivative(q, w_space, "fixed"), body, atol=1e-15)
     assert body.shape == (5, 4)
 
 
-def drift(method, state, frame="space", normalize=False):
+def drift(method, state, frame="fixed", normalize=False):
     for _ in range(STEPS):
         state = integrate_step(state, OMEGA, DT, method, frame, normalize)
     return state
@@ -93,7 +93,7 @@ def test_explicit_euler_drifts_off_SO3():
     assert np.isclose(q @ q, (1 + DT**2 * OMEGA @ OMEGA / 4) ** STEPS, rtol=1e-10)
 
 
-@pytest.mark.parametrize("frame", ["space", "body"])
+@pytest.mark.parametrize("frame", ["fixed", "body"])
 def test_exact_step_stays_on_SO3_and_is_exact(frame):
     R = drift("exact", np.eye(3), frame)
     det, orthogonality = defects(R)
@@ -116,11 +116,11 @@ def test_renormalised_euler_stays_on_SO3_but_lags():
 
 def test_body_step_on_a_rotated_start():
     R0 = rodrigues([1, 2, 3], 0.7)
-    step_space = integrate_step(R0, OMEGA, 0.5, "exact", "space")
+    step_space = integrate_step(R0, OMEGA, 0.5, "exact", "fixed")
     step_body = integrate_step(R0, R0.T @ OMEGA, 0.5, "exact", "body")
     np.testing.assert_allclose(step_space, step_body, atol=1e-15)
     q0 = quat_from_matrix(R0)
-    q1 = integrate_step(q0, OMEGA, 0.5, "exact", "space")
+    q1 = integrate_step(q0, OMEGA, 0.5, "exact", "fixed")
     np.testing.assert_allclose(quat_to_matrix(q1), step_space, atol=1e-15)
     q2 = integrate_step(q0, R0.T @ OMEGA, 0.5, "exact", "body")
     np.testing.assert_allclose(q1, q2, atol=1e-15)
@@ -144,7 +144,7 @@ def test_integrate_step_vectorized_and_tiny_steps():
     [
         (lambda: angular_velocity(2 * np.eye(3), np.zeros((3, 3))), ValueError, "orthogonal"),
         (lambda: angular_velocity(np.eye(3), np.zeros(3)), ValueError, r"\(\.\.\., 3, 3\)"),
-        (lambda: angular_velocity(np.eye(3), np.eye(3), "fixed"), ValueError, "'space'"),
+        (lambda: angular_velocity(np.eye(3), np.eye(3), "space"), ValueError, "'fixed'"),
         (lambda: quat_derivative([1, 0, 0], [1, 2, 3]), ValueError, r"\(\.\.\., 4\)"),
         (lambda: quat_derivative([1, 0, 0, 0], [1, 2]), ValueError, r"\(\.\.\., 3\)"),
         (lambda: integrate_step(np.eye(3), [1, 2, 3], 0.1, "rk4"), ValueError, "'euler'"),

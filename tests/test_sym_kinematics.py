@@ -60,7 +60,7 @@ def test_bad_convention_refused(bad):
     ],
 )
 def test_R_dot_R_transpose_is_the_skew_of_omega(R, variables, omega):
-    for frame in ("space", "body"):
+    for frame in ("fixed", "body"):
         velocity = angular_velocity(R, variables, frame)
         rate = velocity.rates[0]
         assert velocity.is_skew
@@ -70,7 +70,7 @@ def test_R_dot_R_transpose_is_the_skew_of_omega(R, variables, omega):
 
 def test_body_and_space_omega_differ_by_R():
     R = euler_to_matrix(convention="ZYX")
-    space = angular_velocity(R, (psi, theta, phi), "space")
+    space = angular_velocity(R, (psi, theta, phi), "fixed")
     body = angular_velocity(R, (psi, theta, phi), "body")
     assert space.is_skew and body.is_skew
     assert trig_reduce(space.omega - R * body.omega) == sp.zeros(3, 1)
@@ -117,12 +117,12 @@ def test_quaternion_rate_from_R_dot_R_transpose():
     rate = quat_rate_derivation()
     constraints = rate.constraints
     # Ṙ Rᵀ = [ω]× with ω the vector part of 2 q̇ ⊗ q*, on the unit sphere
-    assert equal_modulo(rate.W, skew(rate.omega_space), constraints)
+    assert equal_modulo(rate.W, skew(rate.omega_fixed), constraints)
     assert is_zero_modulo(rate.scalar_space, constraints)
-    # so q̇ = ½ {0, ω} ⊗ q, and in the body frame q̇ = ½ q ⊗ {0, ω_body}, ω_space = R ω_body
+    # so q̇ = ½ {0, ω} ⊗ q, and in the body frame q̇ = ½ q ⊗ {0, ω_body}, ω_fixed = R ω_body
     assert equal_modulo(rate.q_dot_space, rate.q_dot, constraints)
     assert equal_modulo(rate.q_dot_body, rate.q_dot, constraints)
-    assert equal_modulo(rate.omega_space, rate.R * rate.omega_body, constraints)
+    assert equal_modulo(rate.omega_fixed, rate.R * rate.omega_body, constraints)
 
 
 def test_exp_is_rodrigues_by_cayley_hamilton():

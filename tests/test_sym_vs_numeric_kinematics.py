@@ -39,7 +39,7 @@ def test_euler_to_matrix(convention):
     np.testing.assert_allclose(rotkit.euler_to_matrix(angles, convention), expected, atol=TOL)
 
 
-@pytest.mark.parametrize("frame", ["space", "body"])
+@pytest.mark.parametrize("frame", ["fixed", "body"])
 @pytest.mark.parametrize("convention", ["ZYX", "ZYZ", "xyz"])
 def test_euler_rates_matrix(convention, frame):
     rates = sym.euler_rates_jacobian(convention=convention, frame=frame)
@@ -104,7 +104,7 @@ def test_so3_log_is_the_derived_formula_away_from_0_and_pi():
         np.testing.assert_allclose(rotkit.so3_log(matrix), n * theta, atol=1e-12)
 
 
-@pytest.mark.parametrize("frame", ["space", "body"])
+@pytest.mark.parametrize("frame", ["fixed", "body"])
 def test_quat_derivative(frame):
     q, w = sym.quat_symbols("lambda"), sp.Matrix(sp.symbols("w_x w_y w_z", real=True))
     derived = lambdify([*q, *w], sym.quat_derivative(q, w, frame))
@@ -115,7 +115,7 @@ def test_quat_derivative(frame):
         np.testing.assert_allclose(got, np.ravel(derived(*qq, *ww)), atol=TOL)
 
 
-@pytest.mark.parametrize("frame", ["space", "body"])
+@pytest.mark.parametrize("frame", ["fixed", "body"])
 def test_angular_velocity_of_euler_angles(frame):
     """ω of the derived Ṙ Rᵀ (Rᵀ Ṙ) equals the kernel's on the derived R and Ṙ."""
     symbols = sym.euler_symbols("ZYX")

@@ -12,7 +12,7 @@ R = R_z(ψ) R_y(θ) R_x(φ); "ZYZ" is (α, β, γ), R = R_z(α) R_y(β) R_z(γ).
   −sin β for "ZYZ", which vanishes at gimbal lock.
 - :func:`gimbal_lock`: at the singular middle angle the first and third axes align; the
   matrix depends on one combination of the outer angles only, J drops to rank 2, and its
-  null space is the pair of rates that cancel. (DESIGN.md erratum 4: the slide's « Blocage
+  null space is the pair of rates that cancel. (docs/DESIGN.md erratum 4: the slide's « Blocage
   de Cardan » names the axis/angle singularity sin θ = 0; gimbal lock proper is this one.)
 """
 
@@ -74,8 +74,8 @@ class EulerRates:
     det: sp.Expr
 
 
-def euler_rates_jacobian(angles=None, convention="ZYX", frame="space"):
-    """Derive ω = J(angles) · (angle rates) from [ω]× = Ṙ Rᵀ (``"space"``) or Rᵀ Ṙ (``"body"``).
+def euler_rates_jacobian(angles=None, convention="ZYX", frame="fixed"):
+    """Derive ω = J(angles) · (angle rates) from [ω]× = Ṙ Rᵀ (``"fixed"``) or Rᵀ Ṙ (``"body"``).
 
     For "ZYX", space: ω = ψ̇ z + θ̇ R_z(ψ) y + φ̇ R_z(ψ) R_y(θ) x =
     (−sψ θ̇ + cψ cθ φ̇, cψ θ̇ + sψ cθ φ̇, ψ̇ − sθ φ̇); det J = −cos θ.
@@ -110,7 +110,7 @@ class GimbalLock:
     null_space: list
 
 
-def gimbal_lock(convention="ZYX", middle=None, frame="space"):
+def gimbal_lock(convention="ZYX", middle=None, frame="fixed"):
     """Show gimbal lock for ``convention`` at the singular ``middle`` angle (default: +π/2
     for Tait–Bryan, 0 for proper Euler angles)."""
     letters, _ = _parse(convention)

@@ -1,13 +1,13 @@
 """Angular velocity, the quaternion rate, and Rodrigues as exp/log (beyond the slides).
 
-Conventions (DESIGN.md): R maps body coordinates to fixed ones; ω in the fixed frame
-("space"): Ṙ = [ω]× R; in the body frame ("body", axes liés au corps): Ṙ = R [ω]×.
+Conventions (docs/DESIGN.md): R maps body coordinates to fixed ones; ω in the fixed frame
+("fixed"): Ṙ = [ω]× R; in the body frame ("body", axes liés au corps): Ṙ = R [ω]×.
 Quaternions scalar first, Q_M Q_L applies Q_L first.
 
 - :func:`angular_velocity`: Ṙ Rᵀ (or Rᵀ Ṙ) of a matrix of symbols, reduced modulo
   sin² + cos² = 1; it comes out skew, and ω is read off it. For R = R_z(ψ): ω = ψ̇ z.
 - :func:`quat_rate_derivation`: from R(q), Ṙ Rᵀ = [ω]× with ω the vector part of 2 q̇ ⊗ q*,
-  whose scalar part 2 q·q̇ is 0 on the unit sphere, so q̇ = ½ {0, ω} ⊗ q (space) and
+  whose scalar part 2 q·q̇ is 0 on the unit sphere, so q̇ = ½ {0, ω} ⊗ q (fixed) and
   q̇ = ½ q ⊗ {0, ω_body} (body).
 - :func:`exp_derivation`: exp(θ[n]×) = I + sin θ [n]× + (1 − cos θ)[n]×², Rodrigues (10),
   from the series and Cayley–Hamilton ([n]×³ = −[n]× for |n| = 1).
@@ -23,7 +23,7 @@ from .identities import trig_reduce
 from .quaternions import pure, quat_conjugate, quat_product, quat_to_matrix, quaternion
 from .rodrigues import rodrigues_slide, skew
 
-FRAMES = ("space", "body")
+FRAMES = ("fixed", "body")
 
 
 def vee(W):
@@ -48,7 +48,7 @@ def time_derivative(expr, variables, rates):
 
 @dataclass
 class AngularVelocity:
-    """``R``, ``R_dot``, ``W`` = Ṙ Rᵀ (space) or Rᵀ Ṙ (body) reduced, ``is_skew`` (W + Wᵀ
+    """``R``, ``R_dot``, ``W`` = Ṙ Rᵀ (fixed) or Rᵀ Ṙ (body) reduced, ``is_skew`` (W + Wᵀ
     reduces to 0), ``omega`` = vee(W), ``rates`` (the symbols of the variables' rates)."""
 
     R: sp.Matrix
@@ -59,20 +59,20 @@ class AngularVelocity:
     rates: list
 
 
-def angular_velocity(R, variables, frame="space", rates=None):
+def angular_velocity(R, variables, frame="fixed", rates=None):
     """Derive ω of a rotation matrix R(variables) whose variables move at ``rates``.
 
-    ``frame="space"``: W = Ṙ Rᵀ; ``"body"``: W = Rᵀ Ṙ. Both are skew because R Rᵀ = I
+    ``frame="fixed"``: W = Ṙ Rᵀ; ``"body"``: W = Rᵀ Ṙ. Both are skew because R Rᵀ = I
     (differentiate it: Ṙ Rᵀ + R Ṙᵀ = 0), which the reduction modulo sin² + cos² = 1 shows
     (``is_skew``). Trigonometric R only (rotations built from R_x, R_y, R_z, Rodrigues).
     """
     if frame not in FRAMES:
-        raise ValueError(f"frame must be 'space' or 'body', not {frame!r}")
+        raise ValueError(f"frame must be 'fixed' or 'body', not {frame!r}")
     R = as_square(R, 3)
     variables = list(variables)
     rates = rate_symbols(variables) if rates is None else list(rates)
     R_dot = time_derivative(R, variables, rates)
-    W = trig_reduce(R_dot * R.T if frame == "space" else R.T * R_dot)
+    W = trig_reduce(R_dot * R.T if frame == "fixed" else R.T * R_dot)
     is_skew = trig_reduce(W + W.T) == sp.zeros(3)
     return AngularVelocity(R, R_dot, W, is_skew, vee(W), rates)
 
@@ -82,7 +82,7 @@ class QuatRate:
     """The derivation of q̇ = ½ ω ⊗ q.
 
     ``q``, ``q_dot``: symbols; ``constraints``: |q|² − 1 and q·q̇ (the derivative of
-    |q|² = 1); ``R`` = R(q), ``W`` = Ṙ Rᵀ (unreduced); ``omega_space`` = vector part of
+    |q|² = 1); ``R`` = R(q), ``W`` = Ṙ Rᵀ (unreduced); ``omega_fixed`` = vector part of
     2 q̇ ⊗ q*, ``omega_body`` = vector part of 2 q* ⊗ q̇; ``scalar_space`` = scalar part of
     2 q̇ ⊗ q* (= 2 q·q̇, zero under the constraints); ``q_dot_space`` = ½ {0, ω} ⊗ q and
     ``q_dot_body`` = ½ q ⊗ {0, ω_body}, both equal to q̇ under the constraints.
@@ -93,7 +93,7 @@ class QuatRate:
     constraints: list
     R: sp.Matrix
     W: sp.Matrix
-    omega_space: sp.Matrix
+    omega_fixed: sp.Matrix
     omega_body: sp.Matrix
     scalar_space: sp.Expr
     q_dot_space: sp.Matrix
@@ -106,13 +106,13 @@ def quat_symbols_dot(name="lambda"):
 
 
 def quat_rate_derivation(q=None, q_dot=None):
-    """Derive q̇ = ½ {0, ω} ⊗ q (space) and ½ q ⊗ {0, ω} (body) from R(q) and Ṙ Rᵀ = [ω]×.
+    """Derive q̇ = ½ {0, ω} ⊗ q (fixed) and ½ q ⊗ {0, ω} (body) from R(q) and Ṙ Rᵀ = [ω]×.
 
     Why: differentiate |q|² = 1: q·q̇ = 0, so 2 q̇ ⊗ q* is a pure quaternion {0, ω}; then
     q̇ = ½ {0, ω} ⊗ q (multiply on the right by q, q* ⊗ q = 1). That this ω is the angular
     velocity, [ω]× = Ṙ Rᵀ for R = R(q), is the identity the tests check modulo the two
     constraints (``rotkit.sym.equal_modulo``). Equivalently, q(t + dt) = {1, ½ ω dt} ⊗ q(t)
-    to first order: a small turn ω dt applied after q (space) or before it (body).
+    to first order: a small turn ω dt applied after q (fixed) or before it (body).
     """
     q = quaternion(sp.Matrix(sp.symbols("lambda_0:4", real=True)) if q is None else q)
     q_dot = quat_symbols_dot() if q_dot is None else quaternion(q_dot)
@@ -122,27 +122,27 @@ def quat_rate_derivation(q=None, q_dot=None):
     W = (R_dot * R.T).applyfunc(sp.expand)
     space = quat_product(2 * q_dot, quat_conjugate(q))
     body = quat_product(quat_conjugate(q), 2 * q_dot)
-    omega_space, omega_body = space[1:, 0], body[1:, 0]
+    omega_fixed, omega_body = space[1:, 0], body[1:, 0]
     return QuatRate(
         q,
         q_dot,
         constraints,
         R,
         W,
-        omega_space,
+        omega_fixed,
         omega_body,
         space[0],
-        quat_derivative(q, omega_space, "space"),
+        quat_derivative(q, omega_fixed, "fixed"),
         quat_derivative(q, omega_body, "body"),
     )
 
 
-def quat_derivative(q, omega, frame="space"):
-    """q̇ = ½ {0, ω} ⊗ q (``"space"``) or ½ q ⊗ {0, ω} (``"body"``), 4x1, expanded."""
+def quat_derivative(q, omega, frame="fixed"):
+    """q̇ = ½ {0, ω} ⊗ q (``"fixed"``) or ½ q ⊗ {0, ω} (``"body"``), 4x1, expanded."""
     if frame not in FRAMES:
-        raise ValueError(f"frame must be 'space' or 'body', not {frame!r}")
+        raise ValueError(f"frame must be 'fixed' or 'body', not {frame!r}")
     q, w = quaternion(q), pure(omega)
-    product = quat_product(w, q) if frame == "space" else quat_product(q, w)
+    product = quat_product(w, q) if frame == "fixed" else quat_product(q, w)
     return (product / 2).applyfunc(sp.expand)
 
 
