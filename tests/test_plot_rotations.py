@@ -111,12 +111,12 @@ def test_steps_slider_performs_the_sequences_side_by_side():
     ],
 )
 def test_partial_frames_of_the_slider(progress, expected):
-    got = plot._partial_frame([("z", QUARTER), ("y", QUARTER)], "fixed", progress)
+    got = plot.widgets._partial_frame([("z", QUARTER), ("y", QUARTER)], "fixed", progress)
     assert np.allclose(got, expected)
 
 
 def test_body_slider_panel_follows_body_axes():
-    got = plot._partial_frame([("z", QUARTER), ("y", QUARTER)], "body", 2.0)
+    got = plot.widgets._partial_frame([("z", QUARTER), ("y", QUARTER)], "body", 2.0)
     assert np.allclose(got, rk.rot_z(QUARTER) @ rk.rot_y(QUARTER))
 
 
