@@ -180,7 +180,8 @@ def cost_figure(timings: dict, count: int):
         color=["tab:blue", "tab:orange"] * ((len(names) + 1) // 2),
     )
     ax.invert_yaxis()
-    ax.set_xlabel(f"ns per rotation (N = {count:,}, this machine)".replace(",", " "))
+    thousands = f"{count:,}".replace(",", " ")
+    ax.set_xlabel(f"ns per rotation (N = {thousands}, this machine)")
     ax.set_title("Effort de calcul, measured: matrices (blue) and quaternions (orange)")
     fig.tight_layout()
     return fig
