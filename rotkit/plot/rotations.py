@@ -49,7 +49,11 @@ def steps_figure(
     size: float = 2.9,
     suptitle: str | None = None,
 ):
-    """The frame before and after each step of successive rotations, one panel per step.
+    """The frame before and after each step of successive rotations, one panel per step
+    (slides "Rotations successives", "Rotation autour d'axes liés au corps", Exercices
+    3.2–3.4). ``factors``: ``[(axis, angle), ...]`` in the order performed, axis "x"/"y"/"z"
+    or (3,), angle in rad; ``frame``: "fixed" (R = R_n ⋯ R_1) or "body" (R = R_1 ⋯ R_n),
+    composed by :func:`rotkit.elementary.successive_frames`.
 
     Panel 0 is the start; panel k shows the frame before step k faintly, the frame after it
     in full colour (its axes primed k times: x', x'', ...), the axis of the turn (dashed;
@@ -141,7 +145,8 @@ def rotation_2d_3d_figure(
 
 
 def active_passive_figure(theta: float = np.radians(45), v=(1.1, 0.35)):
-    """Active and passive, seen from the tip of z (a rotation by θ about z).
+    """Active and passive (slide "Transformation passive"), seen from the tip of z (a
+    rotation by θ about z, R (2, 2) of its x–y block; ``v`` (2,)).
 
     Left, active: the vector V is turned into R V, in the same frame {1}. Right, passive:
     V stays where it is and the frame is turned, {1} → {2}; V's coordinates in {2} are
@@ -221,8 +226,10 @@ def axis_angles_figure(theta: float = np.radians(30)):
 def axis_rotation_figure(
     axis, angle: float, title: str | None = None, axis_label: str = "n", limit: float = 1.3
 ):
-    """A rotation by ``angle`` about ``axis`` through the origin: the frame before (faint)
-    and after, the axis, and the arcs of the tips. Returns the figure."""
+    """A rotation by ``angle`` (rad) about ``axis`` (3,) through the origin, e.g. the axis and
+    angle (11) of Exercice 3.2's result (slide "Application de (11) à l'ex. 3.2"): the frame
+    before (faint) and after (R = Rodrigues (10)), the axis, and the arcs of the tips.
+    Returns the figure."""
     n = as_axis(axis)
     R = rodrigues(n, float(angle))
     ax = axes3d(limit=limit, title=title, figsize=(5.0, 5.0))
@@ -236,8 +243,10 @@ def axis_rotation_figure(
 
 
 def rodrigues_figure(axis=(0.15, 0.1, 1.0), angle: float = np.radians(110), v=(1.0, 0.2, 0.7)):
-    """The derivation of (10): v = v∥ + v⊥ along and across the unit axis n; v⊥ turns by θ
-    in the plane ⟂ n, towards n × v⊥: v' = v∥ + cos θ v⊥ + sin θ (n × v). Returns the figure."""
+    """Slide "Passage Axe/Angle => Matrice de cos. dir.", the derivation of (10), for
+    ``axis`` (3,), ``angle`` (rad), ``v`` (3,): v = v∥ + v⊥ along and across the unit axis
+    n; v⊥ turns by θ in the plane ⟂ n, towards n × v⊥: v' = v∥ + cos θ v⊥ + sin θ (n × v).
+    Returns the figure."""
     n = as_axis(axis)
     v = as_vectors(v, 3, "v")
     par = np.dot(n, v) * n
@@ -266,7 +275,8 @@ def rodrigues_figure(axis=(0.15, 0.1, 1.0), angle: float = np.radians(110), v=(1
 
 
 def conversion_error_figure(offsets, near_zero: dict, near_pi: dict, floor: float = 1e-17):
-    """The error of matrix → axis/angle conversions against the angle, near 0 and near 180°.
+    """The error of matrix → axis/angle conversions against the angle, near 0 and near 180°
+    (slide "Utilisation de la relation (11)"; DESIGN erratum 6: (11) keeps half the digits).
 
     ``offsets``: distances from the singular angle (θ for the left panel, π − θ for the
     right), positive; ``near_zero``/``near_pi``: ``{label: errors}`` of the same length.
