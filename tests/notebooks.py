@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import os
 import time
+from contextlib import contextmanager
 from pathlib import Path
 
 import nbformat
@@ -27,8 +29,28 @@ def is_graded_test(cell) -> bool:
     return cell.cell_type == "code" and meta.get("grade", False) and not meta.get("solution", False)
 
 
-def execute(path: Path, allow_errors: bool = False):
-    """Run a notebook top to bottom in its own folder; returns (notebook, seconds)."""
+@contextmanager
+def student_env(student: str | None):
+    """ROTKIT_STUDENT set to ``student`` (unset for None) for the kernels started inside."""
+    saved = os.environ.pop("ROTKIT_STUDENT", None)
+    if student is not None:
+        os.environ["ROTKIT_STUDENT"] = student
+    try:
+        yield
+    finally:
+        os.environ.pop("ROTKIT_STUDENT", None)
+        if saved is not None:
+            os.environ["ROTKIT_STUDENT"] = saved
+
+
+#: The student the notebook tests run as unless they say otherwise (any id: a test of many
+#: ids is in tests/test_variants_notebooks.py).
+DEFAULT_STUDENT = "100001"
+
+
+def execute(path: Path, allow_errors: bool = False, student: str | None = DEFAULT_STUDENT):
+    """Run a notebook top to bottom in its own folder, as ``student`` (the grader's way of
+    saying whose variant: ``ROTKIT_STUDENT``); returns (notebook, seconds)."""
     nb = nbformat.read(path, as_version=4)
     client = NotebookClient(
         nb,
@@ -38,7 +60,8 @@ def execute(path: Path, allow_errors: bool = False):
         resources={"metadata": {"path": str(path.parent)}},
     )
     start = time.perf_counter()
-    client.execute()
+    with student_env(student):
+        client.execute()
     return nb, time.perf_counter() - start
 
 
