@@ -44,23 +44,31 @@ clean-venv:
 	rm -rf $(VENV)
 
 # --- class grading (rotkit.classroom) ---
-# make release | make collect ZIP=download.zip [ASSIGNMENT=rotations] [REGEXP=...] |
-# make grade [GRADE_ARGS="--force -j 8 rotations"] | make grades-csv.  See rotkit/classroom/README.md.
+# make release | make collect ZIP=download.zip [ASSIGNMENT=rotations] [ROSTER=worksheet.csv]
+# [LMS=moodle|canvas] [ID_COLUMN=...] [REGEXP=...] | make grade [GRADE_ARGS="--force -j 8 rotations"] |
+# make grades-csv [LMS=moodle|canvas ROSTER=... [ASSIGNMENT=...]] |
+# make feedback-zip ROSTER=worksheet.csv [ASSIGNMENT=...].  See rotkit/classroom/README.md.
 GRADE_ARGS ?=
 CLASSROOM := $(BIN)/python -m rotkit.classroom
 
-.PHONY: release collect grade grades-csv
+.PHONY: release collect grade grades-csv feedback-zip
+LMS_ARGS = $(if $(ROSTER),--roster "$(ROSTER)") $(if $(ID_COLUMN),--id-column "$(ID_COLUMN)")
 
 release: $(STAMP)
 	$(CLASSROOM) release
 
 collect: $(STAMP)
 	@test -n "$(ZIP)" || { echo "usage: make collect ZIP=download.zip [ASSIGNMENT=name]"; exit 1; }
-	$(CLASSROOM) collect "$(ZIP)" $(ASSIGNMENT) $(if $(REGEXP),--regexp '$(REGEXP)')
+	$(CLASSROOM) collect "$(ZIP)" $(ASSIGNMENT) $(if $(REGEXP),--regexp '$(REGEXP)') \
+		$(if $(LMS),--lms $(LMS)) $(LMS_ARGS)
 
 grade: $(STAMP)
 	$(CLASSROOM) grade $(GRADE_ARGS)
 
 grades-csv: $(STAMP)
-	$(CLASSROOM) export
+	$(CLASSROOM) export $(if $(LMS),--lms $(LMS) $(LMS_ARGS) $(ASSIGNMENT))
+
+feedback-zip: $(STAMP)
+	@test -n "$(ROSTER)" || { echo "usage: make feedback-zip ROSTER=moodle-worksheet.csv [ASSIGNMENT=name]"; exit 1; }
+	$(CLASSROOM) feedback-zip $(ASSIGNMENT) $(LMS_ARGS)
 # --- end class grading ---

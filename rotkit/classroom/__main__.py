@@ -1,4 +1,5 @@
-"""``python -m rotkit.classroom {release,grade,collect,export}``: the instructor's commands.
+"""``python -m rotkit.classroom {release,grade,collect,export,feedback-zip}``: the instructor's
+commands.
 
 Run from the course folder (or pass ``--root``). ``--db-url`` (or ``ROTKIT_DB_URL``) points the
 gradebook at PostgreSQL; the default is nbgrader's SQLite ``gradebook.db`` in the course.
@@ -8,8 +9,9 @@ from __future__ import annotations
 
 import argparse
 import sys
+from pathlib import Path
 
-from . import collect, course, pipeline
+from . import collect, course, lms, pipeline
 
 
 def main(argv=None) -> int:
@@ -34,9 +36,29 @@ def main(argv=None) -> int:
     c.add_argument("zip")
     c.add_argument("assignment", nargs="?", default=None)
     c.add_argument("--regexp", default=None, help="named regexp of the file names")
+    c.add_argument("--roster", default=None, help=ROSTER_HELP)
+    c.add_argument(
+        "--lms", choices=lms.LMS_NAMES, default=None, help="the zip's LMS (default: guessed)"
+    )
+    c.add_argument("--id-column", default=None, help=ID_HELP)
 
     e = sub.add_parser("export", help="grades.csv from the gradebook (nbgrader's columns)")
     e.add_argument("--to", default=None)
+    e.add_argument(
+        "--lms",
+        choices=lms.LMS_NAMES,
+        default=None,
+        help="moodle: the grading worksheet to upload; canvas: the gradebook import CSV",
+    )
+    e.add_argument("--roster", default=None, help=ROSTER_HELP)
+    e.add_argument("--id-column", default=None, help=ID_HELP)
+    e.add_argument("assignments", nargs="*", help="moodle: the worksheet's assignment")
+
+    f = sub.add_parser("feedback-zip", help="feedback files as a zip for Moodle's bulk upload")
+    f.add_argument("assignment", nargs="?", default=None)
+    f.add_argument("--roster", required=True, help=ROSTER_HELP)
+    f.add_argument("--id-column", default=None, help=ID_HELP)
+    f.add_argument("--to", default=None)
 
     args = p.parse_args(argv)
     if args.cmd == "release":
@@ -66,17 +88,82 @@ def main(argv=None) -> int:
         return 1 if result["errors"] else 0
     if args.cmd == "collect":
         cfg = course.load_config(args.root, args.db_url)
-        done = collect.collect(cfg, args.zip, args.assignment, args.regexp)
+        done = collect.collect(
+            cfg, args.zip, args.assignment, args.regexp, args.roster, args.lms, args.id_column
+        )
         for student, path in done:
             print(f"{student}: {path}")
-        print(f"{len(done)} submissions collected")
-        return 0
+        for note in done.notes:
+            print(f"note: {note}")
+        for problem in done.problems:
+            print(f"NOT COLLECTED: {problem}")
+        print(
+            f"{len(done)} files collected for {len({s for s, _ in done})} students"
+            + (
+                f"; {len(done.problems)} files not collected (listed above)"
+                if done.problems
+                else ""
+            )
+        )
+        return 1 if done.problems else 0
     if args.cmd == "export":
+        if args.lms:
+            return _export_lms(args)
         opts = pipeline.Options(root=args.root, db_url=args.db_url)
         w = pipeline.Writer(opts)
         print(w.export(args.to or str(w.root / "grades.csv")))
         return 0
+    if args.cmd == "feedback-zip":
+        cfg = course.load_config(args.root, args.db_url)
+        cd = course.coursedir(cfg)
+        a = collect.pick_assignment(cd, args.assignment, args.roster)
+        roster = lms.read_roster(args.roster, lms.MOODLE, args.id_column)
+        folder = cd.format_path(cd.feedback_directory, "{student}", a)
+        to = args.to or str(Path(cd.root) / f"moodle-feedback-{a}.zip")
+        r = lms.moodle_feedback_zip(roster, folder, to)
+        for s in r["no_feedback"]:
+            print(f"note: {s}: no feedback files for {a}")
+        print(f"{len(r['files'])} feedback files: {r['path']}")
+        return 0
     return 2
+
+
+ROSTER_HELP = (
+    "the LMS's roster export: Moodle's grading worksheet of the assignment, or Canvas's "
+    "gradebook export; students are matched by their LMS id"
+)
+ID_HELP = (
+    "the roster column that gives the course's student id (default: Moodle 'ID number', "
+    "'Username', 'Email address'; Canvas 'SIS Login ID', 'SIS User ID', 'ID')"
+)
+
+
+def _export_lms(args) -> int:
+    if not args.roster:
+        raise SystemExit(f"--lms {args.lms} needs --roster (ROSTER=): the LMS's own export")
+    cfg = course.load_config(args.root, args.db_url)
+    cd = course.coursedir(cfg)
+    roster = lms.read_roster(args.roster, args.lms, args.id_column)
+    if args.lms == lms.MOODLE:
+        if len(args.assignments) > 1:
+            raise SystemExit("a Moodle worksheet belongs to one assignment: name one")
+        a = collect.pick_assignment(cd, (args.assignments or [None])[0], args.roster)
+        to = args.to or str(Path(cd.root) / f"moodle-grades-{a}.csv")
+        r = lms.moodle_worksheet(roster, a, lms.read_grades(cfg, a), to)
+        graded = len(r["written"])
+    else:
+        names = args.assignments or course.source_assignments(cd)
+        to = args.to or str(Path(cd.root) / "canvas-grades.csv")
+        r = lms.canvas_csv(roster, {a: lms.read_grades(cfg, a) for a in names}, to)
+        for a, col in r["columns"].items():
+            print(f"{a} → Canvas column {col!r}")
+        graded = len(roster.students) * len(names) - len(r["ungraded"])
+    for s in r["ungraded"]:
+        print(f"note: no grade for {s if isinstance(s, str) else ' in '.join(s)}: left empty")
+    for s in r["not_in_roster"]:
+        print(f"NOT EXPORTED: {s} is graded but not in the roster {args.roster}")
+    print(f"{graded} grades written: {r['path']}")
+    return 1 if r["not_in_roster"] else 0
 
 
 if __name__ == "__main__":
