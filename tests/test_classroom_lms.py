@@ -277,9 +277,11 @@ def test_moodle_feedback_zip_layout(tmp_path):
 # --------------------------------------------------------------------------- the real course
 
 
-def test_moodle_download_to_worksheet_end_to_end(tmp_path):
+def test_lms_download_to_upload_files_end_to_end(tmp_path):
     """Two Moodle downloads of the real course (the solutions for Élodie, the blank release
-    for Ann) → collect → ``python -m rotkit.classroom grade`` → the worksheets to upload."""
+    for Ann) → collect → ``python -m rotkit.classroom grade`` → the worksheets and feedback
+    zips to upload; the same students' Canvas downloads collect to the same files, and the
+    Canvas import CSV carries the same grades."""
     from tests.notebooks import RELEASE, ROOT, SOLUTIONS
 
     root = tmp_path / "course"
@@ -313,6 +315,35 @@ def test_moodle_download_to_worksheet_end_to_end(tmp_path):
         zpath = _zip(root.parent / f"ROT101-{assignment}-77.zip", members)
         assert cli.main(["--root", str(root), "collect", str(zpath), "--roster", str(sheet)]) == 0
 
+    # Canvas: one gradebook export, a submissions zip per assignment, user ids 5001/5002
+    gradebook = root.parent / "2026-12-14T2200_Grades-ROT101.csv"
+    gradebook.write_text(
+        "Student,ID,SIS User ID,SIS Login ID,Section,Rotations (9101),Quaternions (9102)\n"
+        "    Points Possible,,,,,20.00,20.00\n"
+        '"Dupré, Élodie",5001,,e.dupre@uni.example,ROT101,,\n'
+        '"Lee, Ann",5002,,ann.lee@uni.example,ROT101,,\n',
+        encoding="utf-8",
+    )
+    canvas_root = tmp_path / "canvas-course"
+    canvas_root.mkdir()
+    shutil.copy(ROOT / "nbgrader_config.py", canvas_root)
+    shutil.copytree(SOLUTIONS, canvas_root / "solutions")
+    for k, assignment in enumerate(numbers):
+        members = [
+            (f"{prefix}_{uid}_{7000 + 10 * k + i}_{nb.name}", nb.read_text(), EARLY)
+            for uid, prefix, folder in (
+                ("5001", "dupréélodie", SOLUTIONS),
+                ("5002", "leeann_late", RELEASE),
+            )
+            for i, nb in enumerate(sorted((folder / assignment).glob("*.ipynb")))
+        ]
+        zpath = _zip(tmp_path / f"rot101-{assignment}-submissions.zip", members)
+        args = ["--root", str(canvas_root), "collect", str(zpath), assignment]
+        assert cli.main([*args, "--roster", str(gradebook)]) == 0
+    for path in (canvas_root / "submitted").rglob("*.ipynb"):
+        rel = path.relative_to(canvas_root)
+        assert path.read_text() == (root / rel).read_text(), rel
+
     run = subprocess.run(
         [sys.executable, "-m", "rotkit.classroom", "--root", str(root), "grade", "-j", "2"],
         capture_output=True,
@@ -338,3 +369,12 @@ def test_moodle_download_to_worksheet_end_to_end(tmp_path):
             names = z.namelist()
         assert f"Élodie Dupré_{pe}_assignsubmission_file_/" in "".join(names)
         assert len(names) == 2 * len(list((SOLUTIONS / assignment).glob("*.ipynb")))
+
+    out = root / "canvas.csv"
+    args = ["--root", str(root), "export", "--lms", "canvas", "--roster", str(gradebook)]
+    assert cli.main([*args, "--to", str(out)]) == 0
+    rows = list(csv.reader(out.open(encoding="utf-8")))
+    assert rows[0][5:] == ["Quaternions (9102)", "Rotations (9101)"]
+    assert rows[1][5:] == ["20.00", "20.00"]
+    assert rows[2][:2] == ["Dupré, Élodie", "5001"] and rows[2][5:] == ["20", "20"]
+    assert rows[3][1] == "5002" and rows[3][5:] == ["0", "0"]

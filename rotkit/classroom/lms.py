@@ -241,7 +241,8 @@ def read_roster(path, lms: str | None = None, id_column: str | None = None) -> R
     if found is None:
         raise SystemExit(
             f"{path}: not a Moodle grading worksheet (no 'Identifier' column) nor a Canvas "
-            f"gradebook export (no 'Student' and 'ID' columns); its columns: {', '.join(header)}"
+            f"gradebook export (no 'Student' and 'ID' columns; the headers are read in English: "
+            f"download it with English as the interface language); its columns: {', '.join(header)}"
         )
     if lms and lms != found:
         raise SystemExit(f"{path} is a {found} export, not {lms}")
