@@ -10,7 +10,7 @@ sys.path.insert(0, str(Path(__file__).parent / "fixtures" / "classroom"))
 import classroom_helpers as h  # noqa: E402
 
 from rotkit.classroom import collect, course  # noqa: E402
-from rotkit.classroom.pipeline import read_submission  # noqa: E402
+from rotkit.classroom.submissions import read_submission  # noqa: E402
 
 
 def test_collect_lms_zip(tmp_path):

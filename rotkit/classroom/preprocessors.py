@@ -36,14 +36,16 @@ from nbconvert.preprocessors import Preprocessor
 from nbformat.notebooknode import NotebookNode, from_dict
 from nbgrader import utils
 from nbgrader.api import Gradebook
-from nbgrader.preprocessors import ClearHiddenTests, ClearSolutions, Execute, OverwriteCells
+from nbgrader.preprocessors import Execute, OverwriteCells
 from nbgrader.preprocessors.base import NbGraderPreprocessor
 from traitlets import Any as AnyTrait
 from traitlets import Float, Integer, List, Unicode
 
+from rotkit.grading.payload import MAX_PAYLOAD, MIME
+
+from ._nbgrader_regions import Regions
 from .sandbox import SandboxKernelManager, kill_user_processes
 
-ANSWER_MIME = "application/vnd.rotkit.answer+json"
 NBGRADER_KEYS = ("grade", "solution", "locked", "task")
 
 
@@ -147,7 +149,7 @@ class RestoreCells(OverwriteCells):
         source_ids = [c.name for c in source_nb.source_cells]
         by_name = {c.name: c for c in source_nb.source_cells}
         solution_ids = {c.name for c in source_nb.solution_cells}
-        clear = ClearSolutions(parent=self)
+        regions = Regions(parent=self)
         language = nb.metadata.get("kernelspec", {}).get("language", "python")
         added = []
         for gc in source_nb.grade_cells:
@@ -167,7 +169,7 @@ class RestoreCells(OverwriteCells):
             if gc.name in solution_ids:
                 # a manually graded answer: never put the instructor's solution back
                 try:
-                    clear._replace_solution_region(cell, language)
+                    regions.replace_solution(cell, language)
                 except Exception:
                     cell.source = ""
                 cell.metadata.nbgrader["checksum"] = utils.compute_checksum(cell)
@@ -262,7 +264,7 @@ class StudentExecute(Execute):
     def output(self, outs, msg, display_id, cell_index):
         content = msg.get("content", {})
         data = content.get("data") or {}
-        if msg["msg_type"] in ("display_data", "execute_result") and ANSWER_MIME in data:
+        if msg["msg_type"] in ("display_data", "execute_result") and MIME in data:
             n = self._payloads.get(cell_index, 0) + 1
             self._payloads[cell_index] = n
             if n > self.max_answer_payloads:
@@ -314,11 +316,12 @@ class RecomputeVerdicts(NbGraderPreprocessor):
     """Write the grader's own verdict as each graded test cell's outputs.
 
     For a graded code cell whose trusted source calls ``grade("id", answer)``, the answers are
-    taken from that cell's outputs of MIME type :data:`ANSWER_MIME` as the executing client
-    recorded them, and judged here, in the grader's process, by ``verdict_function``. The cell's
-    outputs become one line per exercise (✓/✗ and the check's message), plus an error output if
-    any exercise failed, so nbgrader's ``SaveAutoGrades`` gives full points exactly when every
-    exercise of the cell passed. No answer for an exercise fails it.
+    taken from that cell's outputs of MIME type :data:`rotkit.grading.payload.MIME` as the
+    executing client recorded them, and judged here, in the grader's process, by
+    ``verdict_function``. The cell's outputs become one line per exercise (✓/✗ and the check's
+    message), plus an error output if any exercise failed, so nbgrader's ``SaveAutoGrades``
+    gives full points exactly when every exercise of the cell passed. No answer for an
+    exercise fails it.
 
     A graded cell that calls no ``grade`` is left to nbgrader's rule (an error output scores
     zero), except that stderr no longer does: a warning is not a failure.
@@ -329,7 +332,7 @@ class RecomputeVerdicts(NbGraderPreprocessor):
         config=True
     )
     verdict_timeout = Float(30.0, help="seconds for one verdict").tag(config=True)
-    max_payload_bytes = Integer(2_000_000, help="larger answers are refused").tag(config=True)
+    max_payload_bytes = Integer(MAX_PAYLOAD, help="larger answers are refused").tag(config=True)
     judge = AnyTrait(None, allow_none=True, help="a callable used instead of verdict_function")
 
     def preprocess(self, nb, resources):
@@ -388,8 +391,8 @@ class RecomputeVerdicts(NbGraderPreprocessor):
         error_name = None
         for out in cell.get("outputs", []):
             kind = out.get("output_type")
-            if kind in ("display_data", "execute_result") and ANSWER_MIME in out.get("data", {}):
-                payloads.append(out["data"][ANSWER_MIME])
+            if kind in ("display_data", "execute_result") and MIME in out.get("data", {}):
+                payloads.append(out["data"][MIME])
             elif kind == "error" and error_name is None:
                 error_name = re.sub(r"[^A-Za-z0-9_.]", "", str(out.get("ename", "")))[:40]
         not_run = self._not_run_reason(index)
@@ -437,16 +440,15 @@ class FeedbackSanitizer(Preprocessor):
 
     def preprocess(self, nb, resources):
         language = nb.metadata.get("kernelspec", {}).get("language", "python")
-        hidden = ClearHiddenTests(parent=self)
-        solutions = ClearSolutions(parent=self)
+        regions = Regions(parent=self)
         rows = []
         for cell in nb.cells:
             md = _nbgrader_md(cell) or {}
             instructor = bool(md.get("locked") or md.get("grade") or md.get("task"))
             if instructor and not (md.get("solution") and not md.get("locked")):
                 try:
-                    hidden._remove_hidden_test_region(cell)
-                    solutions._replace_solution_region(cell, language)
+                    regions.remove_hidden_tests(cell)
+                    regions.replace_solution(cell, language)
                 except Exception:
                     cell.source = "# (test code not shown)"
             if cell.cell_type == "code":

@@ -1,0 +1,170 @@
+"""The gradebook writer: the only code that writes nbgrader's gradebook during a run.
+
+SQLite takes one writer, so the main process does every gradebook step and the workers
+none: :meth:`GradebookWriter.prepare` (student, submission, the trusted manifests, the
+sanitized notebooks) before a submission runs, :meth:`GradebookWriter.save` (the scores,
+the autograded notebook, nbgrader's ``GetGrades`` for the feedback) after, and
+:meth:`GradebookWriter.export` (nbgrader's CSV export).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import warnings
+from pathlib import Path
+
+import nbformat
+from nbformat.v4 import new_notebook
+from nbgrader.api import MissingEntry
+from nbgrader.plugins import CsvExportPlugin
+from nbgrader.preprocessors import GetGrades
+
+from . import course, submissions
+from .jobs import ExecuteJob, FeedbackJob, FeedbackNotebook, NotebookJob, aborted_note
+from .preprocessors import exercises_in
+from .steps import GradingSteps
+
+# nbgrader's update_or_create_submission trips a harmless SQLAlchemy autoflush warning
+warnings.filterwarnings("ignore", message=".*not in session.*")
+
+
+class GradebookWriter:
+    """Everything that writes the gradebook, in one process."""
+
+    def __init__(self, cfg):
+        self.cfg = cfg
+        self.cd = course.coursedir(cfg)
+        self.root = Path(self.cd.root)
+        self.steps = GradingSteps(config=cfg)
+
+    def _resources(self, a, s, name):
+        return {
+            "unique_key": name,
+            "output_files_dir": f"{name}_files",
+            "nbgrader": {"student": s, "assignment": a, "notebook": name,
+                         "db_url": self.cd.db_url},
+        }  # fmt: skip
+
+    def sanitize(self, nb, a, s, name, notes):
+        nb, resources = self.steps.run(
+            "sanitize", nb, self._resources(a, s, name), add_missing_cells=True
+        )
+        notes.extend(resources.get("rotkit", {}).get("notes", []))
+        return nb
+
+    def _manifests(self, a, s, timestamp) -> dict:
+        """Create the student and the submission; per notebook, the exercises each graded
+        test cell checks, read from the instructor's source."""
+        with course.gradebook(self.cd) as gb:
+            gb.update_or_create_student(s)
+            if timestamp:
+                gb.update_or_create_submission(a, s, timestamp=timestamp)
+            else:
+                gb.update_or_create_submission(a, s)
+            manifests = {}
+            for notebook in gb.find_assignment(a).notebooks:
+                solution = {c.name for c in notebook.solution_cells}
+                m = {}
+                for gc in notebook.grade_cells:
+                    if gc.cell_type == "code" and gc.name not in solution:
+                        src = gb.find_source_cell(gc.name, notebook.name, a).source
+                        m[gc.name] = exercises_in(src)
+                manifests[notebook.name] = m
+        return manifests
+
+    def prepare(self, a, s) -> ExecuteJob:
+        cd = self.cd
+        sub = submissions.submission_dir(cd, s, a)
+        dest = submissions.autograded_dir(cd, s, a)
+        if dest.exists():
+            for p in dest.rglob("*"):
+                if p.is_file():
+                    p.chmod(0o644)
+            shutil.rmtree(dest)
+        dest.mkdir(parents=True)
+        manifests = self._manifests(a, s, cd.get_existing_timestamp(str(sub)))
+        if (sub / "timestamp.txt").exists():
+            shutil.copy(sub / "timestamp.txt", dest / "timestamp.txt")
+        support = submissions.support_files(self.cfg, cd, a, sub)
+
+        expected = set(manifests)
+        notebooks = []
+        extra = sorted(p.stem for p in sub.glob("*.ipynb") if p.stem not in expected)
+        for name in sorted(expected):
+            notes = []
+            if extra:
+                notes.append(
+                    "Not graded (not part of this assignment): "
+                    + ", ".join(f"{x}.ipynb" for x in extra)
+                )
+            nb, run = submissions.read_submission(sub / f"{name}.ipynb", notes)
+            try:
+                nb = self.sanitize(nb, a, s, name, notes)
+            except Exception as exc:  # noqa: BLE001
+                notes.append(
+                    f"{name}.ipynb could not be prepared for grading ({type(exc).__name__}): "
+                    "graded as empty."
+                )
+                nb, run = self.sanitize(new_notebook(), a, s, name, []), False
+            notebooks.append(NotebookJob(name, nb, run, manifests[name], notes))
+        return ExecuteJob(a, s, notebooks, support)
+
+    def _zero_missing_cells(self, a, s, name):
+        """An autograded cell absent from the notebook still gets its zero."""
+        with course.gradebook(self.cd) as gb:
+            snb = gb.find_submission_notebook(name, a, s)
+            for grade in snb.grades:
+                if grade.auto_score is None and grade.cell.cell_type == "code":
+                    try:
+                        gb.find_solution_cell(grade.cell.name, name, a)
+                    except MissingEntry:
+                        grade.auto_score = 0
+                        grade.needs_manual_grade = False
+            gb.db.commit()
+
+    def save(self, job: ExecuteJob, results) -> FeedbackJob:
+        a, s = job.assignment, job.student
+        dest = submissions.autograded_dir(self.cd, s, a)
+        fb = []
+        state = {"assignment": a, "student": s, "notebooks": {}}
+        perms = int(str(664 if self.cd.groupshared else 444), 8)
+        for item in results:
+            name = item.name
+            nb, resources = self.steps.run("save", item.nb, self._resources(a, s, name))
+            self._zero_missing_cells(a, s, name)
+            path = dest / f"{name}.ipynb"
+            nbformat.write(nb, str(path))
+            os.chmod(path, perms)
+            annotated, res = GetGrades(config=self.cfg)(nbformat.from_dict(nb), resources)
+            state["notebooks"][name] = {
+                "score": res["nbgrader"]["score"],
+                "max_score": res["nbgrader"]["max_score"],
+                "notes": item.notes,
+                "aborted": item.info.get("aborted"),
+                "seconds": item.info.get("seconds"),
+            }
+            fb.append(
+                FeedbackNotebook(
+                    name=name,
+                    nb=annotated,
+                    nbgrader={
+                        k: res["nbgrader"][k] for k in ("score", "max_score", "late_penalty")
+                    },
+                    notes=item.notes + aborted_note(item.info.get("aborted")),
+                )
+            )
+        (dest / submissions.STATE).write_text(json.dumps(state, indent=1, default=str))
+        return FeedbackJob(
+            assignment=a,
+            student=s,
+            notebooks=fb,
+            dest=str(submissions.feedback_dir(self.cd, s, a)),
+            timestamp=str(dest / "timestamp.txt"),
+        )
+
+    def export(self, to: str) -> str:
+        with course.gradebook(self.cd) as gb:
+            CsvExportPlugin(to=to).export(gb)
+        return to

@@ -1,0 +1,200 @@
+"""The worker jobs: what a worker process is sent, what it sends back, and what it does.
+
+A worker never touches the gradebook: it executes the prepared notebooks of one submission
+(:meth:`Worker.execute`) and renders the feedback of a saved one (:meth:`Worker.feedback`).
+The jobs are small dataclasses, pickled to the worker and back.
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import nbformat
+from nbconvert.exporters import HTMLExporter
+from nbgrader import utils
+from traitlets.config import Config
+
+from . import course, sandbox
+from .steps import GradingSteps
+
+
+@dataclass
+class NotebookJob:
+    """One notebook of a submission, sanitized, ready to run."""
+
+    name: str
+    nb: dict
+    run: bool  # False: unreadable or missing, graded as empty without running
+    manifest: dict  # grade cell id -> exercise ids, from the trusted source
+    notes: list[str] = field(default_factory=list)
+
+
+@dataclass
+class ExecuteJob:
+    """Run the notebooks of one submission (prepared by the gradebook writer)."""
+
+    assignment: str
+    student: str
+    notebooks: list[NotebookJob]
+    support: list[tuple[str, str]] = field(default_factory=list)  # (path, name in the kernel)
+
+    @property
+    def label(self) -> str:
+        return f"{self.student}/{self.assignment}"
+
+
+@dataclass
+class NotebookResult:
+    """One executed notebook, its verdicts written as the graded cells' outputs."""
+
+    name: str
+    nb: dict
+    notes: list[str]
+    info: dict  # resources["rotkit"]: aborted, seconds, verdicts
+
+
+@dataclass
+class FeedbackNotebook:
+    name: str
+    nb: dict  # annotated by nbgrader's GetGrades
+    nbgrader: dict  # score, max_score, late_penalty
+    notes: list[str]
+
+
+@dataclass
+class FeedbackJob:
+    """Render the feedback of one saved submission into ``dest``."""
+
+    assignment: str
+    student: str
+    notebooks: list[FeedbackNotebook]
+    dest: str
+    timestamp: str
+
+    @property
+    def label(self) -> str:
+        return f"{self.student}/{self.assignment}"
+
+
+def aborted_note(aborted) -> list[str]:
+    if not aborted:
+        return []
+    if aborted["cell_index"] < 0:
+        return [f"Your notebook was not run: {aborted['reason']}."]
+    return [
+        f"Grading stopped at cell {aborted['cell_index'] + 1}: {aborted['reason']}. "
+        "Cells after it were not run."
+    ]
+
+
+def _resources(job: ExecuteJob, item: NotebookJob, aborted=None) -> dict:
+    rotkit = {"manifest": item.manifest}
+    if aborted:
+        rotkit["aborted"] = aborted
+    return {
+        "unique_key": item.name,
+        "nbgrader": {"student": job.student, "assignment": job.assignment,
+                     "notebook": item.name, "db_url": None},
+        "rotkit": rotkit,
+    }  # fmt: skip
+
+
+def _result(item: NotebookJob, nb, resources) -> NotebookResult:
+    info = {k: v for k, v in resources["rotkit"].items() if k != "manifest"}
+    return NotebookResult(name=item.name, nb=nb, notes=item.notes, info=info)
+
+
+def fallback(job: ExecuteJob, cfg, reason: str) -> list[NotebookResult]:
+    """The results of a submission the grader could not run: every check scores zero."""
+    steps = GradingSteps(config=cfg)
+    out = []
+    for item in job.notebooks:
+        resources = _resources(job, item, {"cell_index": -1, "reason": reason})
+        resources["nbgrader"] = {}
+        nb, resources = steps.run("verdict", item.nb, resources, judge=lambda e, p: None)
+        out.append(_result(item, nb, resources))
+    return out
+
+
+class Worker:
+    """What one worker process holds: the course's config and its sandbox slot."""
+
+    #: this process's worker, set by :func:`init_worker` in a pool process
+    current: Worker | None = None
+
+    def __init__(self, cfg, box: sandbox.Sandbox | None = None):
+        self.cfg = cfg
+        self.box = box or sandbox.Sandbox()
+        self.steps = GradingSteps(config=cfg)
+
+    def execute(self, job: ExecuteJob) -> list[NotebookResult]:
+        """Run the prepared notebooks of one submission; no gradebook access."""
+        out = []
+        for item in job.notebooks:
+            nb = item.nb
+            if item.run:
+                resources = _resources(job, item)
+                nb, resources = self.steps.run(
+                    "autograde", nb, resources, sandbox=self.box, support_files=job.support
+                )
+            else:
+                resources = _resources(
+                    job, item,
+                    {"cell_index": -1, "reason": "there was no readable notebook to run"},
+                )  # fmt: skip
+            nb, resources = self.steps.run("verdict", nb, resources)
+            out.append(_result(item, nb, resources))
+        return out
+
+    def feedback(self, job: FeedbackJob) -> str:
+        """Render the feedback HTML of one submission (nbgrader's feedback template)."""
+        c = Config(self.cfg)
+        nbgrader_dir = Path(utils.__file__).parent
+        c.HTMLExporter.template_name = "feedback"
+        c.HTMLExporter.extra_template_basedirs = [
+            str(nbgrader_dir / "server_extensions" / "formgrader" / "templates")
+        ]
+        static = nbgrader_dir / "server_extensions" / "formgrader" / "static"
+        c.HTMLExporter.extra_template_paths = [str(static / "node_modules/bootstrap/dist/css")]
+        dest = Path(job.dest)
+        if dest.exists():
+            shutil.rmtree(dest)
+        dest.mkdir(parents=True)
+        steps = GradingSteps(config=c)
+        for item in job.notebooks:
+            exporter = HTMLExporter(config=c)
+            for pp in steps.build("feedback", notes=item.notes):
+                exporter.register_preprocessor(pp, enabled=True)
+            resources = {"nbgrader": dict(item.nbgrader), "unique_key": item.name}
+            body, _ = exporter.from_notebook_node(nbformat.from_dict(item.nb), resources=resources)
+            (dest / f"{item.name}.html").write_text(body, encoding="utf-8")
+        if os.path.exists(job.timestamp):
+            shutil.copy(job.timestamp, dest / "timestamp.txt")
+        return str(dest)
+
+
+# ------------------------------------------------------------------ in a pool process
+
+
+def init_worker(opts: dict, boxes, slots) -> None:
+    """Pool initializer: this process's :class:`Worker`, on a sandbox slot of its own."""
+    cfg = course.load_config(opts["root"], opts["db_url"], Config(opts["overrides"]))
+    Worker.current = Worker(cfg, boxes[slots.get()])
+    # the checks are imported once per worker, before any kernel output is judged
+    try:
+        from .preprocessors import RecomputeVerdicts, load_function
+
+        load_function(RecomputeVerdicts(config=cfg).verdict_function)
+    except Exception:  # noqa: BLE001 - reported per cell later
+        pass
+
+
+def run_execute(job: ExecuteJob) -> list[NotebookResult]:
+    return Worker.current.execute(job)
+
+
+def run_feedback(job: FeedbackJob) -> str:
+    return Worker.current.feedback(job)

@@ -1,0 +1,89 @@
+"""What the instructor sees: progress lines while grading, the summary table at the end."""
+
+from __future__ import annotations
+
+import json
+import statistics
+import sys
+import time
+
+from nbgrader.api import MissingEntry
+
+from . import course, submissions
+
+
+class Progress:
+    def __init__(self, total, enabled=True, stream=sys.stderr):
+        self.total, self.done, self.enabled, self.stream = total, 0, enabled, stream
+        self.start = time.monotonic()
+
+    def step(self, label, running=()):
+        self.done += 1
+        if not self.enabled:
+            return
+        elapsed = time.monotonic() - self.start
+        left = elapsed / self.done * (self.total - self.done)
+        now = ", ".join(running[:3]) + (" …" if len(running) > 3 else "")
+        print(
+            f"[{self.done}/{self.total}] {label} done · {_hms(elapsed)} elapsed, "
+            f"~{_hms(left)} left" + (f" · grading {now}" if now else ""),
+            file=self.stream,
+            flush=True,
+        )
+
+
+def _hms(t):
+    t = int(round(t))
+    return f"{t // 60}:{t % 60:02d}"
+
+
+def _failed(state: dict) -> bool:
+    return any(
+        n.get("aborted") or any("graded as empty" in x for x in n["notes"])
+        for n in state["notebooks"].values()
+    )
+
+
+def summary(cd, assignments) -> list[dict]:
+    """Per assignment: students, mean, median, max, and the submissions that could not be
+    run to the end (read from the gradebook and the grading records)."""
+    rows = []
+    with course.gradebook(cd) as gb:
+        for a in assignments:
+            try:
+                assignment = gb.find_assignment(a)
+            except MissingEntry:
+                continue
+            scores, problems = [], []
+            for sub in assignment.submissions:
+                scores.append(max(0.0, sub.score - (sub.late_submission_penalty or 0)))
+                state = submissions.autograded_dir(cd, sub.student.id, a) / submissions.STATE
+                if state.exists() and _failed(json.loads(state.read_text())):
+                    problems.append(sub.student.id)
+            rows.append(
+                {
+                    "assignment": a,
+                    "students": len(scores),
+                    "max_score": assignment.max_score,
+                    "mean": statistics.fmean(scores) if scores else 0.0,
+                    "median": statistics.median(scores) if scores else 0.0,
+                    "failures": len(problems),
+                    "failed": sorted(problems),
+                }
+            )
+    return rows
+
+
+def format_summary(rows) -> str:
+    head = (
+        f"{'assignment':<16} {'students':>8} {'mean':>8} {'median':>8} {'max':>6} {'failures':>8}"
+    )
+    lines = [head, "-" * len(head)]
+    for r in rows:
+        lines.append(
+            f"{r['assignment']:<16} {r['students']:>8} {r['mean']:>8.2f} {r['median']:>8.2f} "
+            f"{r['max_score']:>6g} {r['failures']:>8}"
+        )
+        if r["failed"]:
+            lines.append(f"  failures (not fully run or unreadable): {', '.join(r['failed'])}")
+    return "\n".join(lines)
