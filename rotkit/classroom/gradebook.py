@@ -155,13 +155,21 @@ class GradebookWriter:
                     notes=item.notes + aborted_note(item.info.get("aborted")),
                 )
             )
-        (dest / submissions.STATE).write_text(json.dumps(state, indent=1, default=str))
         return FeedbackJob(
             assignment=a,
             student=s,
             notebooks=fb,
             dest=str(submissions.feedback_dir(self.cd, s, a)),
             timestamp=str(dest / "timestamp.txt"),
+            state=state,
+        )
+
+    def mark_done(self, job: FeedbackJob) -> None:
+        """Record the submission as graded, once its grades and its feedback are written
+        (atomically: a run killed here leaves either no record or the whole one)."""
+        dest = submissions.autograded_dir(self.cd, job.student, job.assignment)
+        submissions.write_atomic(
+            dest / submissions.STATE, json.dumps(job.state, indent=1, default=str)
         )
 
     def export(self, to: str) -> str:

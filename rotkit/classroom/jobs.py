@@ -73,6 +73,7 @@ class FeedbackJob:
     notebooks: list[FeedbackNotebook]
     dest: str
     timestamp: str
+    state: dict = field(default_factory=dict)  # the grading record, written once this is done
 
     @property
     def label(self) -> str:
@@ -160,9 +161,12 @@ class Worker:
         static = nbgrader_dir / "server_extensions" / "formgrader" / "static"
         c.HTMLExporter.extra_template_paths = [str(static / "node_modules/bootstrap/dist/css")]
         dest = Path(job.dest)
-        if dest.exists():
-            shutil.rmtree(dest)
-        dest.mkdir(parents=True)
+        dest.parent.mkdir(parents=True, exist_ok=True)
+        # written beside dest, then swapped in: a killed run leaves no half-written feedback
+        for stale in dest.parent.glob(f".{dest.name}.*"):
+            shutil.rmtree(stale, ignore_errors=True)
+        tmp = dest.with_name(f".{dest.name}.partial-{os.getpid()}")
+        tmp.mkdir()
         steps = GradingSteps(config=c)
         for item in job.notebooks:
             exporter = HTMLExporter(config=c)
@@ -170,10 +174,20 @@ class Worker:
                 exporter.register_preprocessor(pp, enabled=True)
             resources = {"nbgrader": dict(item.nbgrader), "unique_key": item.name}
             body, _ = exporter.from_notebook_node(nbformat.from_dict(item.nb), resources=resources)
-            (dest / f"{item.name}.html").write_text(body, encoding="utf-8")
+            (tmp / f"{item.name}.html").write_text(body, encoding="utf-8")
         if os.path.exists(job.timestamp):
-            shutil.copy(job.timestamp, dest / "timestamp.txt")
+            shutil.copy(job.timestamp, tmp / "timestamp.txt")
+        _swap_in(tmp, dest)
         return str(dest)
+
+
+def _swap_in(new: Path, dest: Path) -> None:
+    """Replace the folder ``dest`` by ``new`` (the old one renamed away first, then dropped)."""
+    old = dest.with_name(f".{dest.name}.old-{os.getpid()}")
+    if dest.exists():
+        os.rename(dest, old)
+    os.rename(new, dest)
+    shutil.rmtree(old, ignore_errors=True)
 
 
 # ------------------------------------------------------------------ in a pool process

@@ -33,7 +33,7 @@ from pathlib import Path
 
 from traitlets.config import Config
 
-from . import course, jobs, sandbox, submissions
+from . import course, jobs, runlock, sandbox, submissions
 from .gradebook import GradebookWriter
 from .progress import Progress, format_summary, summary
 
@@ -137,6 +137,8 @@ class _Run:
             return
         if result is None:
             self._error((job.assignment, job.student), tb)
+        else:
+            self.writer.mark_done(job)
         running = [j.student for j, _ in self.inflight.values() if isinstance(j, jobs.ExecuteJob)]
         self.progress.step(job.label, running)
 
@@ -177,6 +179,11 @@ class _Run:
 def grade(opts: Options) -> dict:
     """Autograde every submission (of the selected assignments), write feedback, export."""
     writer = GradebookWriter(opts.config())
+    with runlock.exclusive(writer.root):
+        return _grade(opts, writer)
+
+
+def _grade(opts: Options, writer: GradebookWriter) -> dict:
     cd = writer.cd
     assignments = opts.assignments or course.source_assignments(cd)
     course.register(writer.cfg, assignments)

@@ -7,6 +7,7 @@ Nothing here writes the gradebook or runs a kernel.
 from __future__ import annotations
 
 import json
+import os
 import warnings
 from pathlib import Path
 
@@ -14,7 +15,9 @@ import nbformat
 from nbformat.notebooknode import from_dict
 from nbformat.v4 import new_notebook
 
-#: The record, in the autograded folder, that a submission has been graded.
+#: The record, in the autograded folder, that a submission has been graded: written last,
+#: once its grades are in the gradebook and its feedback is written; without it, the next
+#: run grades the submission again.
 STATE = ".rotkit-grading.json"
 MAX_NOTEBOOK_BYTES = 50 * 2**20
 
@@ -29,6 +32,16 @@ def autograded_dir(cd, student, assignment) -> Path:
 
 def feedback_dir(cd, student, assignment) -> Path:
     return Path(cd.format_path(cd.feedback_directory, student, assignment))
+
+
+def write_atomic(path: Path, text: str) -> None:
+    """Write ``path`` whole or not at all (a temporary file beside it, then a rename)."""
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    with open(tmp, "w", encoding="utf-8") as f:
+        f.write(text)
+        f.flush()
+        os.fsync(f.fileno())
+    os.replace(tmp, path)
 
 
 def find(cd, assignments, students=()) -> list[tuple[str, str]]:
