@@ -40,8 +40,36 @@ def _run_as(user, cmd, **kw):
     return subprocess.run(cmd, check=True, capture_output=True, text=True, **kw)
 
 
+class _Server:
+    def __init__(self, bindir, user, data, sock, log):
+        self.bindir, self.user, self.data, self.sock, self.log = bindir, user, data, sock, log
+        self.url = f"postgresql+psycopg2://postgres@/gradebook?host={sock}"
+
+    def _ctl(self, *args):
+        return _run_as(self.user, [str(self.bindir / "pg_ctl"), "-D", str(self.data), *args])
+
+    def start(self):
+        self._ctl("-w", "-l", str(self.log), "-o",
+                  f"-c listen_addresses='' -c unix_socket_directories={self.sock} -c fsync=off",
+                  "start")  # fmt: skip
+        for _ in range(50):
+            ok = subprocess.run(
+                [str(self.bindir / "pg_isready"), "-h", str(self.sock)], capture_output=True
+            )
+            if ok.returncode == 0:
+                break
+            time.sleep(0.2)
+
+    def stop(self):
+        subprocess.run(
+            ["runuser", "-u", self.user, "--"] * (os.geteuid() == 0)
+            + [str(self.bindir / "pg_ctl"), "-D", str(self.data), "-m", "immediate", "stop"],
+            capture_output=True,
+        )
+
+
 @pytest.fixture(scope="module")
-def postgres_url():
+def postgres_server():
     bindir = _pg_bin()
     if bindir is None:
         pytest.skip("PostgreSQL server not installed (apt-get install postgresql)")
@@ -61,24 +89,19 @@ def postgres_url():
     os.chmod(sock, 0o700)
     _run_as(user, [str(bindir / "initdb"), "-D", str(data), "--auth=trust", "-U", "postgres",
                    "--no-sync"])  # fmt: skip
-    _run_as(user, [str(bindir / "pg_ctl"), "-D", str(data), "-w", "-l", str(base / "log"),
-                   "-o", f"-c listen_addresses='' -c unix_socket_directories={sock} -c fsync=off",
-                   "start"])  # fmt: skip
+    server = _Server(bindir, user, data, sock, base / "log")
+    server.start()
     try:
-        for _ in range(50):
-            ok = subprocess.run([str(bindir / "pg_isready"), "-h", str(sock)], capture_output=True)
-            if ok.returncode == 0:
-                break
-            time.sleep(0.2)
         _run_as(user, [str(bindir / "createdb"), "-h", str(sock), "-U", "postgres", "gradebook"])
-        yield f"postgresql+psycopg2://postgres@/gradebook?host={sock}"
+        yield server
     finally:
-        subprocess.run(
-            ["runuser", "-u", user, "--"] * (os.geteuid() == 0)
-            + [str(bindir / "pg_ctl"), "-D", str(data), "-m", "immediate", "stop"],
-            capture_output=True,
-        )
+        server.stop()
         shutil.rmtree(base, ignore_errors=True)
+
+
+@pytest.fixture(scope="module")
+def postgres_url(postgres_server):
+    return postgres_server.url
 
 
 def test_whole_workflow_on_postgresql(tmp_path, postgres_url):
@@ -113,3 +136,49 @@ def test_whole_workflow_on_postgresql(tmp_path, postgres_url):
     with engine.connect() as con:
         assert con.execute(sqlalchemy.text("select count(*) from grade")).scalar() == count
     engine.dispose()
+
+
+def test_gradebook_gone_mid_run_clear_error_and_rerun_finishes(tmp_path, postgres_server):
+    """The server stops (immediate shutdown) while the class is being graded: the run stops
+    with a message that says so, and the next run, once the server is back, finishes."""
+    import threading
+
+    root = h.make_course(tmp_path / "course")
+    (root / "gradebook.db").unlink()
+    expected = {"gone_right": 3, "gone_half": 1, "gone_wrong": 0}
+    h.submit(root, "gone_right", h.answered(root))
+    h.submit(root, "gone_half", h.answered(root, b=h.WRONG_B))
+    h.submit(root, "gone_wrong", h.answered(root, h.WRONG_A, h.WRONG_B))
+    hold = tmp_path / "hold"
+    overrides = h.hold_overrides(hold, allow=0)
+
+    def stop_after_first_save():
+        # the first feedback begun: one submission saved, the others still running
+        end = time.monotonic() + 240
+        while h.started(hold) < 1 and time.monotonic() < end:
+            time.sleep(0.1)
+        postgres_server.stop()
+        (hold / "hold").unlink()
+
+    watcher = threading.Thread(target=stop_after_first_save, daemon=True)
+    watcher.start()
+    opts = pipeline.Options(root=str(root), db_url=postgres_server.url, workers=2,
+                            progress=False, overrides=overrides)  # fmt: skip
+    try:
+        with pytest.raises(SystemExit) as err:
+            pipeline.grade(opts)
+    finally:
+        watcher.join()
+        postgres_server.start()
+    message = str(err.value)
+    assert "gradebook" in message and "again" in message, message
+    assert "Traceback" not in message
+
+    again = pipeline.grade(
+        pipeline.Options(root=str(root), db_url=postgres_server.url, workers=2, progress=False)
+    )
+    assert not again["errors"]
+    assert again["graded"] + again["skipped"] == len(expected)
+    assert h.read_grades(root / "grades.csv") == expected
+    for s in expected:
+        assert (root / "feedback" / s / "rot1" / "rot1.html").exists()

@@ -30,6 +30,32 @@ from .steps import GradingSteps
 warnings.filterwarnings("ignore", message=".*not in session.*")
 
 
+class GradebookUnavailable(SystemExit):
+    """The gradebook's database went away: the run stops (exits ``make grade`` with this)."""
+
+
+def unreachable(exc: BaseException) -> bool:
+    """Whether ``exc`` (or what caused it) is the database being unreachable or gone."""
+    from sqlalchemy import exc as sa
+
+    while exc is not None:
+        if isinstance(exc, (sa.OperationalError, sa.InterfaceError)):
+            return True
+        if isinstance(exc, sa.DBAPIError) and exc.connection_invalidated:
+            return True
+        exc = exc.__cause__ or exc.__context__
+    return False
+
+
+def _shown(url: str) -> str:
+    try:
+        from sqlalchemy.engine import make_url
+
+        return make_url(url).render_as_string(hide_password=True)
+    except Exception:  # noqa: BLE001
+        return "the configured database"
+
+
 class GradebookWriter:
     """Everything that writes the gradebook, in one process."""
 
@@ -38,6 +64,16 @@ class GradebookWriter:
         self.cd = course.coursedir(cfg)
         self.root = Path(self.cd.root)
         self.steps = GradingSteps(config=cfg)
+
+    def unavailable(self, exc: BaseException, where: str) -> GradebookUnavailable:
+        """The error that stops the run when the gradebook is unreachable."""
+        first = str(getattr(exc, "orig", None) or exc).strip().splitlines()
+        return GradebookUnavailable(
+            f"make grade: the gradebook ({_shown(self.cd.db_url)}) could not be reached "
+            f"while {where}: {first[0] if first else type(exc).__name__}\n"
+            "Grading stopped. The submissions already done are kept; run make grade again "
+            "once the database is back: it grades the rest."
+        )
 
     def _resources(self, a, s, name):
         return {
@@ -103,6 +139,8 @@ class GradebookWriter:
             try:
                 nb = self.sanitize(nb, a, s, name, notes)
             except Exception as exc:  # noqa: BLE001
+                if unreachable(exc):
+                    raise
                 notes.append(
                     f"{name}.ipynb could not be prepared for grading ({type(exc).__name__}): "
                     "graded as empty."

@@ -34,7 +34,7 @@ from pathlib import Path
 from traitlets.config import Config
 
 from . import course, jobs, runlock, sandbox, submissions
-from .gradebook import GradebookWriter
+from .gradebook import GradebookUnavailable, GradebookWriter, unreachable
 from .progress import Progress, format_summary, summary
 
 __all__ = ["Options", "grade", "format_summary", "GradebookWriter", "Writer"]
@@ -112,7 +112,9 @@ class _Run:
             a, s = self.todo.popleft()
             try:
                 job = self.writer.prepare(a, s)
-            except Exception:  # noqa: BLE001
+            except Exception as exc:  # noqa: BLE001
+                if unreachable(exc):
+                    raise self.writer.unavailable(exc, f"preparing {s}/{a}") from exc
                 self._error((a, s), traceback.format_exc())
                 self.progress.step(f"{s}/{a} (ERROR)")
                 continue
@@ -125,7 +127,9 @@ class _Run:
             self._error((job.assignment, job.student), tb)
         try:
             fjob = self.writer.save(job, results)
-        except Exception:  # noqa: BLE001
+        except Exception as exc:  # noqa: BLE001
+            if unreachable(exc):
+                raise self.writer.unavailable(exc, f"saving {job.label}") from exc
             self._error((job.assignment, job.student), traceback.format_exc())
             self.progress.step(f"{job.label} (ERROR)")
             return
@@ -180,7 +184,14 @@ def grade(opts: Options) -> dict:
     """Autograde every submission (of the selected assignments), write feedback, export."""
     writer = GradebookWriter(opts.config())
     with runlock.exclusive(writer.root):
-        return _grade(opts, writer)
+        try:
+            return _grade(opts, writer)
+        except GradebookUnavailable:
+            raise
+        except Exception as exc:
+            if unreachable(exc):
+                raise writer.unavailable(exc, "grading") from exc
+            raise
 
 
 def _grade(opts: Options, writer: GradebookWriter) -> dict:
