@@ -179,6 +179,7 @@ def test_gradebook_gone_mid_run_clear_error_and_rerun_finishes(tmp_path, postgre
     )
     assert not again["errors"]
     assert again["graded"] + again["skipped"] == len(expected)
-    assert h.read_grades(root / "grades.csv") == expected
+    grades = h.read_grades(root / "grades.csv")  # the server also holds the other test's class
+    assert {s: grades[s] for s in expected} == expected
     for s in expected:
         assert (root / "feedback" / s / "rot1" / "rot1.html").exists()
