@@ -27,3 +27,11 @@ c.ClearSolutions.text_stub = "YOUR ANSWER HERE"
 # past that the kernel is interrupted (then killed) and the rest of the notebook still counts.
 c.ExecutePreprocessor.timeout = 30
 c.StudentExecute.notebook_timeout = 900
+
+# Per-student variants (rotkit.grading.variants): every exercise's numbers are drawn from
+# (salt, exercise id, student id). A new class gets a new salt; keep it for the whole term,
+# since changing it changes every student's numbers. `make release` writes both values into
+# the notebooks' identity cell, so a student's kernel draws what the grader draws.
+c.RotkitCourse.salt = "epfl-rotations-2026"
+# The form of a student id typed in a notebook: the 6-digit SCIPER number of EPFL.
+c.RotkitCourse.student_id_pattern = r"\d{6}"

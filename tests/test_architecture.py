@@ -136,7 +136,7 @@ def _sources():
     "pattern, home",
     [
         (r'"application/vnd\.rotkit\.answer\+json"', "rotkit/grading/payload.py"),
-        (r"\b2_000_000\b", "rotkit/grading/payload.py"),
+        (r"MAX_PAYLOAD\s*=|max_payload\w*\s*=\s*\w+\(\s*\d", "rotkit/grading/payload.py"),
         (r'"version":\s*1\b', None),
         (r"(?<![\w.])1e-6(?![\d])", "rotkit/_validate.py"),
         (r'\{"x": 0, "y": 1, "z": 2\}', None),

@@ -12,8 +12,11 @@ from pathlib import Path
 from nbgrader.api import Gradebook
 from nbgrader.apps import NbGraderAPI
 from nbgrader.coursedir import CourseDirectory
-from traitlets.config import Config
+from traitlets import Unicode
+from traitlets.config import Config, Configurable
 from traitlets.config.loader import PyFileConfigLoader
+
+from rotkit.grading import variants
 
 log = logging.getLogger("rotkit.classroom")
 
@@ -64,6 +67,9 @@ def _api(cd, cfg):
 def release(cfg: Config, assignments=None) -> list[str]:
     """``nbgrader generate_assignment --force`` for each assignment: the student version in the
     release folder, and the assignment's cells in the gradebook."""
+    from .release import with_stamp
+
+    cfg = with_stamp(cfg)
     cd = coursedir(cfg)
     done = []
     for a in assignments or source_assignments(cd):
@@ -78,8 +84,10 @@ def register(cfg: Config, assignments) -> None:
     """Put each assignment's source cells in the gradebook (what ``generate_assignment``
     records) without touching the release folder: the release is generated into a scratch
     folder and thrown away."""
+    from .release import with_stamp
+
     with tempfile.TemporaryDirectory(prefix="rotkit-release-") as scratch:
-        cfg2 = Config(cfg)
+        cfg2 = with_stamp(cfg)
         cfg2.merge(Config({"CourseDirectory": {"release_directory": scratch}}))
         cd = coursedir(cfg2)
         cd.release_directory = os.path.relpath(scratch, cd.root)
@@ -93,3 +101,16 @@ def register(cfg: Config, assignments) -> None:
 def gradebook(cd: CourseDirectory):
     with Gradebook(cd.db_url, cd.course_id) as gb:
         yield gb
+
+
+class RotkitCourse(Configurable):
+    """The course's own settings in ``nbgrader_config.py`` (``c.RotkitCourse.…``); the
+    student's kernel reads the same keys (:func:`rotkit.grading.student.course_settings`)."""
+
+    salt = Unicode(
+        variants.DEFAULT_SALT,
+        help="mixed into every student's seed: a new salt gives a class new numbers",
+    ).tag(config=True)
+    student_id_pattern = Unicode(
+        variants.ID_PATTERN, help="the form of a student id (a regular expression)"
+    ).tag(config=True)

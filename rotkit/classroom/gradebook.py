@@ -182,6 +182,12 @@ class GradebookWriter:
                 "notes": item.notes,
                 "aborted": item.info.get("aborted"),
                 "seconds": item.info.get("seconds"),
+                "codes": {
+                    v["exercise"]: v["code"]
+                    for cell in (item.info.get("verdicts") or {}).values()
+                    for v in cell
+                },
+                "identity": item.info.get("identity", []),
             }
             fb.append(
                 FeedbackNotebook(

@@ -115,7 +115,7 @@ def fallback(job: ExecuteJob, cfg, reason: str) -> list[NotebookResult]:
     for item in job.notebooks:
         resources = _resources(job, item, {"cell_index": -1, "reason": reason})
         resources["nbgrader"] = {}
-        nb, resources = steps.run("verdict", item.nb, resources, judge=lambda e, p: None)
+        nb, resources = steps.run("verdict", item.nb, resources, judge=lambda e, p, **context: None)
         out.append(_result(item, nb, resources))
     return out
 

@@ -30,6 +30,7 @@ import signal
 import threading
 import time
 from contextlib import contextmanager
+from pathlib import Path
 
 from nbclient.exceptions import CellTimeoutError, DeadKernelError
 from nbconvert.preprocessors import Preprocessor
@@ -188,6 +189,17 @@ class RestoreCells(OverwriteCells):
         return nb, resources
 
 
+def variant_env(config, nbgrader_info: dict) -> dict:
+    """The kernel's ``ROTKIT_STUDENT`` and ``ROTKIT_SALT``: the student's id from the folder
+    being graded (``submitted/<id>/``), so that their notebook draws their own numbers."""
+    from .course import RotkitCourse
+
+    env = {"ROTKIT_SALT": RotkitCourse(config=config).salt}
+    if nbgrader_info.get("student"):
+        env["ROTKIT_STUDENT"] = str(nbgrader_info["student"])
+    return env
+
+
 class StudentExecute(Execute):
     """nbgrader's Execute, with the kernel started as the student and the run never lost."""
 
@@ -204,6 +216,7 @@ class StudentExecute(Execute):
 
     def create_kernel_manager(self):
         km = super().create_kernel_manager()
+        km.extra_env = self._variant_env
         if self.sandbox is not None and self.sandbox.isolated:
             km.sandbox_spec = self._spec
         return km
@@ -213,7 +226,9 @@ class StudentExecute(Execute):
 
         box = self.sandbox or Sandbox()
         workdir = box.make_workdir(self.support_files)
+        self._variant_env = variant_env(self.config, (resources or {}).get("nbgrader", {}))
         self._spec = box.spec(workdir)
+        self._spec["env"] = {**self._spec["env"], **self._variant_env}
         resources = resources if resources is not None else {}
         resources.setdefault("metadata", {})["path"] = workdir
         info = resources.setdefault("rotkit", {})
@@ -306,6 +321,20 @@ def _time_limit(seconds):
         signal.signal(signal.SIGALRM, old)
 
 
+def classmates(config, assignment) -> list[str]:
+    """The ids of every student with a submission of ``assignment`` (whose variants an
+    answer may have been copied from)."""
+    if not assignment:
+        return []
+    from nbgrader.coursedir import CourseDirectory
+
+    cd = CourseDirectory(config=config)
+    root = Path(cd.root, cd.submitted_directory)
+    if not root.is_dir():
+        return []
+    return sorted(p.name for p in root.iterdir() if (p / assignment).is_dir())
+
+
 def load_function(spec: str):
     """``"package.module:function"`` (or dotted) to the function."""
     module, _, name = spec.replace(":", ".").rpartition(".")
@@ -336,12 +365,31 @@ class RecomputeVerdicts(NbGraderPreprocessor):
     judge = AnyTrait(None, allow_none=True, help="a callable used instead of verdict_function")
 
     def preprocess(self, nb, resources):
+        from .course import RotkitCourse
+
         info = resources.setdefault("rotkit", {})
         self._manifest = info.get("manifest") or {}
         self._aborted = info.get("aborted")
         self._judge = self.judge or load_function(self.verdict_function)
+        nbgrader_info = resources.get("nbgrader", {})
+        self._student = nbgrader_info.get("student")
+        self._salt = RotkitCourse(config=self.config).salt
+        self._classmates = classmates(self.config, nbgrader_info.get("assignment"))
+        self._cells = [c.source if c.cell_type == "code" else "" for c in nb.cells]
         info["verdicts"] = {}
+        info.setdefault("identity", [])
         return super().preprocess(nb, resources)
+
+    def _forbidden(self, exercise_id, index):
+        """The tools rule, on the submitted cells that made the answer (never the kernel's
+        word): a forbidden call scores zero even when the numbers are right."""
+        from rotkit.grading import get
+
+        try:
+            return get(exercise_id).forbidden(self._cells, index)
+        except Exception as exc:  # noqa: BLE001 - an unparsable notebook is judged on its answers
+            self.log.error("tools rule of %r failed: %r", exercise_id, exc)
+            return None
 
     def _not_run_reason(self, index):
         if self._aborted is None:
@@ -364,7 +412,10 @@ class RecomputeVerdicts(NbGraderPreprocessor):
             return False, "wrong_shape", "The answer is far too large to be checked."
         try:
             with _time_limit(self.verdict_timeout):
-                fb = self._judge(exercise, payload)
+                fb = self._judge(
+                    exercise, payload, student=self._student, salt=self._salt,
+                    others=self._classmates,
+                )  # fmt: skip
             return bool(fb.passed), str(fb.code), str(fb.message)
         except TimeoutError:
             return False, "error", "The answer took too long to check."
@@ -413,6 +464,14 @@ class RecomputeVerdicts(NbGraderPreprocessor):
             results = [self._judge_one(ex, p) for p in mine]
             failed = [r for r in results if not r[0]]
             passed, code, message = failed[0] if failed else results[0]
+            refused = self._forbidden(ex, index)
+            if refused is not None:
+                passed, code, message = False, refused.code, refused.message
+            typed = next((p.get("typed_student") for p in mine if isinstance(p, dict)), "")
+            if typed and self._student and str(typed) != str(self._student):
+                note = f"the notebook names student {str(typed)[:64]!r}"
+                if note not in resources["rotkit"]["identity"]:
+                    resources["rotkit"]["identity"].append(note)
             verdicts.append({"exercise": ex, "passed": passed, "code": code, "message": message})
 
         lines = [f"{'✓' if v['passed'] else '✗'} {v['exercise']}: {v['message']}" for v in verdicts]

@@ -54,12 +54,21 @@ def summary(cd, assignments) -> list[dict]:
                 assignment = gb.find_assignment(a)
             except MissingEntry:
                 continue
-            scores, problems = [], []
+            scores, problems, copied, identity = [], [], [], []
             for sub in assignment.submissions:
                 scores.append(max(0.0, sub.score - (sub.late_submission_penalty or 0)))
-                state = submissions.autograded_dir(cd, sub.student.id, a) / submissions.STATE
-                if state.exists() and _failed(json.loads(state.read_text())):
+                path = submissions.autograded_dir(cd, sub.student.id, a) / submissions.STATE
+                state = json.loads(path.read_text()) if path.exists() else None
+                if state is None:
+                    continue
+                if _failed(state):
                     problems.append(sub.student.id)
+                notebooks = state["notebooks"].values()
+                if any("other_variant" in n.get("codes", {}).values() for n in notebooks):
+                    copied.append(sub.student.id)
+                identity += [
+                    f"{sub.student.id}: {note}" for n in notebooks for note in n.get("identity", [])
+                ]
             rows.append(
                 {
                     "assignment": a,
@@ -69,6 +78,8 @@ def summary(cd, assignments) -> list[dict]:
                     "median": statistics.median(scores) if scores else 0.0,
                     "failures": len(problems),
                     "failed": sorted(problems),
+                    "other_variant": sorted(copied),
+                    "identity": sorted(set(identity)),
                 }
             )
     return rows
@@ -86,4 +97,12 @@ def format_summary(rows) -> str:
         )
         if r["failed"]:
             lines.append(f"  failures (not fully run or unreadable): {', '.join(r['failed'])}")
+        if r.get("other_variant"):
+            n = len(r["other_variant"])
+            lines.append(
+                f"  answer of another variant: {n} submission{'s' * (n != 1)} "
+                f"({', '.join(r['other_variant'])})"
+            )
+        for note in r.get("identity", []):
+            lines.append(f"  identity: {note} (graded as the folder's student)")
     return "\n".join(lines)

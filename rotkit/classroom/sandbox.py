@@ -29,6 +29,7 @@ from pathlib import Path
 
 from jupyter_client.manager import AsyncKernelManager
 from traitlets import Any as AnyTrait
+from traitlets import Dict
 
 LAUNCHER = str(Path(__file__).with_name("_launch.py"))
 USER_PREFIX = "rotkit-student-"
@@ -108,6 +109,12 @@ class SandboxKernelManager(AsyncKernelManager):
     """A kernel manager that starts the kernel through :mod:`rotkit.classroom._launch`."""
 
     sandbox_spec = AnyTrait(None, allow_none=True)
+    extra_env = Dict({}, help="variables added to the kernel's environment (whose variant)")
+
+    async def _async_pre_start_kernel(self, **kw):
+        if self.extra_env:
+            kw["env"] = {**kw.get("env", os.environ), **self.extra_env}
+        return await super()._async_pre_start_kernel(**kw)
 
     def format_kernel_cmd(self, extra_arguments=None):
         cmd = super().format_kernel_cmd(extra_arguments)

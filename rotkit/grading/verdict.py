@@ -8,16 +8,22 @@ from __future__ import annotations
 
 import json
 
+from rotkit.grading import variants
 from rotkit.grading.catalog import get
 from rotkit.grading.feedback import Feedback, fail
 from rotkit.grading.payload import MAX_PAYLOAD
 
 
-def verdict(exercise_id: str, payload, params=None) -> Feedback:
+def verdict(
+    exercise_id: str, payload, params=None, *, student=None, salt=None, others=()
+) -> Feedback:
     """The Feedback for a published payload, recomputed from data alone (the trusted side).
 
-    ``payload``: the dict published by ``grade`` (or its JSON text). ``params``: the
-    exercise's parameters for this student (defaults if None). Points are filled in.
+    ``payload``: the dict published by ``grade`` (or its JSON text). Whose variant: the
+    ``params`` given, or those of ``student`` under ``salt`` (recomputed here, never read
+    from the payload), or the defaults. ``others``: other students' ids, whose variants are
+    tried (with the lecture's numbers) on a wrong answer, for ``other_variant``. Points are
+    filled in.
     """
     try:
         exercise = get(exercise_id)
@@ -39,8 +45,19 @@ def verdict(exercise_id: str, payload, params=None) -> Feedback:
         return fail("error", "The payload is not an answer to this exercise.").with_points(
             exercise.points
         )
+    salt = salt or variants.DEFAULT_SALT
+    if params is None and student is not None:
+        params = exercise.params_for(student, salt)
+    alternatives = []
+    if exercise.draw is not None:
+        alternatives.append(("the lecture's numbers", dict(exercise.params)))
+        alternatives += [
+            ("another student's numbers", exercise.params_for(other, salt))
+            for other in others
+            if other != student
+        ]
     try:
-        feedback = exercise.check_data(payload["answer"], params)
+        feedback = exercise.judge(payload["answer"], params, alternatives)
     except Exception as error:  # noqa: BLE001 - malformed data must give a verdict, not a crash
         feedback = fail("error", f"The answer could not be checked ({type(error).__name__}).")
     return feedback.with_points(exercise.points)
