@@ -12,11 +12,8 @@ from pathlib import Path
 from nbgrader.api import Gradebook
 from nbgrader.apps import NbGraderAPI
 from nbgrader.coursedir import CourseDirectory
-from traitlets import Unicode
-from traitlets.config import Config, Configurable
+from traitlets.config import Config
 from traitlets.config.loader import PyFileConfigLoader
-
-from rotkit.grading import variants
 
 log = logging.getLogger("rotkit.classroom")
 
@@ -101,16 +98,3 @@ def register(cfg: Config, assignments) -> None:
 def gradebook(cd: CourseDirectory):
     with Gradebook(cd.db_url, cd.course_id) as gb:
         yield gb
-
-
-class RotkitCourse(Configurable):
-    """The course's own settings in ``nbgrader_config.py`` (``c.RotkitCourse.…``); the
-    student's kernel reads the same keys (:func:`rotkit.grading.student.course_settings`)."""
-
-    salt = Unicode(
-        variants.DEFAULT_SALT,
-        help="mixed into every student's seed: a new salt gives a class new numbers",
-    ).tag(config=True)
-    student_id_pattern = Unicode(
-        variants.ID_PATTERN, help="the form of a student id (a regular expression)"
-    ).tag(config=True)

@@ -192,7 +192,7 @@ class RestoreCells(OverwriteCells):
 def variant_env(config, nbgrader_info: dict) -> dict:
     """The kernel's ``ROTKIT_STUDENT`` and ``ROTKIT_SALT``: the student's id from the folder
     being graded (``submitted/<id>/``), so that their notebook draws their own numbers."""
-    from .course import RotkitCourse
+    from .settings import RotkitCourse
 
     env = {"ROTKIT_SALT": RotkitCourse(config=config).salt}
     if nbgrader_info.get("student"):
@@ -365,7 +365,7 @@ class RecomputeVerdicts(NbGraderPreprocessor):
     judge = AnyTrait(None, allow_none=True, help="a callable used instead of verdict_function")
 
     def preprocess(self, nb, resources):
-        from .course import RotkitCourse
+        from .settings import RotkitCourse
 
         info = resources.setdefault("rotkit", {})
         self._manifest = info.get("manifest") or {}

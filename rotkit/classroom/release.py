@@ -16,7 +16,7 @@ from nbconvert.preprocessors import Preprocessor
 from nbgrader.converters import GenerateAssignment
 from traitlets.config import Config
 
-from .course import RotkitCourse
+from .settings import RotkitCourse
 
 #: The call the identity cell makes, as ``solutions/README.md`` prescribes it.
 CALL = re.compile(r"^me\(STUDENT_ID\)\s*$", re.M)

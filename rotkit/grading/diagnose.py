@@ -393,6 +393,16 @@ def diagnose_quaternion(
     return fail("wrong", "This is a unit quaternion, but not of the rotation asked for.")
 
 
+def _coinciding(candidates, separation) -> set[tuple[int, int]]:
+    """Index pairs (i < j) of candidates with different messages and the same rotation."""
+    return {
+        (i, j)
+        for i, (_, m1, M1) in enumerate(candidates)
+        for j, (_, m2, M2) in enumerate(candidates)
+        if i < j and m1 != m2 and _close(M1, M2, separation)
+    }
+
+
 def ambiguous_mistakes(
     factors, frame: str = "fixed", rep: str = "matrix", separation: float = 1e-3
 ) -> list[str]:
@@ -403,16 +413,19 @@ def ambiguous_mistakes(
     exercise, also a rotation whose quaternion reads the same scalar-first and scalar-last."""
     factors = normalize_factors(factors)
     E = compose_factors(factors, frame)
+    # Pairs equal for any angles (e.g. "other order and every sign" is the transpose) are
+    # the same mistake said twice, the first message winning always: only pairs that meet
+    # at these particular angles hide a mistake. Generic angles tell the two apart.
+    generic = [(a, 0.3 + 0.71 * k) for k, (a, _) in enumerate(factors)]
+    always = _coinciding(list(factor_candidates(generic, frame, rep)), separation)
     found = []
-    seen: list[tuple[str, str, np.ndarray]] = []
-    for code, message, M in factor_candidates(factors, frame, rep):
+    candidates = list(factor_candidates(factors, frame, rep))
+    for code, message, M in candidates:
         if _close(M, E, separation):
             found.append(f"{code} ({message[:40]}…) gives the right rotation")
-        for code2, message2, M2 in seen:
-            if message2 != message and _close(M, M2, separation):
-                found.append(f"{code} ({message[:40]}…) looks like {code2} ({message2[:40]}…)")
-                break
-        seen.append((code, message, M))
+    for i, j in sorted(_coinciding(candidates, separation) - always):
+        (c1, m1, _), (c2, m2, _) = candidates[i], candidates[j]
+        found.append(f"{c2} ({m2[:40]}…) looks like {c1} ({m1[:40]}…)")
     if rep == "quaternion":
         q = rk.quat_from_matrix(E)
         last = np.roll(q, -1)

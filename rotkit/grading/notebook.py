@@ -108,7 +108,8 @@ def check(exercise_id: str, answer, *, params=None) -> Feedback:
         if problem is not None:
             return problem.with_points(ex.points)
         data = ex.serialize(answer, values)
-        feedback = _kernel_forbidden(ex) or ex.judge(data, values, _others(ex, values))
+        refused = _kernel_forbidden(ex)
+        feedback = refused if refused is not None else ex.judge(data, values, _others(ex, values))
         return feedback.with_points(ex.points)
     except Exception as error:  # noqa: BLE001 - a checker bug must not look like the student's
         return fail(
@@ -152,9 +153,11 @@ def grade(exercise_id: str, answer, *, params=None) -> None:
             payload, feedback = blank_payload(ex), problem
         else:
             payload = make_payload(ex, ex.serialize(answer, values))
-            feedback = _kernel_forbidden(ex) or ex.judge(
-                payload["answer"], values, _others(ex, values)
-            )
+            refused = _kernel_forbidden(ex)
+            if refused is not None:
+                feedback = refused
+            else:
+                feedback = ex.judge(payload["answer"], values, _others(ex, values))
         who = _student.current()
         payload["typed_student"] = who.typed  # information for the instructor, never trusted
         feedback = feedback.with_points(ex.points)
