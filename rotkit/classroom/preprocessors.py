@@ -407,22 +407,25 @@ class RecomputeVerdicts(NbGraderPreprocessor):
             size = len(text)
             payload = json.loads(text)  # plain dicts and lists, a copy of what was observed
         except (TypeError, ValueError):
-            return False, "error", "The answer could not be read as plain data."
+            return False, "error", "The answer could not be read as plain data.", 0.0
         if size > self.max_payload_bytes:
-            return False, "wrong_shape", "The answer is far too large to be checked."
+            return False, "wrong_shape", "The answer is far too large to be checked.", 0.0
         try:
             with _time_limit(self.verdict_timeout):
                 fb = self._judge(
                     exercise, payload, student=self._student, salt=self._salt,
                     others=self._classmates,
                 )  # fmt: skip
-            return bool(fb.passed), str(fb.code), str(fb.message)
+            earned = 0.0 if fb.points is None else float(fb.points)
+            return bool(fb.passed), str(fb.code), str(fb.message), earned
         except TimeoutError:
-            return False, "error", "The answer took too long to check."
+            return False, "error", "The answer took too long to check.", 0.0
         except Exception as exc:  # the checker failed on this answer: not the student's fault
             self.log.error("verdict(%r) failed: %r", exercise, exc)
             why = type(exc).__name__
-            return False, "error", f"The checker failed on this answer ({why}): tell the teacher."
+            return (
+                False, "error", f"The checker failed on this answer ({why}): tell the teacher.", 0.0
+            )  # fmt: skip
 
     def preprocess_cell(self, cell, resources, index):
         if cell.cell_type != "code" or not utils.is_grade(cell) or utils.is_solution(cell):
@@ -463,21 +466,37 @@ class RecomputeVerdicts(NbGraderPreprocessor):
                 continue
             results = [self._judge_one(ex, p) for p in mine]
             failed = [r for r in results if not r[0]]
-            passed, code, message = failed[0] if failed else results[0]
+            passed, code, message, earned = failed[0] if failed else results[0]
             refused = self._forbidden(ex, index)
             if refused is not None:
-                passed, code, message = False, refused.code, refused.message
+                passed, code, message, earned = False, refused.code, refused.message, 0.0
             typed = next((p.get("typed_student") for p in mine if isinstance(p, dict)), "")
             if typed and self._student and str(typed) != str(self._student):
                 note = f"the notebook names student {str(typed)[:64]!r}"
                 if note not in resources["rotkit"]["identity"]:
                     resources["rotkit"]["identity"].append(note)
-            verdicts.append({"exercise": ex, "passed": passed, "code": code, "message": message})
+            verdicts.append(
+                {"exercise": ex, "passed": passed, "code": code, "message": message,
+                 "partial": earned}
+            )  # fmt: skip
 
         lines = [f"{'✓' if v['passed'] else '✗'} {v['exercise']}: {v['message']}" for v in verdicts]
         outputs = [NotebookNode(output_type="stream", name="stdout", text="\n".join(lines) + "\n")]
         failed = [v for v in verdicts if not v["passed"]]
-        if failed:
+        partial = min(
+            sum(v.get("partial", 0.0) for v in verdicts), float(cell.metadata.nbgrader["points"])
+        )
+        if failed and partial > 0:
+            # nbgrader's partial credit: a graded cell without an error whose result is a
+            # number scores that number (nbgrader.utils.determine_grade): the exercises of
+            # the cell that are right, and the share a function earns by kinds of input
+            outputs.append(
+                NotebookNode(
+                    output_type="execute_result", execution_count=None, metadata={},
+                    data={"text/plain": f"{partial:g}"},
+                )
+            )  # fmt: skip
+        elif failed:
             outputs.append(
                 NotebookNode(
                     output_type="error",

@@ -54,10 +54,15 @@ class Feedback:
     message: str
     points: float | None = None
     max_points: float | None = None
+    #: for a wrong answer that is partly right (a function right on some kinds of input):
+    #: the share of the points it earns, in (0, 1); None for all or nothing
+    fraction: float | None = None
 
     def __post_init__(self):
         if self.code not in CODES:
             raise ValueError(f"Feedback code must be one of {sorted(CODES)}, got {self.code!r}")
+        if self.fraction is not None and not 0.0 <= self.fraction <= 1.0:
+            raise ValueError(f"Feedback fraction must be in [0, 1], got {self.fraction!r}")
 
     def __bool__(self) -> bool:
         return bool(self.passed)
@@ -87,12 +92,12 @@ class Feedback:
         printer.text(str(self))
 
     def with_points(self, max_points: float | None) -> Feedback:
-        """A copy with ``points`` = ``max_points`` if passed, else 0."""
+        """A copy with ``points`` = ``max_points`` if passed, ``fraction`` × ``max_points``
+        if partly right, else 0."""
         if max_points is None:
             return self
-        return Feedback(
-            self.passed, self.code, self.message, max_points if self.passed else 0, max_points
-        )
+        earned = max_points if self.passed else round((self.fraction or 0.0) * max_points, 6)
+        return Feedback(self.passed, self.code, self.message, earned, max_points, self.fraction)
 
 
 def ok(message: str = "Correct.") -> Feedback:

@@ -58,7 +58,11 @@ class FunctionSpec:
     ``diagnose=False`` only ``passed`` matters and it may skip the costly diagnosis);
     ``forbidden``: other rotkit functions the student's function must not call either;
     ``fresh(rng)``: one more input ``args`` drawn with the ``random.Random`` given, shaped like
-    the fixed ones (:data:`FRESH_COUNT` are drawn at each run).
+    the fixed ones (:data:`FRESH_COUNT` are drawn at each run);
+    ``category(label, args)``: the kind of input a case is (a key of ``weights``), for
+    partial credit: a category earns its share of the points when every case in it is
+    right; ``weights``: category → ``(share, "near 180°")``, the shares summing to 1
+    (no ``category``: all or nothing).
     """
 
     reference: str
@@ -67,6 +71,14 @@ class FunctionSpec:
     forbidden: tuple[str, ...] = ()
     signature: str = ""
     fresh: Callable[[random.Random], list] | None = None
+    category: Callable[[str, list], str] | None = None
+    weights: dict | None = None
+
+    def __post_init__(self):
+        if (self.category is None) != (self.weights is None):
+            raise ValueError("FunctionSpec: give both category= and weights=, or neither")
+        if self.weights is not None and abs(sum(w for w, _ in self.weights.values()) - 1) > 1e-9:
+            raise ValueError(f"FunctionSpec.weights: the shares must sum to 1, got {self.weights}")
 
     def run_cases(self) -> list:
         """The fixed inputs, then the fresh ones drawn now."""
@@ -221,10 +233,27 @@ def check_function_data(spec: FunctionSpec, data) -> Feedback:
     label, first = failures[0]
     where = "; ".join(lbl for lbl, _ in failures[:4]) + ("; ..." if len(failures) > 4 else "")
     message = first.message[0].lower() + first.message[1:]
-    return fail(
-        first.code,
-        f"Wrong on {len(failures)} of {total} inputs ({where}). For {label}: {message}",
-    )
+    text = f"Wrong on {len(failures)} of {total} inputs ({where}). For {label}: {message}"
+    fraction, summary = _partial(spec, expected_cases, {lbl for lbl, _ in failures})
+    if summary:
+        text = f"{summary} {text}"
+    return Feedback(False, first.code, text, fraction=fraction)
+
+
+def _partial(spec: FunctionSpec, cases, failed_labels) -> tuple[float | None, str]:
+    """The share of the points earned by the categories whose every case is right, and a
+    sentence naming the categories that fail; (None, "") without categories."""
+    if spec.category is None:
+        return None, ""
+    failing = {spec.category(label, args) for label, args in cases if label in failed_labels}
+    unknown = failing - set(spec.weights)
+    if unknown:
+        raise ValueError(f"FunctionSpec.category gave {sorted(unknown)}, not in weights")
+    earned = sum(share for name, (share, _) in spec.weights.items() if name not in failing)
+    names = [spec.weights[name][1] for name in spec.weights if name in failing]
+    if earned <= 0:
+        return None, ""
+    return earned, f"Correct everywhere except {' and '.join(names)} ({earned:.0%} of the points)."
 
 
 def _expected_cases(spec: FunctionSpec, records: list) -> list | None:
