@@ -229,9 +229,9 @@ def test_the_answer_is_traced_back_through_the_cells_that_made_it():
 
 
 def test_a_forbidden_call_scores_zero_in_the_kernel_even_when_right():
-    from IPython.testing.globalipapp import get_ipython
+    from IPython.core.interactiveshell import InteractiveShell
 
-    shell = get_ipython()
+    shell = InteractiveShell.instance()  # the one other tests may have made already
     shell.run_cell(
         store_history=True, raw_cell="import rotkit as rk\nfrom rotkit.grading import check, me"
     )
