@@ -96,7 +96,7 @@ def test_the_cycle_finder_finds_a_cycle():
 # --- grading: the layers point one way ----------------------------------------------------------
 
 LAYERS = [
-    {"feedback", "coerce"},
+    {"feedback", "coerce", "i18n"},
     {"exprtree"},
     {"reading"},
     {"diagnose", "checks", "symbolic", "functions", "tools"},

@@ -34,6 +34,7 @@ from rotkit.grading.diagnose import (
     structure,
 )
 from rotkit.grading.feedback import Feedback, fail, ok
+from rotkit.grading.i18n import _, join_and, ngettext
 from rotkit.grading.reading import choice_plain, normalize_choice, plain, to_plain
 
 
@@ -63,7 +64,7 @@ def check_matrix(answer, expected, factors=None, *, frame: str = "fixed", atol: 
 
 def check_matrix_data(data, expected, factors=None, *, frame="fixed", atol=ATOL) -> Feedback:
     try:
-        A = as_array(data, (3, 3), "the matrix")
+        A = as_array(data, (3, 3), _("the matrix"))
     except Invalid as invalid:
         return _invalid(invalid)
     E = plain(expected, (3, 3), "expected")
@@ -86,7 +87,7 @@ def check_quaternion(answer, expected, factors=None, *, frame: str = "fixed", at
 
 def check_quaternion_data(data, expected, factors=None, *, frame="fixed", atol=ATOL) -> Feedback:
     try:
-        q = as_array(data, (4,), "the quaternion")
+        q = as_array(data, (4,), _("the quaternion"))
     except Invalid as invalid:
         return _invalid(invalid)
     e = plain(expected, (4,), "expected")
@@ -110,9 +111,9 @@ def check_axis_angle(axis, angle, expected_axis, expected_angle, *, atol: float 
 
 
 def _axis_and_angle(data) -> tuple[np.ndarray, float]:
-    axis_data, angle_data = as_parts(data, 2, "the answer (axis, angle)")
-    n = as_array(axis_data, (3,), "the axis")
-    theta = float(as_array(angle_data, (), "the angle"))
+    axis_data, angle_data = as_parts(data, 2, _("the answer (axis, angle)"))
+    n = as_array(axis_data, (3,), _("the axis"))
+    theta = float(as_array(angle_data, (), _("the angle")))
     return n, theta
 
 
@@ -126,40 +127,46 @@ def check_axis_angle_data(data, expected_axis, expected_angle, *, atol=ATOL) -> 
     E = rk.rodrigues(e_axis, e_angle)
     norm = float(np.linalg.norm(n))
     if norm < 1e-12:
-        return fail("not_unit", "The axis is the zero vector: a rotation axis has length 1.")
+        return fail("not_unit", _("The axis is the zero vector: a rotation axis has length 1."))
     if abs(norm - 1.0) > UNIT_TOL:
         if _close(rk.rodrigues(n, theta), E, atol):
             return fail(
                 "not_unit",
-                f"The axis points the right way but has length {norm:.4g}: normalise it.",
+                _("The axis points the right way but has length {norm}: normalise it.").format(
+                    norm=f"{norm:.4g}"
+                ),
             )
         return fail(
             "not_unit",
-            f"The axis has length {norm:.4g}, not 1 (and is not the right rotation either).",
+            _("The axis has length {norm}, not 1 (and is not the right rotation either).").format(
+                norm=f"{norm:.4g}"
+            ),
         )
     A = rk.rodrigues(n, theta)
     if _close(A, E, atol):
-        return ok("Correct.")
+        return ok()
     if _close(rk.rodrigues(n, np.radians(theta)), E, atol):
-        return fail("degrees", "The angle is in degrees; give it in radians (np.radians).")
+        return fail("degrees", _("The angle is in degrees; give it in radians (np.radians)."))
     # Before the halved angle: at 120°, 2·(−θ) ≡ θ would hide a sign error.
     if _close(A, E.T, atol):
         return fail(
             "inverse",
-            "This is the inverse rotation: the axis or the angle has the wrong sign "
-            "(right-hand rule).",
+            _(
+                "This is the inverse rotation: the axis or the angle has the wrong sign "
+                "(right-hand rule)."
+            ),
         )
     if _close(rk.rodrigues(n, 2 * theta), E, atol):
-        return fail("half_angle", "The angle is halved: give θ, not θ/2.")
+        return fail("half_angle", _("The angle is halved: give θ, not θ/2."))
     if _close(rk.rodrigues(n, theta / 2), E, atol):
-        return fail("half_angle", "The angle is doubled: give θ, not 2θ.")
+        return fail("half_angle", _("The angle is doubled: give θ, not 2θ."))
     two_pi = 2 * math.pi
     reduced = math.remainder(theta, two_pi)
     if float(rk.axis_angle(E)[1]) > ATOL and abs(abs(reduced) - float(rk.axis_angle(E)[1])) < ATOL:
-        return fail("wrong_axis", "The angle is right, but the axis is not.")
+        return fail("wrong_axis", _("The angle is right, but the axis is not."))
     if _close(A, E, NEAR_TOL):
         return near_miss()
-    return fail("wrong", "This is not the rotation asked for.")
+    return fail("wrong", _("This is not the rotation asked for."))
 
 
 # --- homogeneous transforms --------------------------------------------------------------------
@@ -178,17 +185,17 @@ def check_transform(answer, expected, factors=None, *, atol: float = ATOL):
 
 def check_transform_data(data, expected, factors=None, *, atol=ATOL) -> Feedback:
     try:
-        T = as_array(data, (4, 4), "the transform")
+        T = as_array(data, (4, 4), _("the transform"))
     except Invalid as invalid:
         if invalid.code == "wrong_shape" and _is_3x3(data):
             return fail(
                 "wrong_shape",
-                "This is a 3×3 matrix; a homogeneous transform is 4×4, [[R, t], [0 0 0, 1]].",
+                _("This is a 3×3 matrix; a homogeneous transform is 4×4, [[R, t], [0 0 0, 1]]."),
             )
         return _invalid(invalid)
     E = plain(expected, (4, 4), "expected")
     if _close(T, E, atol):
-        return ok("Correct.")
+        return ok()
     if factors:
         mats = [plain(F, (4, 4), "factor") for F in factors]
         reverse = mats[0]
@@ -197,29 +204,33 @@ def check_transform_data(data, expected, factors=None, *, atol=ATOL) -> Feedback
         if _close(T, reverse, atol):
             return fail(
                 "wrong_order",
-                "The transforms are multiplied in the wrong order: the last one performed "
-                "stands on the left.",
+                _(
+                    "The transforms are multiplied in the wrong order: the last one performed "
+                    "stands on the left."
+                ),
             )
     if _close(T, np.linalg.inv(E), atol):
-        return fail("inverse", "This is the inverse transform.")
+        return fail("inverse", _("This is the inverse transform."))
     if _close(T, E.T, atol):
-        return fail("wrong", "This is the transpose: t belongs in the last column (eq. 12).")
+        return fail("wrong", _("This is the transpose: t belongs in the last column (eq. 12)."))
     if not _close(T[3], [0, 0, 0, 1], atol):
-        return fail("wrong", "The last row of a homogeneous transform is [0, 0, 0, 1] (eq. 12).")
+        return fail("wrong", _("The last row of a homogeneous transform is [0, 0, 0, 1] (eq. 12)."))
     R, t = T[:3, :3], T[:3, 3]
     R_e, t_e = E[:3, :3], E[:3, 3]
     if not _close(R, R_e, atol):
         verdict = structure(R)
         if verdict is None:
             verdict = diagnose_matrix(R, R_e, atol=atol)
-        return fail(verdict.code, "The rotation part: " + verdict.message)
+        return fail(verdict.code, _("The rotation part: {message}").format(message=verdict.message))
     if _close(t, -t_e, atol):
         return fail(
             "wrong",
-            "The rotation part is right; the translation has the wrong sign (for a rotation "
-            "about an axis through p it is p − Rp, eq. 13).",
+            _(
+                "The rotation part is right; the translation has the wrong sign (for a rotation "
+                "about an axis through p it is p − Rp, eq. 13)."
+            ),
         )
-    return fail("wrong", "The rotation part is right; the translation is not.")
+    return fail("wrong", _("The rotation part is right; the translation is not."))
 
 
 def _is_3x3(data) -> bool:
@@ -246,12 +257,12 @@ def check_screw(answer, expected, *, atol: float = ATOL):
 
 
 def _screw_parts(data):
-    axis, point, angle, d = as_parts(data, 4, "the answer (axis, point, angle, translation)")
+    axis, point, angle, d = as_parts(data, 4, _("the answer (axis, point, angle, translation)"))
     return (
-        as_array(axis, (3,), "the axis"),
-        as_array(point, (3,), "the point"),
-        float(as_array(angle, (), "the angle")),
-        float(as_array(d, (), "the translation")),
+        as_array(axis, (3,), _("the axis")),
+        as_array(point, (3,), _("the point")),
+        float(as_array(angle, (), _("the angle"))),
+        float(as_array(d, (), _("the translation"))),
     )
 
 
@@ -264,34 +275,43 @@ def check_screw_data(data, expected, *, atol=ATOL) -> Feedback:
     E = rk.screw_to_transform(e_n, e_p, e_theta, e_d)
     norm = float(np.linalg.norm(n))
     if norm < 1e-12 or abs(norm - 1.0) > UNIT_TOL:
-        return fail("not_unit", f"The screw axis has length {norm:.4g}; it must be a unit vector.")
+        return fail(
+            "not_unit",
+            _("The screw axis has length {norm}; it must be a unit vector.").format(
+                norm=f"{norm:.4g}"
+            ),
+        )
 
     def motion(n_, p_, theta_, d_):
         return rk.screw_to_transform(n_, p_, theta_, d_)
 
     if _close(motion(n, p, theta, d), E, atol):
-        return ok("Correct.")
+        return ok()
     if _close(motion(n, p, np.radians(theta), d), E, atol):
-        return fail("degrees", "The angle is in degrees; give it in radians.")
+        return fail("degrees", _("The angle is in degrees; give it in radians."))
     if _close(motion(n, p, theta, d), np.linalg.inv(E), atol):
-        return fail("inverse", "This is the inverse motion.")
+        return fail("inverse", _("This is the inverse motion."))
     if _close(motion(n, p, -theta, d), E, atol):
         return fail(
             "inverse",
-            "The sense of rotation is reversed relative to the translation "
-            "((n, θ, d) ≡ (−n, −θ, −d): flip all three together, or none).",
+            _(
+                "The sense of rotation is reversed relative to the translation "
+                "((n, θ, d) ≡ (−n, −θ, −d): flip all three together, or none)."
+            ),
         )
     if _close(motion(n, p, theta, -d), E, atol):
-        return fail("wrong", "The translation along the axis has the wrong sign.")
+        return fail("wrong", _("The translation along the axis has the wrong sign."))
     if _close(motion(n, e_p, theta, d), E, atol):
-        return fail("wrong_axis", "The direction is right, but the point is not on the screw axis.")
+        return fail(
+            "wrong_axis", _("The direction is right, but the point is not on the screw axis.")
+        )
     R_e = E[:3, :3]
     R = motion(n, p, theta, d)[:3, :3]
     if not _close(R, R_e, atol):
         verdict = diagnose_matrix(R, R_e, atol=atol)
         code = "wrong_axis" if verdict.code == "wrong_axis" else verdict.code
-        return fail(code, "The rotation of the screw: " + verdict.message)
-    return fail("wrong", "The rotation is right; the translation along the axis is not.")
+        return fail(code, _("The rotation of the screw: {message}").format(message=verdict.message))
+    return fail("wrong", _("The rotation is right; the translation along the axis is not."))
 
 
 # --- numbers, vectors, choices -----------------------------------------------------------------
@@ -308,21 +328,21 @@ def check_number(answer, expected, *, atol: float = ATOL, rtol: float = 1e-9, an
 
 def check_number_data(data, expected, *, atol=ATOL, rtol=1e-9, angle=False) -> Feedback:
     try:
-        x = float(as_array(data, (), "the answer"))
+        x = float(as_array(data, (), _("the answer")))
     except Invalid as invalid:
         return _invalid(invalid)
     e = float(plain(expected, (), "expected"))
     tol = atol + rtol * abs(e)
     if abs(x - e) <= tol:
-        return ok("Correct.")
+        return ok()
     if angle and e != 0:
         if abs(np.radians(x) - e) <= tol:
-            return fail("degrees", "This angle is in degrees; give it in radians.")
+            return fail("degrees", _("This angle is in degrees; give it in radians."))
         if abs(2 * x - e) <= tol or abs(x / 2 - e) <= tol:
-            return fail("half_angle", "This angle is halved or doubled.")
+            return fail("half_angle", _("This angle is halved or doubled."))
     if e != 0 and abs(x + e) <= tol:
-        return fail("wrong", "The sign is wrong.")
-    return fail("wrong", "This is not the number asked for.")
+        return fail("wrong", _("The sign is wrong."))
+    return fail("wrong", _("This is not the number asked for."))
 
 
 def check_vector(answer, expected, *, atol: float = ATOL):
@@ -335,17 +355,23 @@ def check_vector_data(data, expected, *, atol=ATOL) -> Feedback:
     e_data = to_plain(expected)
     e = as_array(e_data, shape_of(e_data), "expected")
     try:
-        x = as_array(data, e.shape, "the answer")
+        x = as_array(data, e.shape, _("the answer"))
     except Invalid as invalid:
         return _invalid(invalid)
     if _close(x, e, atol):
-        return ok("Correct.")
+        return ok()
     if _close(x, -e, atol):
-        return fail("wrong", "The sign is wrong.")
+        return fail("wrong", _("The sign is wrong."))
     wrong = int(np.sum(np.abs(x - e) > atol))
     if e.size > 1:
-        return fail("wrong", f"{wrong} of the {e.size} numbers are not right.")
-    return fail("wrong", "This is not the value asked for.")
+        # the English says "are" for one number too (as it always has); French agrees
+        text = ngettext(
+            "{wrong} of the {size} numbers are not right.",
+            "{wrong} of the {size} numbers are not right.",
+            wrong,
+        )
+        return fail("wrong", text.format(wrong=wrong, size=e.size))
+    return fail("wrong", _("This is not the value asked for."))
 
 
 def check_choice(answer, expected, choices=None):
@@ -361,7 +387,7 @@ def check_choice_data(data, expected, choices=None) -> Feedback:
     try:
         raise_if_invalid(data)
         if type(data) is not list or not all(type(x) is str for x in data):
-            raise Invalid("wrong_shape", "give your choice as a set of names")
+            raise Invalid("wrong_shape", _("give your choice as a set of names"))
     except Invalid as invalid:
         return _invalid(invalid)
     got = set(data)
@@ -372,15 +398,20 @@ def check_choice_data(data, expected, choices=None) -> Feedback:
         if unknown:
             return fail(
                 "wrong",
-                f"Not among the options: {', '.join(unknown)}. "
-                f"The options are: {', '.join(sorted(valid))}.",
+                _("Not among the options: {unknown}. The options are: {options}.").format(
+                    unknown=", ".join(unknown), options=", ".join(sorted(valid))
+                ),
             )
     if got == want:
-        return ok("Correct.")
+        return ok()
     extra, missing = len(got - want), len(want - got)
     parts = []
     if extra:
-        parts.append(f"{extra} of your choices {'does' if extra == 1 else 'do'} not belong")
+        parts.append(
+            ngettext(
+                "{n} of your choices does not belong", "{n} of your choices do not belong", extra
+            ).format(n=extra)
+        )
     if missing:
-        parts.append(f"{missing} {'is' if missing == 1 else 'are'} missing")
-    return fail("wrong", "Not quite: " + " and ".join(parts) + ".")
+        parts.append(ngettext("{n} is missing", "{n} are missing", missing).format(n=missing))
+    return fail("wrong", _("Not quite: {what}.").format(what=join_and(parts)))

@@ -19,6 +19,7 @@ from typing import Any
 import numpy as np
 
 from rotkit.grading.feedback import CODES
+from rotkit.grading.i18n import N_, _
 
 #: Most numbers an answer may hold (a 4×4 matrix holds 16).
 MAX_LEAVES = 10_000
@@ -40,18 +41,21 @@ class Invalid(Exception):
         return {"invalid": self.code, "message": self.message}
 
 
-def read_untrusted(read: Callable[[], Any], what: str = "the answer"):
+def read_untrusted(read: Callable[[], Any], what: str | None = None):
     """``read()``, with whatever a student's object raises on the way turned into an
-    ``{"invalid": code, "message": ...}`` record: never raises."""
+    ``{"invalid": code, "message": ...}`` record: never raises. ``what``: the answer's name
+    in the message (default "the answer", in the current language)."""
+    what = _("the answer") if what is None else what
     try:
         return read()
     except Invalid as invalid:
         return invalid.as_data()
     except RecursionError:
-        return Invalid("wrong_shape", f"{what} is nested too deeply").as_data()
+        return Invalid("wrong_shape", _("{what} is nested too deeply").format(what=what)).as_data()
     except Exception as error:  # noqa: BLE001 - a student's object may raise anything
         return Invalid(
-            "not_numeric", f"{what} could not be read ({type(error).__name__})"
+            "not_numeric",
+            _("{what} could not be read ({error})").format(what=what, error=type(error).__name__),
         ).as_data()
 
 
@@ -71,14 +75,14 @@ def raise_if_invalid(data) -> None:
         if type(code) is not str or code not in CODES or code in ("ok", "error"):
             code = "not_numeric"
         if type(message) is not str:
-            message = "the answer could not be read"
+            message = _("the answer could not be read")
         raise Invalid(code, message[:300])
 
 
 def _shape_of(data, depth=0):
     """Shape of nested lists, or None if ragged. Leaves are floats/ints/non-finite strings."""
     if depth > MAX_DEPTH:
-        raise Invalid("wrong_shape", "the answer is nested too deeply")
+        raise Invalid("wrong_shape", _("the answer is nested too deeply"))
     if type(data) is list:
         shapes = [_shape_of(item, depth + 1) for item in data]
         if any(s is None for s in shapes) or len(set(shapes)) > 1:
@@ -94,7 +98,7 @@ def _leaf(x) -> float:
     if t is str and x in _NONFINITE:
         return _NONFINITE[x]
     raise_if_invalid(x)
-    raise Invalid("not_numeric", "the answer contains something that is not a number")
+    raise Invalid("not_numeric", _("the answer contains something that is not a number"))
 
 
 def shape_of(data) -> tuple[int, ...]:
@@ -102,7 +106,7 @@ def shape_of(data) -> tuple[int, ...]:
     raise_if_invalid(data)
     shape = _shape_of(data)
     if shape is None:
-        raise Invalid("wrong_shape", "the answer is a ragged list (rows of different lengths)")
+        raise Invalid("wrong_shape", _("the answer is a ragged list (rows of different lengths)"))
     return shape
 
 
@@ -112,48 +116,65 @@ def _fill(data):
     return _leaf(data)
 
 
-def as_array(data, shape: tuple[int, ...], what: str = "the answer", *, finite: bool = True):
+def as_array(data, shape: tuple[int, ...], what: str | None = None, *, finite: bool = True):
     """Plain data → float64 array of ``shape``, or :class:`Invalid`.
 
     A shape that equals ``shape`` once axes of length 1 are dropped is accepted (a (4, 1)
     column for a quaternion, a 1-element list for a number). Raises ``Invalid`` with
-    ``not_numeric``, ``wrong_shape`` or (if ``finite``) ``not_finite``.
+    ``not_numeric``, ``wrong_shape`` or (if ``finite``) ``not_finite``. ``what``: the
+    answer's name in the messages (default "the answer", in the current language).
     """
     raise_if_invalid(data)
+    what = _("the answer") if what is None else what
     got = _shape_of(data)
     if got is None:
-        raise Invalid("wrong_shape", f"{what} is a ragged list (rows of different lengths)")
+        raise Invalid(
+            "wrong_shape",
+            _("{what} is a ragged list (rows of different lengths)").format(what=what),
+        )
     array = np.array(_fill(data), dtype=np.float64)
     if array.shape != shape:
         squeezed = tuple(n for n in array.shape if n != 1)
         if squeezed == tuple(n for n in shape if n != 1) and array.size == math.prod(shape):
             array = array.reshape(shape)
         else:
-            raise Invalid("wrong_shape", f"{what} has shape {_fmt(array.shape)}, {_want(shape)}")
+            raise Invalid(
+                "wrong_shape",
+                _("{what} has shape {shape}, {expected}").format(
+                    what=what, shape=_fmt(array.shape), expected=_want(shape)
+                ),
+            )
     if finite and not np.all(np.isfinite(array)):
-        raise Invalid("not_finite", f"{what} contains NaN or infinity")
+        raise Invalid("not_finite", _("{what} contains NaN or infinity").format(what=what))
     return array
 
 
-def as_parts(data, count: int, what: str = "the answer") -> list:
+def as_parts(data, count: int, what: str | None = None) -> list:
     """Plain data holding ``count`` parts (e.g. axis and angle) → the list of parts' data."""
     raise_if_invalid(data)
     if type(data) is not list or len(data) != count:
-        raise Invalid("wrong_shape", f"{what} should be {count} things, as a tuple")
+        what = _("the answer") if what is None else what
+        raise Invalid(
+            "wrong_shape",
+            _("{what} should be {count} things, as a tuple").format(what=what, count=count),
+        )
     return data
 
 
 def _fmt(shape) -> str:
     if shape == ():
-        return "() (a single number)"
+        return _("() (a single number)")
     return "(" + ", ".join(str(n) for n in shape) + ")"
 
 
 def _want(shape) -> str:
-    return {
-        (3, 3): "expected a 3×3 matrix",
-        (4, 4): "expected a 4×4 homogeneous transform (eq. 12)",
-        (4,): "expected a quaternion of 4 numbers (λ0, λ1, λ2, λ3)",
-        (3,): "expected a vector of 3 numbers",
-        (): "expected a single number",
-    }.get(tuple(shape), f"expected shape {_fmt(shape)}")
+    known = {
+        (3, 3): N_("expected a 3×3 matrix"),
+        (4, 4): N_("expected a 4×4 homogeneous transform (eq. 12)"),
+        (4,): N_("expected a quaternion of 4 numbers (λ0, λ1, λ2, λ3)"),
+        (3,): N_("expected a vector of 3 numbers"),
+        (): N_("expected a single number"),
+    }.get(tuple(shape))
+    if known is not None:
+        return _(known)
+    return _("expected shape {shape}").format(shape=_fmt(shape))

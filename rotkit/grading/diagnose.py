@@ -31,6 +31,7 @@ import rotkit as rk
 from rotkit._validate import TOL
 from rotkit.elementary import AXIS_NAMES, axis_index
 from rotkit.grading.feedback import Feedback, fail, ok
+from rotkit.grading.i18n import _
 
 #: Entry-wise tolerance for "A is this matrix / quaternion".
 ATOL = TOL
@@ -42,19 +43,36 @@ NEAR_TOL = 2e-3
 _UNIT = np.eye(3)
 
 
-def _ordinal(k: int) -> str:
-    return ["first", "second", "third", "fourth", "fifth"][k] if k < 5 else f"{k + 1}th"
+def _nth_rotation(k: int) -> str:
+    if k == 0:
+        return _("the first rotation")
+    if k == 1:
+        return _("the second rotation")
+    if k == 2:
+        return _("the third rotation")
+    if k == 3:
+        return _("the fourth rotation")
+    if k == 4:
+        return _("the fifth rotation")
+    return _("the {n}th rotation").format(n=k + 1)
+
+
+def _named_by_axis(factors, k: int) -> bool:
+    """Whether factor k is the only one about its coordinate axis (so named by it)."""
+    axis = factors[k][0]
+    return isinstance(axis, str) and sum(isinstance(a, str) and a == axis for a, _ in factors) == 1
 
 
 def _factor_name(factors, k: int) -> str:
-    axis = factors[k][0]
-    if isinstance(axis, str):
-        same = [a for a, _ in factors if isinstance(a, str) and a == axis]
-        if len(same) == 1:
-            return f"the rotation about {axis}"
+    if _named_by_axis(factors, k):
+        return _("the rotation about {axis}").format(axis=factors[k][0])
     if len(factors) == 1:
-        return "the rotation"
-    return f"the {_ordinal(k)} rotation"
+        return _("the rotation")
+    return _nth_rotation(k)
+
+
+def _capital(text: str) -> str:
+    return text[:1].upper() + text[1:]
 
 
 def normalize_factors(factors) -> list[tuple[object, float]]:
@@ -87,11 +105,11 @@ def compose_factors(factors, frame: str = "fixed", *, raw: bool = False) -> np.n
 
 def _order_message(frame: str) -> str:
     if frame == "body":
-        return (
+        return _(
             "The rotations are composed in the wrong order: about the body's own (moving) "
             "axes the first rotation stands on the left, R = R₁R₂⋯Rₙ (the reverse of fixed axes)."
         )
-    return (
+    return _(
         "The rotations are composed in the wrong order: about fixed axes the last rotation "
         "performed stands on the left, R = Rₙ⋯R₂R₁."
     )
@@ -99,34 +117,43 @@ def _order_message(frame: str) -> str:
 
 def _inverse_message(rep: str) -> str:
     if rep == "quaternion":
-        return (
+        return _(
             "This is the conjugate of the right quaternion, i.e. the inverse rotation "
             "(the vector part has the wrong sign: active and passive confused?)."
         )
-    return (
+    return _(
         "This is the transpose of the right matrix, i.e. the inverse rotation "
         "(active and passive confused, or every angle's sign reversed)."
     )
 
 
+def _which_angle(n: int, name: str | None = None) -> str:
+    """ "The angle" (one factor), "Every angle", or "The angle of <name>"."""
+    if name is not None:
+        return _("The angle of {name}").format(name=name)
+    return _("The angle") if n == 1 else _("Every angle")
+
+
 def _degrees_message(which: str) -> str:
-    return (
-        f"{which} looks like degrees used as radians: NumPy's and SymPy's sin and cos take "
+    return _(
+        "{which} looks like degrees used as radians: NumPy's and SymPy's sin and cos take "
         "radians (90° is π/2; np.radians converts)."
-    )
+    ).format(which=which)
 
 
 def _half_message(rep: str, doubled: bool, which: str) -> str:
     if rep == "quaternion":
         if doubled:
-            return (
+            return _(
                 "The full angle θ is used where the half angle belongs: "
                 "λ0 = cos(θ/2), λ = sin(θ/2) n (eq. 11b')."
             )
-        return "The angle is halved twice: λ0 = cos(θ/2), λ = sin(θ/2) n, not θ/4 (eq. 11b')."
+        return _("The angle is halved twice: λ0 = cos(θ/2), λ = sin(θ/2) n, not θ/4 (eq. 11b').")
     if doubled:
-        return f"{which} is doubled (2θ where θ belongs)."
-    return f"{which} is halved: θ/2 belongs in a quaternion, not in a rotation matrix."
+        return _("{which} is doubled (2θ where θ belongs).").format(which=which)
+    return _("{which} is halved: θ/2 belongs in a quaternion, not in a rotation matrix.").format(
+        which=which
+    )
 
 
 def factor_candidates(
@@ -143,8 +170,10 @@ def factor_candidates(
         negated = [(a, -t) for a, t in factors]
         yield (
             "inverse",
-            "Every angle has the wrong sign: by the right-hand rule, counter-clockwise seen "
-            "from the tip of the axis is positive.",
+            _(
+                "Every angle has the wrong sign: by the right-hand rule, counter-clockwise seen "
+                "from the tip of the axis is positive."
+            ),
             compose_factors(negated, frame),
         )
         for k in range(n):
@@ -153,15 +182,16 @@ def factor_candidates(
             name = _factor_name(factors, k)
             yield (
                 "inverse",
-                f"{name[0].upper()}{name[1:]} has the wrong sign: check the signs of its sin "
-                "terms with the right-hand rule (counter-clockwise seen from the axis tip is "
-                "positive).",
+                _(
+                    "{name} has the wrong sign: check the signs of its sin terms with the "
+                    "right-hand rule (counter-clockwise seen from the axis tip is positive)."
+                ).format(name=_capital(name)),
                 compose_factors(one, frame),
             )
     to_degrees = 180.0 / np.pi
     yield (
         "degrees",
-        _degrees_message("The angle" if n == 1 else "Every angle"),
+        _degrees_message(_which_angle(n)),
         compose_factors([(a, t * to_degrees) for a, t in factors], frame),
     )
     if n >= 2:
@@ -169,9 +199,9 @@ def factor_candidates(
             one = list(factors)
             one[k] = (factors[k][0], factors[k][1] * to_degrees)
             name = _factor_name(factors, k)
-            yield "degrees", _degrees_message(f"The angle of {name}"), compose_factors(one, frame)
+            yield "degrees", _degrees_message(_which_angle(n, name)), compose_factors(one, frame)
     for scale, doubled in ((2.0, True), (0.5, False)):
-        which = "The angle" if n == 1 else "Every angle"
+        which = _which_angle(n)
         yield (
             "half_angle",
             _half_message(rep, doubled, which),
@@ -181,7 +211,7 @@ def factor_candidates(
             for k in range(n):
                 one = list(factors)
                 one[k] = (factors[k][0], factors[k][1] * scale)
-                which = f"The angle of {_factor_name(factors, k)}"
+                which = _which_angle(n, _factor_name(factors, k))
                 yield "half_angle", _half_message(rep, doubled, which), compose_factors(one, frame)
     for k, (axis, angle) in enumerate(factors):
         if not isinstance(axis, str):
@@ -194,9 +224,13 @@ def factor_candidates(
             name = _factor_name(factors, k)
             yield (
                 "wrong_axis",
-                f"The rotation that should be about {axis} is about another axis."
-                if n == 1 or name.startswith("the rotation about")
-                else f"{name[0].upper()}{name[1:]} is about another axis than {axis}.",
+                _("The rotation that should be about {axis} is about another axis.").format(
+                    axis=axis
+                )
+                if n == 1 or _named_by_axis(factors, k)
+                else _("{name} is about another axis than {axis}.").format(
+                    name=_capital(name), axis=axis
+                ),
                 compose_factors(one, frame),
             )
     if rep == "matrix" and any(
@@ -204,8 +238,10 @@ def factor_candidates(
     ):
         yield (
             "not_unit",
-            "The axis is not a unit vector: normalise it (n = w / ‖w‖) before using it in "
-            "the Rodrigues formula (10).",
+            _(
+                "The axis is not a unit vector: normalise it (n = w / ‖w‖) before using it in "
+                "the Rodrigues formula (10)."
+            ),
             compose_factors(factors, frame, raw=True),
         )
     # two mistakes at once come after every single one (the simpler explanation wins)
@@ -213,19 +249,16 @@ def factor_candidates(
         for k in range(n):
             one = list(factors)
             one[k] = (factors[k][0], -factors[k][1])
-            yield (
-                "wrong_order",
-                _order_message(frame) + f" Also, {_factor_name(factors, k)} has the wrong sign.",
-                compose_factors(one, other),
-            )
+            also = " " + _("Also, {name} has the wrong sign.").format(name=_factor_name(factors, k))
+            yield "wrong_order", _order_message(frame) + also, compose_factors(one, other)
         yield (
             "wrong_order",
-            _order_message(frame) + " Also, every angle has the wrong sign.",
+            _order_message(frame) + " " + _("Also, every angle has the wrong sign."),
             compose_factors([(a, -t) for a, t in factors], other),
         )
         yield (
             "wrong_order",
-            _order_message(frame) + " Also, the angles look like degrees used as radians.",
+            _order_message(frame) + " " + _("Also, the angles look like degrees used as radians."),
             compose_factors([(a, t * to_degrees) for a, t in factors], other),
         )
 
@@ -244,18 +277,22 @@ def structure(A: np.ndarray) -> Feedback | None:
     if np.abs(gram - _UNIT).max() > ORTHO_TOL:
         norms = np.sqrt(np.diag(gram))
         if np.any(np.abs(norms - 1.0) > ORTHO_TOL):
-            detail = "its columns are not all unit vectors"
+            detail = _("its columns are not all unit vectors")
         else:
-            detail = "its columns are not perpendicular to each other"
+            detail = _("its columns are not perpendicular to each other")
         return fail(
             "not_orthogonal",
-            f"This is not a rotation matrix: {detail} (a rotation has RᵀR = I).",
+            _("This is not a rotation matrix: {detail} (a rotation has RᵀR = I).").format(
+                detail=detail
+            ),
         )
     if np.linalg.det(A) < 0:
         return fail(
             "reflection",
-            "This matrix is orthogonal but its determinant is −1: a reflection, not a rotation "
-            "(a sign error in one row or column, or a left-handed frame?).",
+            _(
+                "This matrix is orthogonal but its determinant is −1: a reflection, not a "
+                "rotation (a sign error in one row or column, or a left-handed frame?)."
+            ),
         )
     return None
 
@@ -266,9 +303,10 @@ def generic_candidates(E: np.ndarray, rep: str = "matrix") -> Iterator[tuple[str
     axis, angle = rk.axis_angle(E)
     angle = float(angle)
     if angle > ATOL:
-        yield "degrees", _degrees_message("The angle"), rk.rodrigues(axis, angle * 180 / np.pi)
-        yield "half_angle", _half_message(rep, True, "The angle"), rk.rodrigues(axis, 2 * angle)
-        yield "half_angle", _half_message(rep, False, "The angle"), rk.rodrigues(axis, angle / 2)
+        which = _which_angle(1)
+        yield "degrees", _degrees_message(which), rk.rodrigues(axis, angle * 180 / np.pi)
+        yield "half_angle", _half_message(rep, True, which), rk.rodrigues(axis, 2 * angle)
+        yield "half_angle", _half_message(rep, False, which), rk.rodrigues(axis, angle / 2)
 
 
 def _axis_angle_hint(A: np.ndarray, E: np.ndarray) -> Feedback | None:
@@ -279,17 +317,19 @@ def _axis_angle_hint(A: np.ndarray, E: np.ndarray) -> Feedback | None:
     if angle_e < ATOL or angle_a < ATOL:
         return None
     if abs(angle_a - angle_e) <= ATOL:
-        return fail("wrong_axis", "The rotation angle is right, but the axis is not.")
+        return fail("wrong_axis", _("The rotation angle is right, but the axis is not."))
     if abs(abs(float(np.dot(axis_a, axis_e))) - 1.0) <= 1e-9:
-        return fail("wrong", "The axis of rotation is right, but the angle is not.")
+        return fail("wrong", _("The axis of rotation is right, but the angle is not."))
     return None
 
 
 def near_miss() -> Feedback:
     return fail(
         "wrong",
-        f"Close, but not within the tolerance {ATOL:g}: keep all the digits (write "
-        "np.sqrt(2)/2 or np.cos(np.pi/4), not 0.707).",
+        _(
+            "Close, but not within the tolerance {tol}: keep all the digits (write "
+            "np.sqrt(2)/2 or np.cos(np.pi/4), not 0.707)."
+        ).format(tol=f"{ATOL:g}"),
     )
 
 
@@ -307,7 +347,7 @@ def diagnose_matrix(
 ) -> Feedback:
     """The verdict on a 3×3 float answer A against the rotation E (see the module docstring)."""
     if _close(A, E, atol):
-        return ok("Correct.")
+        return ok()
     candidates = []
     if factors:
         candidates.append(factor_candidates(normalize_factors(factors), frame))
@@ -327,7 +367,7 @@ def diagnose_matrix(
     hint = _axis_angle_hint(A, E)
     if hint is not None:
         return hint
-    return fail("wrong", "This is a rotation, but not the one asked for.")
+    return fail("wrong", _("This is a rotation, but not the one asked for."))
 
 
 def _qclose(q, e, atol) -> bool:
@@ -344,12 +384,14 @@ def diagnose_quaternion(
 ) -> Feedback:
     """The verdict on a (4,) float answer q against the unit quaternion e (q ≡ −q)."""
     if _qclose(q, e, atol):
-        return ok("Correct.")
+        return ok()
     if _qclose(q, np.roll(e, -1), atol):
         return fail(
             "scalar_last",
-            "The quaternion is written scalar last (λ1, λ2, λ3, λ0), as SciPy does; this "
-            "course puts the scalar first: (λ0, λ1, λ2, λ3) with λ0 = cos(θ/2).",
+            _(
+                "The quaternion is written scalar last (λ1, λ2, λ3, λ0), as SciPy does; this "
+                "course puts the scalar first: (λ0, λ1, λ2, λ3) with λ0 = cos(θ/2)."
+            ),
         )
     norm = float(np.linalg.norm(q))
     E = rk.quat_to_matrix(e)
@@ -367,8 +409,10 @@ def diagnose_quaternion(
         if norm > 1e-12 and _qclose(q / norm, e, atol):
             return fail(
                 "not_unit",
-                f"The direction is right but the norm is {norm:.4g}: a rotation quaternion has "
-                "λ0² + λ1² + λ2² + λ3² = 1 (eq. 11c). Normalise the axis before using it.",
+                _(
+                    "The direction is right but the norm is {norm}: a rotation quaternion has "
+                    "λ0² + λ1² + λ2² + λ3² = 1 (eq. 11c). Normalise the axis before using it."
+                ).format(norm=f"{norm:.4g}"),
             )
         if factors:
             for axis, angle in normalize_factors(factors):
@@ -378,19 +422,23 @@ def diagnose_quaternion(
                 if _qclose(q, raw, atol):
                     return fail(
                         "not_unit",
-                        "The axis is not a unit vector: normalise it (n = w / ‖w‖) before "
-                        "λ = sin(θ/2) n (eq. 11b').",
+                        _(
+                            "The axis is not a unit vector: normalise it (n = w / ‖w‖) before "
+                            "λ = sin(θ/2) n (eq. 11b')."
+                        ),
                     )
         return fail(
             "not_unit",
-            f"This quaternion has norm {norm:.4g}; a rotation quaternion has norm 1 (eq. 11c).",
+            _(
+                "This quaternion has norm {norm}; a rotation quaternion has norm 1 (eq. 11c)."
+            ).format(norm=f"{norm:.4g}"),
         )
     if _close(q, e, NEAR_TOL) or _close(q, -e, NEAR_TOL):
         return near_miss()
     hint = _axis_angle_hint(rk.quat_to_matrix(q / norm), E)
     if hint is not None:
         return hint
-    return fail("wrong", "This is a unit quaternion, but not of the rotation asked for.")
+    return fail("wrong", _("This is a unit quaternion, but not of the rotation asked for."))
 
 
 def _coinciding(candidates, separation) -> set[tuple[int, int]]:

@@ -32,6 +32,7 @@ from rotkit.grading import checks, variants
 from rotkit.grading.coerce import Invalid, as_array, raise_if_invalid
 from rotkit.grading.diagnose import ambiguous_mistakes, compose_factors, normalize_factors
 from rotkit.grading.feedback import Feedback, fail
+from rotkit.grading.i18n import _
 from rotkit.grading.kinds import KINDS, kind
 from rotkit.grading.reading import to_plain
 from rotkit.grading.tools import forbidden_in_answer
@@ -99,7 +100,7 @@ class Exercise:
 
     def draw_params(self, rng: random.Random) -> dict[str, Any]:
         """Parameters drawn with ``rng`` (also a practice variant's), well posed."""
-        for _ in range(variants.MAX_REDRAWS):
+        for _attempt in range(variants.MAX_REDRAWS):
             drawn = dict(self.params)
             drawn.update(self.draw(rng))
             if not self.ambiguities(drawn):
@@ -115,7 +116,7 @@ class Exercise:
             found += ambiguous_mistakes(self.factors(**params), frame, self.kind)
         if self.mistakes is not None and kind(self.kind).arrays:
             expected = np.asarray(to_numbers(self.expected_for(params)), dtype=np.float64)
-            for wrong, code, _ in self.mistakes(**params):
+            for wrong, code, _message in self.mistakes(**params):
                 wrong = np.asarray(to_numbers(wrong), dtype=np.float64)
                 if wrong.shape == expected.shape and np.allclose(wrong, expected, atol=1e-3):
                     found.append(f"the known mistake {code!r} gives the right answer")
@@ -204,7 +205,12 @@ class Exercise:
                 for name, a, e in zip(rows, answer, expected, strict=True)
                 if not np.all(np.abs(a - e) <= atol)
             ]
-            return fail("wrong", f"Not right: {', '.join(bad)} (the other rows are right).")
+            return fail(
+                "wrong",
+                _("Not right: {rows} (the other rows are right).").format(
+                    rows=", ".join(_(name) for name in bad)
+                ),
+            )
         return None
 
     def check(self, answer, params=None) -> Feedback:
@@ -220,7 +226,10 @@ class Exercise:
         if not used:
             return None
         shown = ", ".join(f"`{u.strip('<>')}`" for u in used[:3])
-        return fail("forbidden", f"{self.tools.why} (your answer uses {shown}.)")
+        return fail(
+            "forbidden",
+            _("{why} (your answer uses {names}.)").format(why=self.tools.reason(), names=shown),
+        )
 
     def judge(self, data, params=None, others=()) -> Feedback:
         """:meth:`check_data`, and for a wrong answer whether it is right for one of the
@@ -233,8 +242,10 @@ class Exercise:
             if other != params and self.check_data(data, other).passed:
                 return fail(
                     "other_variant",
-                    f"This is the right answer for {label}, not for your own numbers: "
-                    "work with the numbers of your exercise statement.",
+                    _(
+                        "This is the right answer for {label}, not for your own numbers: "
+                        "work with the numbers of your exercise statement."
+                    ).format(label=_(label)),
                 )
         return feedback
 

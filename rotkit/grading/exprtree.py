@@ -22,6 +22,7 @@ import numpy as np
 import sympy
 
 from rotkit.grading.coerce import Invalid, raise_if_invalid, read_untrusted
+from rotkit.grading.i18n import _
 
 #: Most nodes a symbolic answer may have.
 MAX_NODES = 5_000
@@ -89,29 +90,32 @@ class _Count:
     def tick(self):
         self.n += 1
         if self.n > MAX_NODES:
-            raise Invalid("wrong_shape", f"the expression is too large (over {MAX_NODES} terms)")
+            raise Invalid(
+                "wrong_shape",
+                _("the expression is too large (over {count} terms)").format(count=MAX_NODES),
+            )
 
     def spend_digits(self, text: str) -> str:
         self.digits += len(text)
         if self.digits > MAX_TOTAL_DIGITS:
-            raise Invalid("not_numeric", "the answer contains too many huge numbers")
+            raise Invalid("not_numeric", _("the answer contains too many huge numbers"))
         return text
 
 
 def _int_str(value: int) -> str:
     text = str(value)
     if len(text) > MAX_DIGITS:
-        raise Invalid("not_numeric", "the answer contains an absurdly large integer")
+        raise Invalid("not_numeric", _("the answer contains an absurdly large integer"))
     return text
 
 
 def _tree(node, count: _Count, depth: int = 0):
     count.tick()
     if depth > 200:
-        raise Invalid("wrong_shape", "the expression is nested too deeply")
+        raise Invalid("wrong_shape", _("the expression is nested too deeply"))
     t = type(node)
     if t is bool:
-        raise Invalid("not_numeric", "the answer contains True/False where a number belongs")
+        raise Invalid("not_numeric", _("the answer contains True/False where a number belongs"))
     if t is int:
         return ["Z", _int_str(node)]
     if isinstance(node, (float, np.floating)):
@@ -132,7 +136,7 @@ def _tree(node, count: _Count, depth: int = 0):
     if t in _SYMBOL_TYPES:
         name = str.__str__(node.name)
         if len(name) > MAX_NAME:
-            raise Invalid("not_numeric", "a symbol name is too long")
+            raise Invalid("not_numeric", _("a symbol name is too long"))
         return ["S", name]
     if t in _FUNCTION_TYPES:
         args = tuple.__getitem__(node.args, slice(None))
@@ -140,7 +144,7 @@ def _tree(node, count: _Count, depth: int = 0):
     if t in _MATRIX_TYPES:
         rows, cols = int(node.rows), int(node.cols)
         if rows * cols > MAX_NODES:
-            raise Invalid("wrong_shape", "the matrix is too large")
+            raise Invalid("wrong_shape", _("the matrix is too large"))
         entries = [_tree(e, count, depth + 1) for e in sympy.MatrixBase.tolist(node) for e in e]
         return ["M", rows, cols, entries]
     if isinstance(node, np.integer):
@@ -149,15 +153,20 @@ def _tree(node, count: _Count, depth: int = 0):
         what = getattr(t, "__name__", "?")
         raise Invalid(
             "not_numeric",
-            f"the answer uses {what}, which the checker does not read; write it with "
-            "sin, cos, sqrt, pi, ... and symbols",
+            _(
+                "the answer uses {what}, which the checker does not read; write it with "
+                "sin, cos, sqrt, pi, ... and symbols"
+            ).format(what=what),
         )
     if isinstance(node, str):
         raise Invalid(
             "not_numeric",
-            "the answer is text; give a SymPy expression (e.g. sympy.cos(phi)), not a string",
+            _("the answer is text; give a SymPy expression (e.g. sympy.cos(phi)), not a string"),
         )
-    raise Invalid("not_numeric", f"the answer is a {t.__name__}, expected a SymPy expression")
+    raise Invalid(
+        "not_numeric",
+        _("the answer is a {name}, expected a SymPy expression").format(name=t.__name__),
+    )
 
 
 def to_tree(answer: Any):
@@ -176,30 +185,30 @@ def _read_tree(answer: Any):
     if isinstance(answer, (list, tuple)):
         rows = list(answer) if isinstance(answer, list) else list(answer[:])
         if len(rows) > MAX_NODES:
-            raise Invalid("wrong_shape", "the answer is too large")
+            raise Invalid("wrong_shape", _("the answer is too large"))
         if rows and all(isinstance(r, (list, tuple)) for r in rows):
             widths = {len(r) for r in rows}
             if len(widths) != 1:
-                raise Invalid("wrong_shape", "the rows of the matrix have different lengths")
+                raise Invalid("wrong_shape", _("the rows of the matrix have different lengths"))
             cols = widths.pop()
             entries = [_tree(e, count) for r in rows for e in list(r)]
             return ["M", len(rows), cols, entries]
         if any(isinstance(r, (list, tuple, np.ndarray)) for r in rows):
-            raise Invalid("wrong_shape", "the answer is a ragged list")
+            raise Invalid("wrong_shape", _("the answer is a ragged list"))
         return ["M", len(rows), 1, [_tree(e, count) for e in rows]]
     return _tree(answer, count)
 
 
 def _digits(text, count: _Count) -> int:
     if type(text) is not str or len(text) > MAX_DIGITS + 1:
-        raise Invalid("not_numeric", "malformed number in the answer")
+        raise Invalid("not_numeric", _("malformed number in the answer"))
     return int(count.spend_digits(text))
 
 
 def _build(data, count: _Count, depth: int = 0):
     count.tick()
     if depth > 200 or type(data) is not list or not data or type(data[0]) is not str:
-        raise Invalid("not_numeric", "malformed symbolic answer")
+        raise Invalid("not_numeric", _("malformed symbolic answer"))
     head, args = data[0], data[1:]
     if head == "Z" and len(args) == 1:
         return sympy.Integer(_digits(args[0], count))
@@ -219,7 +228,7 @@ def _build(data, count: _Count, depth: int = 0):
             if isinstance(exponent, sympy.Rational) and (
                 abs(exponent.p) > MAX_EXPONENT or exponent.q > MAX_EXPONENT
             ):
-                raise Invalid("not_numeric", "the answer has an absurdly large exponent")
+                raise Invalid("not_numeric", _("the answer has an absurdly large exponent"))
         return _FUNCTIONS[head](*built)
     if head == "M" and len(args) == 3:
         rows, cols, entries = args
@@ -232,7 +241,7 @@ def _build(data, count: _Count, depth: int = 0):
             and rows * cols == len(entries)
         ):
             return sympy.ImmutableMatrix(rows, cols, [_build(e, count, depth + 1) for e in entries])
-    raise Invalid("not_numeric", "malformed symbolic answer")
+    raise Invalid("not_numeric", _("malformed symbolic answer"))
 
 
 def from_tree(data):
@@ -244,10 +253,11 @@ def from_tree(data):
     except Invalid:
         raise
     except RecursionError:
-        raise Invalid("wrong_shape", "the expression is nested too deeply") from None
+        raise Invalid("wrong_shape", _("the expression is nested too deeply")) from None
     except Exception as error:  # noqa: BLE001 - malformed data may make SymPy raise anything
         raise Invalid(
-            "not_numeric", f"malformed symbolic answer ({type(error).__name__})"
+            "not_numeric",
+            _("malformed symbolic answer ({error})").format(error=type(error).__name__),
         ) from None
 
 

@@ -8,32 +8,65 @@ mistake ("composed in the wrong order"), not the solution.
 from __future__ import annotations
 
 import html
+from collections.abc import Mapping
 from dataclasses import dataclass
 
-#: Every code a check may return, most specific diagnoses first, with what it means.
-CODES: dict[str, str] = {
-    "ok": "the answer is right",
-    "wrong_shape": "not the shape asked for (e.g. a 2×2 matrix, 3 numbers for a quaternion)",
-    "not_numeric": "something that is not a number (a string, None, a free symbol, ...)",
-    "not_finite": "NaN or infinity in the answer",
-    "reflection": "orthogonal but det = −1: a reflection, not a rotation",
-    "not_orthogonal": "a matrix meant as a rotation that is not orthogonal",
-    "scalar_last": "a quaternion written (λ1, λ2, λ3, λ0), scalar last",
-    "half_angle": "θ where θ/2 belongs, or θ/2 (or θ/4) where θ belongs",
-    "degrees": "an angle in degrees used as radians",
-    "wrong_order": "the right rotations composed in the other order (fixed vs body axes)",
-    "inverse": "the inverse: transposed matrix, conjugate quaternion, reversed axis or angle",
-    "wrong_axis": "a rotation about another axis",
-    "not_unit": "an axis or quaternion that is not of unit length",
-    "not_equivalent": "a symbolic answer not equal to the expected expression",
-    "forbidden": "a tool the exercise does not allow (the function it asks you to write, a "
-    "library call that does the work)",
-    "other_variant": "the right answer to another variant (the lecture's numbers, another "
-    "student's), not to the student's own",
-    "no_identity": "no student id yet, so the exercise does not know the student's numbers",
-    "wrong": "wrong, with no more specific diagnosis",
-    "error": "the checker itself failed (not the student's fault): tell the instructor",
+from rotkit.grading.i18n import N_, _
+
+_ENGLISH: dict[str, str] = {
+    "ok": N_("the answer is right"),
+    "wrong_shape": N_("not the shape asked for (e.g. a 2×2 matrix, 3 numbers for a quaternion)"),
+    "not_numeric": N_("something that is not a number (a string, None, a free symbol, ...)"),
+    "not_finite": N_("NaN or infinity in the answer"),
+    "reflection": N_("orthogonal but det = −1: a reflection, not a rotation"),
+    "not_orthogonal": N_("a matrix meant as a rotation that is not orthogonal"),
+    "scalar_last": N_("a quaternion written (λ1, λ2, λ3, λ0), scalar last"),
+    "half_angle": N_("θ where θ/2 belongs, or θ/2 (or θ/4) where θ belongs"),
+    "degrees": N_("an angle in degrees used as radians"),
+    "wrong_order": N_("the right rotations composed in the other order (fixed vs body axes)"),
+    "inverse": N_("the inverse: transposed matrix, conjugate quaternion, reversed axis or angle"),
+    "wrong_axis": N_("a rotation about another axis"),
+    "not_unit": N_("an axis or quaternion that is not of unit length"),
+    "not_equivalent": N_("a symbolic answer not equal to the expected expression"),
+    "forbidden": N_(
+        "a tool the exercise does not allow (the function it asks you to write, a "
+        "library call that does the work)"
+    ),
+    "other_variant": N_(
+        "the right answer to another variant (the lecture's numbers, another "
+        "student's), not to the student's own"
+    ),
+    "no_identity": N_("no student id yet, so the exercise does not know the student's numbers"),
+    "wrong": N_("wrong, with no more specific diagnosis"),
+    "error": N_("the checker itself failed (not the student's fault): tell the instructor"),
 }
+
+
+class _Described(Mapping):
+    """code → what it means, read in the current language (:mod:`rotkit.grading.i18n`)."""
+
+    def __init__(self, english: dict[str, str]):
+        self.english = dict(english)
+
+    def __getitem__(self, code: str) -> str:
+        return _(self.english[code])
+
+    def __contains__(self, code) -> bool:
+        return code in self.english
+
+    def __iter__(self):
+        return iter(self.english)
+
+    def __len__(self) -> int:
+        return len(self.english)
+
+    def __repr__(self) -> str:
+        return repr(dict(self))
+
+
+#: Every code a check may return, most specific diagnoses first, with what it means (in the
+#: current language; ``CODES.english``: the English descriptions, the catalog's message ids).
+CODES: Mapping[str, str] = _Described(_ENGLISH)
 
 
 @dataclass(frozen=True)
@@ -100,8 +133,9 @@ class Feedback:
         return Feedback(self.passed, self.code, self.message, earned, max_points, self.fraction)
 
 
-def ok(message: str = "Correct.") -> Feedback:
-    return Feedback(True, "ok", message)
+def ok(message: str | None = None) -> Feedback:
+    """A passed Feedback; the message "Correct." (in the current language) by default."""
+    return Feedback(True, "ok", _("Correct.") if message is None else message)
 
 
 def fail(code: str, message: str) -> Feedback:

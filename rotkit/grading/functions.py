@@ -38,12 +38,15 @@ import numpy as np
 import rotkit as rk
 from rotkit.grading.coerce import Invalid, is_invalid, raise_if_invalid
 from rotkit.grading.feedback import Feedback, fail, ok
-from rotkit.grading.reading import to_plain
+from rotkit.grading.i18n import _, join_and, translations
+from rotkit.grading.reading import NO_ANSWER, to_plain
 
 #: Most characters of an exception message kept in the record.
 MAX_ERROR = 200
 #: Inputs drawn at random at each run, beyond the fixed ones.
 FRESH_COUNT = 4
+#: The label of the k-th fresh input, "an input drawn at random (k)": data, compared by the
+#: trusted side, so never translated; shown translated (:func:`shown_label`).
 FRESH_LABEL = "an input drawn at random"
 
 
@@ -166,7 +169,9 @@ def run_function(spec: FunctionSpec, fn) -> dict:
     if not callable(fn) or isinstance(fn, type):
         return Invalid(
             "wrong_shape",
-            f"expected a function, {spec.signature or 'def f(...)'}, got a {type(fn).__name__}",
+            _("expected a function, {signature}, got a {name}").format(
+                signature=spec.signature or "def f(...)", name=type(fn).__name__
+            ),
         ).as_data()
     objects = _forbidden_objects(spec)
     records = []
@@ -193,48 +198,59 @@ def check_function_data(spec: FunctionSpec, data) -> Feedback:
     except Invalid as invalid:
         return fail(invalid.code, invalid.message[0].upper() + invalid.message[1:] + ".")
     if type(data) is not dict or type(data.get("cases")) is not list:
-        return fail("error", "The payload of this function exercise is malformed.")
+        return fail("error", _("The payload of this function exercise is malformed."))
     records = data["cases"]
     expected_cases = _expected_cases(spec, records)
     if expected_cases is None:
-        return fail("error", "The recorded inputs are not this exercise's inputs.")
+        return fail("error", _("The recorded inputs are not this exercise's inputs."))
     calls = data.get("forbidden_calls")
     if type(calls) is not list or any(type(c) is not str for c in calls):
-        return fail("error", "The payload of this function exercise is malformed.")
+        return fail("error", _("The payload of this function exercise is malformed."))
     if calls:
         names = ", ".join(f"rotkit.{c}" for c in calls[:3])
         return fail(
             "forbidden",
-            f"Your function calls {names}, which does the work it should do itself: "
-            "write the computation with NumPy.",
+            _(
+                "Your function calls {names}, which does the work it should do itself: "
+                "write the computation with NumPy."
+            ).format(names=names),
         )
     if records and all(_returned_none(r) for r in records):
         return fail(
             "not_numeric",
-            "No answer yet: your function returns None for every input (write its body).",
+            _("No answer yet: your function returns None for every input (write its body)."),
         )
     failures: list[tuple[str, Feedback]] = []
     for record, (label, args) in zip(records, expected_cases, strict=True):
         if "raised" in record:
             failures.append(
-                (label, fail("wrong", f"it raised {str(record['raised'])[:MAX_ERROR]}"))
+                (
+                    label,
+                    fail(
+                        "wrong",
+                        _("it raised {error}").format(error=str(record["raised"])[:MAX_ERROR]),
+                    ),
+                )
             )
             continue
         # only the first failure's diagnosis is shown: the others are just counted
         try:
             verdict = spec.compare(record.get("output"), args, diagnose=not failures)
         except (TypeError, ValueError):  # a forged fresh input rotkit refuses
-            return fail("error", "The recorded inputs are not this exercise's inputs.")
+            return fail("error", _("The recorded inputs are not this exercise's inputs."))
         if not verdict.passed:
             failures.append((label, verdict))
     total = len(expected_cases)
     if not failures:
-        return ok(f"Correct on all {total} inputs, edge cases included.")
+        return ok(_("Correct on all {total} inputs, edge cases included.").format(total=total))
     label, first = failures[0]
-    where = "; ".join(lbl for lbl, _ in failures[:4]) + ("; ..." if len(failures) > 4 else "")
+    where = "; ".join(shown_label(lbl) for lbl, _f in failures[:4])
+    where += "; ..." if len(failures) > 4 else ""
     message = first.message[0].lower() + first.message[1:]
-    text = f"Wrong on {len(failures)} of {total} inputs ({where}). For {label}: {message}"
-    fraction, summary = _partial(spec, expected_cases, {lbl for lbl, _ in failures})
+    text = _("Wrong on {count} of {total} inputs ({where}). For {label}: {message}").format(
+        count=len(failures), total=total, where=where, label=shown_label(label), message=message
+    )
+    fraction, summary = _partial(spec, expected_cases, {lbl for lbl, _f in failures})
     if summary:
         text = f"{summary} {text}"
     return Feedback(False, first.code, text, fraction=fraction)
@@ -253,7 +269,9 @@ def _partial(spec: FunctionSpec, cases, failed_labels) -> tuple[float | None, st
     names = [spec.weights[name][1] for name in spec.weights if name in failing]
     if earned <= 0:
         return None, ""
-    return earned, f"Correct everywhere except {' and '.join(names)} ({earned:.0%} of the points)."
+    return earned, _("Correct everywhere except {names} ({share} of the points).").format(
+        names=join_and(_(name) for name in names), share=f"{earned:.0%}"
+    )
 
 
 def _expected_cases(spec: FunctionSpec, records: list) -> list | None:
@@ -287,12 +305,24 @@ def _shaped_like(value, template) -> bool:
     return type(value) in (float, int) and math.isfinite(value)
 
 
+def shown_label(label: str) -> str:
+    """A case's label as the student reads it: the fresh inputs' in the current language
+    (the catalog's own labels are its data, shown as they are unless its catalog has them)."""
+    if isinstance(label, str) and label.startswith(FRESH_LABEL + " (") and label.endswith(")"):
+        number = label[len(FRESH_LABEL) + 2 : -1]
+        if number.isdigit():
+            return _("an input drawn at random ({k})").format(k=number)
+    return _(label) if isinstance(label, str) else str(label)
+
+
 def _returned_none(record) -> bool:
+    """The function returned None (the record's message is the placeholder's, in whatever
+    language the kernel spoke)."""
     output = record.get("output")
     return (
         is_invalid(output)
         and type(output.get("message")) is str
-        and output["message"].startswith("no answer yet")
+        and output["message"] in translations(NO_ANSWER)
     )
 
 

@@ -27,6 +27,7 @@ from rotkit.grading.coerce import Invalid, as_array, as_parts, shape_of
 from rotkit.grading.exprtree import from_tree, to_tree
 from rotkit.grading.feedback import Feedback
 from rotkit.grading.functions import check_function_data, run_function
+from rotkit.grading.i18n import _
 from rotkit.grading.reading import choice_plain, to_plain
 from rotkit.grading.symbolic import check_symbolic_data
 
@@ -67,13 +68,13 @@ def _screw(data):
 
 def _names(data):
     if type(data) is not list or not all(type(x) is str for x in data):
-        raise Invalid("wrong_shape", "a choice is a list of names")
+        raise Invalid("wrong_shape", _("a choice is a list of names"))
     return set(data)
 
 
 def _records(data):
     if type(data) is not dict:
-        raise Invalid("wrong_shape", "malformed function records")
+        raise Invalid("wrong_shape", _("malformed function records"))
     return data
 
 

@@ -9,6 +9,8 @@
   answer is wrong, so nbgrader's feedback says what was wrong. Outside IPython nothing is
   published; the ✓ line is printed.
 - ``practice(id)``: a fresh variant to practise on, as many as wanted, never graded.
+- ``how_it_works()``: the paragraph that tells how the exercises work, in the current
+  language (Markdown), for a notebook to display.
 
 ``check`` and ``grade`` run the same path as the trusted grader: the answer is serialized to
 plain data and the verdict computed from that data (:meth:`Exercise.judge`), so the
@@ -25,9 +27,25 @@ from rotkit.grading import student as _student
 from rotkit.grading.catalog import get
 from rotkit.grading.exercises import Exercise
 from rotkit.grading.feedback import Feedback, fail
+from rotkit.grading.i18n import N_, _
 from rotkit.grading.payload import MIME, blank_payload, make_payload
 
-LECTURE = "the lecture's numbers"
+#: The lecture's numbers, as the other variant a wrong answer may be right for (translated
+#: when shown).
+LECTURE = N_("the lecture's numbers")
+
+HOW_IT_WORKS = N_(
+    "**How the exercises work.** Each exercise has an *answer cell* (write your answer where "
+    "it says `# YOUR CODE HERE`), a *self-check* cell (run it: a green ✓ or a red ✗ with what "
+    'is wrong, e.g. "composed in the wrong order" or "an angle in degrees"), and a *graded* '
+    "cell, which runs the same check and counts the points stated in it. Answers may be "
+    "lists, NumPy arrays or SymPy matrices, exact or float; keep all the digits "
+    "(`np.sqrt(2) / 2`, not `0.707`). Angles are in **radians** everywhere (`np.radians(90)` "
+    "or `np.pi / 2`). Graded cells fail until they are answered, so JupyterLab's *Run › Run "
+    "All Cells* stops at the first one: run the cells one by one with Shift+Enter, or select "
+    "a cell and use *Run › Run All Above Selected Cell* (or *Kernel › Restart Kernel and Run "
+    "up to Selected Cell…*)."
+)
 
 
 def exercise(exercise_id: str) -> Exercise:
@@ -46,7 +64,8 @@ def _params_or_problem(ex: Exercise):
     who = _student.current()
     if who.student is None:
         return None, fail(
-            "no_identity", f"No student id yet, so no numbers of yours. {who.problem}"
+            "no_identity",
+            _("No student id yet, so no numbers of yours. {problem}").format(problem=who.problem),
         )
     return ex.params_for(who.student, who.salt), None
 
@@ -80,7 +99,17 @@ def statement(exercise_id: str) -> Statement:
     values, problem = _params_or_problem(ex)
     if problem is not None:
         return Statement(f"**{ex.title}**: *{problem.message}*")
-    return Statement(f"**Your numbers** ({ex.title}): {ex.statement_for(values)}")
+    return Statement(
+        _("**Your numbers** ({title}): {statement}").format(
+            title=ex.title, statement=ex.statement_for(values)
+        )
+    )
+
+
+def how_it_works() -> Statement:
+    """How the exercises work (answer cell, self-check, graded cell, radians, running the
+    cells), in the current language: a notebook shows it with ``how_it_works()``."""
+    return Statement(_(HOW_IT_WORKS))
 
 
 def _kernel_forbidden(ex: Exercise) -> Feedback | None:
@@ -94,7 +123,7 @@ def _kernel_forbidden(ex: Exercise) -> Feedback | None:
 
 
 def _others(ex: Exercise, values) -> list:
-    return [(LECTURE, dict(ex.params))] if ex.draw is not None else []
+    return [(_(LECTURE), dict(ex.params))] if ex.draw is not None else []
 
 
 def check(exercise_id: str, answer, *, params=None) -> Feedback:
@@ -112,9 +141,13 @@ def check(exercise_id: str, answer, *, params=None) -> Feedback:
         feedback = refused if refused is not None else ex.judge(data, values, _others(ex, values))
         return feedback.with_points(ex.points)
     except Exception as error:  # noqa: BLE001 - a checker bug must not look like the student's
-        return fail(
-            "error", f"The checker failed ({type(error).__name__}: {error}); tell the instructor."
-        ).with_points(ex.points)
+        return fail("error", _checker_failed(error)).with_points(ex.points)
+
+
+def _checker_failed(error: Exception) -> str:
+    return _("The checker failed ({error}); tell the instructor.").format(
+        error=f"{type(error).__name__}: {error}"
+    )
 
 
 def _ipython():
@@ -163,9 +196,7 @@ def grade(exercise_id: str, answer, *, params=None) -> None:
         feedback = feedback.with_points(ex.points)
     except Exception as error:  # noqa: BLE001
         payload = blank_payload(ex)
-        feedback = fail(
-            "error", f"The checker failed ({type(error).__name__}: {error}); tell the instructor."
-        )
+        feedback = fail("error", _checker_failed(error))
     shown = publish(payload, feedback)
     if not feedback.passed:
         raise AssertionError(feedback.message)
@@ -186,13 +217,16 @@ class Practice:
             data = self.exercise.serialize(answer, self.params)
             feedback = self.exercise.check_data(data, self.params)
         except Exception as error:  # noqa: BLE001
-            return fail("error", f"The checker failed ({type(error).__name__}: {error}).")
-        return type(feedback)(feedback.passed, feedback.code, "Practice: " + feedback.message)
+            return fail(
+                "error",
+                _("The checker failed ({error}).").format(error=f"{type(error).__name__}: {error}"),
+            )
+        message = _("Practice: {message}").format(message=feedback.message)
+        return type(feedback)(feedback.passed, feedback.code, message)
 
     def _repr_markdown_(self) -> str:
-        return (
-            f"**Practice variant** ({self.exercise.title}, not graded): "
-            f"{self.exercise.statement_for(self.params)}"
+        return _("**Practice variant** ({title}, not graded): {statement}").format(
+            title=self.exercise.title, statement=self.exercise.statement_for(self.params)
         )
 
 
@@ -200,5 +234,7 @@ def practice(exercise_id: str) -> Practice:
     """A fresh variant of a drawn exercise to practise on (new numbers at every call)."""
     ex = get(exercise_id)
     if ex.draw is None:
-        raise ValueError(f"{exercise_id} has the same numbers for everyone: nothing to draw")
+        raise ValueError(
+            _("{id} has the same numbers for everyone: nothing to draw").format(id=exercise_id)
+        )
     return Practice(ex, ex.draw_params(random.Random(random.SystemRandom().getrandbits(64))))

@@ -18,6 +18,7 @@ from __future__ import annotations
 import json
 
 from rotkit.grading.coerce import Invalid
+from rotkit.grading.i18n import _
 from rotkit.grading.kinds import kind
 
 MIME = "application/vnd.rotkit.answer+json"
@@ -49,7 +50,7 @@ def make_payload(exercise, data) -> dict:
     try:
         json.dumps(payload, allow_nan=False)
     except (TypeError, ValueError):  # a bug of ours: publish an invalid record, never crash
-        payload["answer"] = Invalid("not_numeric", "the answer could not be recorded").as_data()
+        payload["answer"] = Invalid("not_numeric", _("the answer could not be recorded")).as_data()
     return payload
 
 

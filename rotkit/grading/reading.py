@@ -24,11 +24,16 @@ import numpy as np
 
 from rotkit.grading.coerce import MAX_DEPTH, MAX_LEAVES, Invalid, as_array, read_untrusted
 from rotkit.grading.exprtree import rebuild
+from rotkit.grading.i18n import N_, _
+
+#: What a blank answer cell's placeholder gives (recognised in every language).
+NO_ANSWER = N_("no answer yet: the answer is still None (replace the placeholder)")
 
 
 def _describe(obj) -> str:
     name = type(obj).__name__
-    return {"str": "text (a string)", "NoneType": "None", "dict": "a dict"}.get(name, f"a {name}")
+    known = {"str": N_("text (a string)"), "NoneType": "None", "dict": N_("a dict")}.get(name)
+    return _(known) if known is not None else _("a {name}").format(name=name)
 
 
 def _float_leaf(x: float):
@@ -39,7 +44,9 @@ def _float_leaf(x: float):
 
 def _complex_leaf(z: complex):
     if z.imag != 0.0 and abs(z.imag) > 1e-12 * max(1.0, abs(z.real)):
-        raise Invalid("not_numeric", "the answer contains a complex number; expected real numbers")
+        raise Invalid(
+            "not_numeric", _("the answer contains a complex number; expected real numbers")
+        )
     return _float_leaf(float(z.real))
 
 
@@ -50,7 +57,10 @@ class _Budget:
     def spend(self):
         self.leaves += 1
         if self.leaves > MAX_LEAVES:
-            raise Invalid("wrong_shape", f"the answer holds more than {MAX_LEAVES} numbers")
+            raise Invalid(
+                "wrong_shape",
+                _("the answer holds more than {count} numbers").format(count=MAX_LEAVES),
+            )
 
 
 def _sympy_leaf(obj):
@@ -60,7 +70,9 @@ def _sympy_leaf(obj):
         names = ", ".join(sorted(str(s) for s in free))
         raise Invalid(
             "not_numeric",
-            f"the answer still contains the symbol(s) {names}: substitute numbers for them",
+            _(
+                "the answer still contains the symbol(s) {names}: substitute numbers for them"
+            ).format(names=names),
         )
     value = complex(expr.evalf(20))
     if not (math.isfinite(value.real) and math.isfinite(value.imag)):
@@ -70,10 +82,13 @@ def _sympy_leaf(obj):
 
 def _walk(obj, depth: int, budget: _Budget):
     if depth > MAX_DEPTH:
-        raise Invalid("wrong_shape", f"the answer is nested more than {MAX_DEPTH} levels deep")
+        raise Invalid(
+            "wrong_shape",
+            _("the answer is nested more than {depth} levels deep").format(depth=MAX_DEPTH),
+        )
     t = type(obj)
     if t is bool or isinstance(obj, np.bool_):
-        raise Invalid("not_numeric", "the answer contains True/False where a number belongs")
+        raise Invalid("not_numeric", _("the answer contains True/False where a number belongs"))
     if t is float:
         budget.spend()
         return _float_leaf(obj)
@@ -89,9 +104,12 @@ def _walk(obj, depth: int, budget: _Budget):
     if isinstance(obj, np.ndarray):
         size = np.ndarray.size.__get__(obj)
         if size > MAX_LEAVES:
-            raise Invalid("wrong_shape", f"the answer holds more than {MAX_LEAVES} numbers")
+            raise Invalid(
+                "wrong_shape",
+                _("the answer holds more than {count} numbers").format(count=MAX_LEAVES),
+            )
         if np.ndarray.dtype.__get__(obj).kind in "US":
-            raise Invalid("not_numeric", "the array holds text, expected numbers")
+            raise Invalid("not_numeric", _("the array holds text, expected numbers"))
         return _walk(np.ndarray.tolist(obj), depth, budget)
     if isinstance(obj, np.generic):
         budget.spend()
@@ -101,7 +119,10 @@ def _walk(obj, depth: int, budget: _Budget):
             return _float_leaf(float(np.float64(obj)))
         if isinstance(obj, np.complexfloating):
             return _complex_leaf(complex(np.complex128(obj)))
-        raise Invalid("not_numeric", f"the answer contains {_describe(obj)}, expected numbers")
+        raise Invalid(
+            "not_numeric",
+            _("the answer contains {what}, expected numbers").format(what=_describe(obj)),
+        )
     if isinstance(obj, list):
         items = list.copy(obj)
         return [_walk(item, depth + 1, budget) for item in items]
@@ -118,37 +139,42 @@ def _walk(obj, depth: int, budget: _Budget):
             budget.spend()
             return _sympy_leaf(obj)
     if isinstance(obj, (str, bytes, dict, set, frozenset)) or obj is None:
-        raise Invalid("not_numeric", f"the answer contains {_describe(obj)}, expected numbers")
+        raise Invalid(
+            "not_numeric",
+            _("the answer contains {what}, expected numbers").format(what=_describe(obj)),
+        )
     if callable(obj) and not hasattr(t, "__float__"):
-        raise Invalid("not_numeric", "the answer is a function: call it and give its result")
+        raise Invalid("not_numeric", _("the answer is a function: call it and give its result"))
     if hasattr(t, "__float__"):  # Fraction, Decimal, mpmath numbers, ...
         budget.spend()
         try:
             value = float(obj)
         except Exception as error:  # noqa: BLE001 - a student's __float__ may raise anything
             raise Invalid(
-                "not_numeric", f"{_describe(obj)} could not be read as a number ({error!r:.80})"
+                "not_numeric",
+                _("{what} could not be read as a number ({error})").format(
+                    what=_describe(obj), error=f"{error!r:.80}"
+                ),
             ) from None
         if type(value) is not float:
             value = float.__float__(value)
         return _float_leaf(value)
     raise Invalid(
         "not_numeric",
-        f"the answer is {_describe(obj)}; expected numbers (a list, tuple, NumPy array, "
-        "or SymPy matrix)",
+        _(
+            "the answer is {what}; expected numbers (a list, tuple, NumPy array, or SymPy matrix)"
+        ).format(what=_describe(obj)),
     )
 
 
 def to_plain(obj: Any):
     """The student's answer as plain JSON data (see the module docstring); never raises."""
     if obj is None:  # the placeholder of a blank answer cell
-        return Invalid(
-            "not_numeric", "no answer yet: the answer is still None (replace the placeholder)"
-        ).as_data()
+        return Invalid("not_numeric", _(NO_ANSWER)).as_data()
     return read_untrusted(lambda: _walk(obj, 0, _Budget()))
 
 
-def plain(obj, shape: tuple[int, ...], what: str = "the answer") -> np.ndarray:
+def plain(obj, shape: tuple[int, ...], what: str | None = None) -> np.ndarray:
     """:func:`to_plain` then :func:`as_array` (for expected values, computed by us)."""
     if type(obj) is np.ndarray and obj.dtype == np.float64 and obj.shape == shape:
         return obj
@@ -176,14 +202,14 @@ def choice_plain(answer):
             items = list(tuple.__getitem__(answer, slice(None)))
         else:
             raise Invalid(
-                "wrong_shape", "give your choice as a set of names, e.g. {'force', 'moment'}"
+                "wrong_shape", _("give your choice as a set of names, e.g. {'force', 'moment'}")
             )
         if len(items) > 1000:
-            raise Invalid("wrong_shape", "too many names")
+            raise Invalid("wrong_shape", _("too many names"))
         out = set()
         for item in items:
             if not isinstance(item, str):
-                raise Invalid("wrong_shape", "each choice must be a name, as a string")
+                raise Invalid("wrong_shape", _("each choice must be a name, as a string"))
             out.add(normalize_choice(str.__str__(item))[:200])
         return sorted(out)
     except Invalid as invalid:

@@ -23,6 +23,7 @@ from rotkit.grading.coerce import Invalid
 from rotkit.grading.diagnose import diagnose_matrix
 from rotkit.grading.exprtree import from_tree, to_tree
 from rotkit.grading.feedback import Feedback, fail, ok
+from rotkit.grading.i18n import _, ngettext
 
 #: Exact simplification is only tried on expressions with at most this many operations.
 MAX_EXACT_OPS = 200
@@ -51,7 +52,7 @@ def _value(expr, subs) -> complex | None:
     if value.has(sympy.zoo, sympy.nan, sympy.oo, -sympy.oo):
         return None
     if not value.is_number:
-        raise Invalid("not_numeric", "the answer cannot be evaluated to a number")
+        raise Invalid("not_numeric", _("the answer cannot be evaluated to a number"))
     z = complex(value)
     if not (math.isfinite(z.real) and math.isfinite(z.imag)):
         return None
@@ -80,7 +81,7 @@ def _exact_zero(difference) -> bool:
 
 def _probe_points(ranges: dict, extra: list[str], count: int, seed: int):
     rng = random.Random(seed)
-    for _ in range(count):
+    for _point in range(count):
         point = {}
         for name in list(ranges) + extra:
             lo, hi = ranges.get(name, _DEFAULT_RANGE)
@@ -153,8 +154,9 @@ def _check_clean(answer, expected, symbols, factors, frame, probes, rtol, seed) 
             else:
                 return fail(
                     "wrong_shape",
-                    f"The answer has shape {A.shape[0]}×{A.shape[1]}, "
-                    f"expected {E.shape[0]}×{E.shape[1]}.",
+                    _("The answer has shape {shape}, expected {expected}.").format(
+                        shape=f"{A.shape[0]}×{A.shape[1]}", expected=f"{E.shape[0]}×{E.shape[1]}"
+                    ),
                 )
     else:
         A, E = _as_matrix(answer), _as_matrix(expected)
@@ -163,7 +165,7 @@ def _check_clean(answer, expected, symbols, factors, frame, probes, rtol, seed) 
     rename = {s: by_name[str(s)] for s in A.free_symbols if str(s) in by_name}
     A = A.xreplace(rename) if rename else A
     if A == E:
-        return ok("Correct.")
+        return ok()
     extra = sorted(str(s) for s in A.free_symbols if str(s) not in ranges)
     names = {str(s): s for s in A.free_symbols | E.free_symbols}
 
@@ -194,25 +196,29 @@ def _check_clean(answer, expected, symbols, factors, frame, probes, rtol, seed) 
             break
 
     if valid >= 2 and not mismatch:
-        return ok("Correct.")
+        return ok()
     if valid < 2 and not mismatch:
         if _exact_zero(sympy.ImmutableMatrix(A - E)) if A.shape == E.shape else False:
-            return ok("Correct.")
-        return fail("not_equivalent", "The answer could not be shown equal to the expected one.")
+            return ok()
+        return fail("not_equivalent", _("The answer could not be shown equal to the expected one."))
     if undefined_answer == valid:
         return fail(
-            "not_finite", "The answer is undefined (division by zero?) where it should not be."
+            "not_finite", _("The answer is undefined (division by zero?) where it should not be.")
         )
     if factors is not None and E.shape == (3, 3):
         diagnosis = _diagnose_rotation(points, factors, frame, names)
         if diagnosis is not None:
             return diagnosis
-    message = "Not equivalent to the expected expression."
+    message = _("Not equivalent to the expected expression.")
     if E.free_symbols and not A.free_symbols:
         names_e = ", ".join(sorted(str(s) for s in E.free_symbols))
-        message += f" Your answer does not depend on {names_e}: keep it as a symbol."
+        message += " " + _("Your answer does not depend on {names}: keep it as a symbol.").format(
+            names=names_e
+        )
     elif extra:
-        message += f" It uses {', '.join(extra)}, which the exercise does not have."
+        message += " " + _("It uses {names}, which the exercise does not have.").format(
+            names=", ".join(extra)
+        )
     elif E.shape != (1, 1):
         wrong = sum(
             1
@@ -224,7 +230,11 @@ def _check_clean(answer, expected, symbols, factors, frame, probes, rtol, seed) 
             )
         )
         if wrong:
-            message += f" {wrong} of the {len(E)} entries differ."
+            message += " " + ngettext(
+                "{wrong} of the {size} entries differ.",
+                "{wrong} of the {size} entries differ.",
+                wrong,
+            ).format(wrong=wrong, size=len(E))
     return fail("not_equivalent", message)
 
 

@@ -28,6 +28,8 @@ from __future__ import annotations
 import ast
 from dataclasses import dataclass
 
+from rotkit.grading.i18n import N_, _
+
 #: Names that run code built from strings.
 _DYNAMIC = {"exec", "eval", "compile"}
 
@@ -49,14 +51,22 @@ class Tools:
     """What an exercise does not allow. ``forbid``: dotted names; a use of the name or of
     anything below it is refused (``"rotkit.compose"``, ``"scipy"``); ``why``: the sentence
     the student reads, in plain words (e.g. "3.2 asks for the product of elementary rotations
-    written by you: compose does the ordering for you")."""
+    written by you: compose does the ordering for you"), translated when it is shown
+    (:meth:`reason`): mark it with ``N_`` in the catalog; ``what``: the value of ``{what}`` in
+    ``why`` when there is one (translated too)."""
 
     forbid: tuple[str, ...]
     why: str
+    what: str = ""
 
     def __post_init__(self):
         if not self.forbid or not all(isinstance(n, str) and n for n in self.forbid):
             raise ValueError(f"Tools.forbid: expected dotted names, got {self.forbid!r}")
+
+    def reason(self) -> str:
+        """``why``, in the current language."""
+        text = _(self.why)
+        return text.format(what=_(self.what)) if self.what else text
 
 
 def numpy_only(what: str) -> Tools:
@@ -64,8 +74,11 @@ def numpy_only(what: str) -> Tools:
     already does ``what``."""
     return Tools(
         ROTATION_LIBRARIES,
-        f"This exercise asks you to write {what} yourself, with NumPy and math only: no "
-        "rotkit, SciPy's Rotation, transforms3d, pytransform3d or SymPy's Quaternion.",
+        N_(
+            "This exercise asks you to write {what} yourself, with NumPy and math only: no "
+            "rotkit, SciPy's Rotation, transforms3d, pytransform3d or SymPy's Quaternion."
+        ),
+        what,
     )
 
 

@@ -17,6 +17,8 @@ import math
 import random
 import re
 
+from rotkit.grading.i18n import _
+
 #: The salt of a course that sets none (the release and the grader must agree on one).
 DEFAULT_SALT = "rotkit"
 #: What a student id may look like: letters, digits and ``._@-``, 1 to 64 of them.
@@ -38,12 +40,18 @@ def rng_for(salt: str, exercise_id: str, student: str) -> random.Random:
 def check_student_id(student, pattern: str = ID_PATTERN) -> str:
     """``student`` stripped, if it has the course's form; ValueError saying what came."""
     if not isinstance(student, str):
-        raise TypeError(f"a student id is a string, e.g. '123456'; got {type(student).__name__}")
+        raise TypeError(
+            _("a student id is a string, e.g. '123456'; got {name}").format(
+                name=type(student).__name__
+            )
+        )
     text = student.strip()
     if not re.fullmatch(pattern, text):
         raise ValueError(
-            f"{student!r} does not look like a student id of this course "
-            f"(expected the form {pattern})"
+            _(
+                "{student} does not look like a student id of this course "
+                "(expected the form {pattern})"
+            ).format(student=repr(student), pattern=pattern)
         )
     return text
 

@@ -11,6 +11,7 @@ import json
 from rotkit.grading import variants
 from rotkit.grading.catalog import get
 from rotkit.grading.feedback import Feedback, fail
+from rotkit.grading.i18n import _
 from rotkit.grading.payload import MAX_PAYLOAD
 
 
@@ -31,18 +32,18 @@ def verdict(
         return fail("error", str(error))
     if isinstance(payload, str):
         if len(payload) > MAX_PAYLOAD:
-            return fail("error", "The payload is too large.").with_points(exercise.points)
+            return fail("error", _("The payload is too large.")).with_points(exercise.points)
         try:
             payload = json.loads(payload)
         except (ValueError, RecursionError):
-            return fail("error", "The payload is not JSON.").with_points(exercise.points)
+            return fail("error", _("The payload is not JSON.")).with_points(exercise.points)
     if (
         type(payload) is not dict
         or payload.get("exercise") != exercise_id
         or payload.get("kind") != exercise.kind
         or "answer" not in payload
     ):
-        return fail("error", "The payload is not an answer to this exercise.").with_points(
+        return fail("error", _("The payload is not an answer to this exercise.")).with_points(
             exercise.points
         )
     salt = salt or variants.DEFAULT_SALT
@@ -50,14 +51,17 @@ def verdict(
         params = exercise.params_for(student, salt)
     alternatives = []
     if exercise.draw is not None:
-        alternatives.append(("the lecture's numbers", dict(exercise.params)))
+        alternatives.append((_("the lecture's numbers"), dict(exercise.params)))
         alternatives += [
-            ("another student's numbers", exercise.params_for(other, salt))
+            (_("another student's numbers"), exercise.params_for(other, salt))
             for other in others
             if other != student
         ]
     try:
         feedback = exercise.judge(payload["answer"], params, alternatives)
     except Exception as error:  # noqa: BLE001 - malformed data must give a verdict, not a crash
-        feedback = fail("error", f"The answer could not be checked ({type(error).__name__}).")
+        feedback = fail(
+            "error",
+            _("The answer could not be checked ({error}).").format(error=type(error).__name__),
+        )
     return feedback.with_points(exercise.points)
