@@ -4,7 +4,8 @@ A student on the course's JupyterHub gets the released notebook alone, without
 ``nbgrader_config.py``; yet their kernel must draw the same numbers as the grader. So
 ``make release`` runs nbgrader's ``generate_assignment`` with one more preprocessor,
 :class:`StampCourse`, which turns the identity cell's ``me(STUDENT_ID)`` into
-``me(STUDENT_ID, salt="…", pattern="…")`` with the values of ``c.RotkitCourse``. The salt is
+``me(STUDENT_ID, salt="…", pattern="…")`` with the values of ``c.RotkitCourse``, and
+``language="…"`` when the course's feedback is not in English (the default). The salt is
 not a secret (the grader recomputes every variant from the student id it trusts).
 """
 
@@ -23,12 +24,14 @@ CALL = re.compile(r"^me\(STUDENT_ID\)\s*$", re.M)
 
 
 class StampCourse(Preprocessor):
-    """Write the course's salt and id pattern into the ``me(STUDENT_ID)`` call."""
+    """Write the course's salt and id pattern (and language) into the ``me(STUDENT_ID)`` call."""
 
     def preprocess_cell(self, cell, resources, index):
         if cell.cell_type == "code" and CALL.search(cell.source):
             course = RotkitCourse(config=self.config)
             call = f"me(STUDENT_ID, salt={course.salt!r}, pattern={course.student_id_pattern!r})"
+            if course.language != RotkitCourse.language.default_value:
+                call = call[:-1] + f", language={course.language!r})"
             cell.source = CALL.sub(lambda _: call, cell.source)
         return cell, resources
 

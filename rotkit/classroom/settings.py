@@ -2,10 +2,10 @@
 
 from __future__ import annotations
 
-from traitlets import Unicode
+from traitlets import Enum, Unicode
 from traitlets.config import Configurable
 
-from rotkit.grading import variants
+from rotkit.grading import i18n, variants
 
 
 class RotkitCourse(Configurable):
@@ -18,4 +18,11 @@ class RotkitCourse(Configurable):
     ).tag(config=True)
     student_id_pattern = Unicode(
         variants.ID_PATTERN, help="the form of a student id (a regular expression)"
+    ).tag(config=True)
+    language = Enum(
+        list(i18n.LANGUAGES),
+        default_value=i18n.SOURCE,
+        help="the language of the feedback (rotkit.grading's messages): 'en' (the language "
+        "of the notebooks' text) or 'fr'; a student may choose otherwise with "
+        "rotkit.grading.language(...)",
     ).tag(config=True)

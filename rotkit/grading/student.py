@@ -12,6 +12,10 @@ grader), else the ``salt=`` that the release writes into :func:`me`'s call, else
 ``c.RotkitCourse.salt`` of the ``nbgrader_config.py`` above the working directory (the
 instructor's course folder), else :data:`~rotkit.grading.variants.DEFAULT_SALT`. None of it
 is a secret and none of it is trusted: the grader recomputes every student's numbers itself.
+
+The feedback's language (:mod:`rotkit.grading.i18n`): the ``language=`` that the release
+writes into :func:`me`'s call is the course's; ``ROTKIT_LANGUAGE`` (the grader) comes before
+it, the student's own ``rotkit.grading.language("fr")`` before both.
 """
 
 from __future__ import annotations
@@ -20,7 +24,11 @@ import os
 from dataclasses import dataclass
 from pathlib import Path
 
-from rotkit.grading import variants
+from rotkit.grading import i18n, variants
+from rotkit.grading.i18n import N_, _
+
+#: Where an identity may come from (``Identity.source``, shown translated).
+SOURCES = (N_("the grader"), N_("your JupyterHub account"), N_("typed"))
 
 
 @dataclass(frozen=True)
@@ -37,11 +45,10 @@ class Identity:
 
     def _repr_markdown_(self) -> str:
         if self.student is None:
-            return f"**No student id yet.** {self.problem}"
-        return (
-            f"Your exercises are drawn for **{self.student}** ({self.source}): the numbers in "
-            "them are yours."
-        )
+            return _("**No student id yet.** {problem}").format(problem=self.problem)
+        return _(
+            "Your exercises are drawn for **{student}** ({source}): the numbers in them are yours."
+        ).format(student=self.student, source=_(self.source))
 
 
 _current: Identity | None = None
@@ -62,9 +69,18 @@ def course_settings(start: str | os.PathLike | None = None) -> dict:
     return {}
 
 
-def me(student_id: str = "", *, salt: str | None = None, pattern: str | None = None) -> Identity:
-    """Set (and show) whose exercises this notebook draws; see the module docstring."""
+def me(
+    student_id: str = "",
+    *,
+    salt: str | None = None,
+    pattern: str | None = None,
+    language: str | None = None,
+) -> Identity:
+    """Set (and show) whose exercises this notebook draws; see the module docstring.
+    ``language``: the course's language of the feedback ("en", "fr"), as the release stamps it."""
     global _current
+    if language is not None:
+        i18n.set_course_language(language)
     settings = {} if salt is not None and pattern is not None else course_settings()
     salt = os.environ.get("ROTKIT_SALT") or salt or settings.get("salt") or variants.DEFAULT_SALT
     pattern = pattern or settings.get("student_id_pattern") or variants.ID_PATTERN
@@ -78,14 +94,17 @@ def me(student_id: str = "", *, salt: str | None = None, pattern: str | None = N
             None,
             salt,
             "",
-            problem="Type your student id between the quotes of STUDENT_ID above and run the "
-            "cell again: every exercise has numbers of your own.",
+            problem=_(
+                "Type your student id between the quotes of STUDENT_ID above and run the "
+                "cell again: every exercise has numbers of your own."
+            ),
         )
     else:
         try:
             _current = Identity(variants.check_student_id(typed, pattern), salt, "typed", typed)
         except (TypeError, ValueError) as error:
-            _current = Identity(None, salt, "", typed, problem=f"{error}. Check it and run again.")
+            problem = _("{error}. Check it and run again.").format(error=error)
+            _current = Identity(None, salt, "", typed, problem=problem)
     return _current
 
 
