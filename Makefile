@@ -10,7 +10,7 @@ PYTEST_ARGS ?=
 # nbgrader runs alembic, and the notebooks' kernel runs python, from the venv.
 export PATH := $(abspath $(BIN)):$(PATH)
 
-.PHONY: lab test bench lint format release clean-venv
+.PHONY: lab test bench lint format release clean-venv i18n
 
 $(STAMP): environment.txt pyproject.toml
 	@command -v $(PYTHON) >/dev/null || { echo "$(PYTHON) not found: set PYTHON=/path/to/python3.11"; exit 1; }
@@ -42,6 +42,18 @@ format: $(STAMP)
 
 clean-venv:
 	rm -rf $(VENV)
+
+# The feedback's translations (rotkit/grading/i18n.py): extract every _()/ngettext()/N_()
+# message into rotkit.pot, merge it into each language's .po (translate what is new or
+# fuzzy there), compile the .mo files (committed: nothing is compiled at install time).
+LOCALE := rotkit/grading/locale
+BABEL_EXTRACT := --mapping-file=babel.cfg --project=rotkit --version=0.1.0 \
+	--copyright-holder="the rotkit course" --add-location=file --sort-output --width=100
+i18n: $(STAMP)
+	$(BIN)/pybabel extract $(BABEL_EXTRACT) --output-file=$(LOCALE)/rotkit.pot rotkit/grading
+	$(BIN)/pybabel update --input-file=$(LOCALE)/rotkit.pot --output-dir=$(LOCALE) --domain=rotkit \
+		--ignore-obsolete --width=100
+	$(BIN)/pybabel compile --directory=$(LOCALE) --domain=rotkit --statistics
 
 # --- class grading (rotkit.classroom) ---
 # make release | make collect ZIP=download.zip [ASSIGNMENT=rotations] [ROSTER=worksheet.csv]
