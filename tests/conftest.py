@@ -3,6 +3,9 @@ import os
 from hypothesis import settings
 
 os.environ.setdefault("MPLBACKEND", "Agg")
+# The tests read the feedback in English, whatever language the course's nbgrader_config.py
+# sets for the class (tests/test_i18n.py switches it where it tests the switching).
+os.environ["ROTKIT_LANGUAGE"] = "en"
 
 # No per-example deadline: on a loaded 2-core CI machine a slow example is not a failure.
 # A failing example is printed with its reproduction blob.

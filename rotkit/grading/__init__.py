@@ -14,6 +14,10 @@ Checks (answer in any numeric form; see each docstring for tolerances and codes)
 Exercises are defined once in :mod:`rotkit.grading.catalog` (:class:`Exercise`,
 :func:`register`); the trusted grader recomputes a verdict from the published payload with
 :func:`verdict`.
+
+Language: every message exists in English and French (:mod:`rotkit.grading.i18n`); the
+course chooses (``c.RotkitCourse.language``), a student overrides it with
+``language("fr")``; :func:`how_it_works` is the notebooks' "How the exercises work" paragraph.
 """
 
 from rotkit.grading.catalog import get, ids
@@ -30,8 +34,17 @@ from rotkit.grading.checks import (
 from rotkit.grading.exercises import Exercise
 from rotkit.grading.feedback import CODES, Feedback
 from rotkit.grading.functions import FunctionSpec
+from rotkit.grading.i18n import language
 from rotkit.grading.kinds import KINDS
-from rotkit.grading.notebook import check, exercise, grade, params, practice, statement
+from rotkit.grading.notebook import (
+    check,
+    exercise,
+    grade,
+    how_it_works,
+    params,
+    practice,
+    statement,
+)
 from rotkit.grading.payload import MIME, deserialize_answer, serialize_answer
 from rotkit.grading.registry import register
 from rotkit.grading.student import me
@@ -59,7 +72,9 @@ __all__ = [
     "exercise",
     "get",
     "grade",
+    "how_it_works",
     "ids",
+    "language",
     "me",
     "params",
     "practice",

@@ -28,6 +28,7 @@ from __future__ import annotations
 import contextlib
 import gettext
 import os
+import time
 import warnings
 from collections.abc import Iterator
 
@@ -46,6 +47,10 @@ _override: str | None = None  # the student's language("fr")
 _course: str | None = None  # the release's stamp, through me(..., language=...)
 _catalogs: dict[str, gettext.NullTranslations] = {}
 _config_cache: dict[tuple[str, int], str | None] = {}
+#: working directory → (when it was looked up, the language its course file sets): a message
+#: is made in microseconds, so the folders above are looked at again after FIND_TTL seconds
+_found: dict[str, tuple[float, str | None]] = {}
+FIND_TTL = 1.0
 _warned: set[str] = set()
 
 
@@ -109,21 +114,30 @@ def course_file_language(start: str | os.PathLike | None = None) -> str | None:
     """``c.RotkitCourse.language`` of the nearest ``nbgrader_config.py`` at or above
     ``start`` (default: the working directory); None if there is none or it sets none."""
     try:
-        folder = os.path.abspath(os.fspath(start) if start is not None else os.getcwd())
+        folder = os.fspath(start) if start is not None else os.getcwd()
     except OSError:  # the working directory was removed
         return None
-    path = _find_config(folder)
-    if path is None:
-        return None
-    try:
-        key = (path, os.stat(path).st_mtime_ns)
-    except OSError:
-        return None
-    if key not in _config_cache:
-        if len(_config_cache) > 64:
-            _config_cache.clear()
-        _config_cache[key] = _read_config_language(path)
-    return _config_cache[key]
+    now = time.monotonic()
+    seen = _found.get(folder)
+    if seen is not None and now - seen[0] < FIND_TTL:
+        return seen[1]
+    found = None
+    path = _find_config(os.path.abspath(folder))
+    if path is not None:
+        try:
+            key = (path, os.stat(path).st_mtime_ns)
+        except OSError:
+            key = None
+        if key is not None:
+            if key not in _config_cache:
+                if len(_config_cache) > 64:
+                    _config_cache.clear()
+                _config_cache[key] = _read_config_language(path)
+            found = _config_cache[key]
+    if len(_found) > 64:
+        _found.clear()
+    _found[folder] = (now, found)
+    return found
 
 
 def language(code: str | None = None) -> str:
