@@ -190,11 +190,13 @@ class RestoreCells(OverwriteCells):
 
 
 def variant_env(config, nbgrader_info: dict) -> dict:
-    """The kernel's ``ROTKIT_STUDENT`` and ``ROTKIT_SALT``: the student's id from the folder
-    being graded (``submitted/<id>/``), so that their notebook draws their own numbers."""
+    """The kernel's ``ROTKIT_STUDENT``, ``ROTKIT_SALT`` and ``ROTKIT_LANGUAGE``: the student's
+    id from the folder being graded (``submitted/<id>/``), so that their notebook draws their
+    own numbers, and the course's language for the feedback."""
     from .settings import RotkitCourse
 
-    env = {"ROTKIT_SALT": RotkitCourse(config=config).salt}
+    course = RotkitCourse(config=config)
+    env = {"ROTKIT_SALT": course.salt, "ROTKIT_LANGUAGE": course.language}
     if nbgrader_info.get("student"):
         env["ROTKIT_STUDENT"] = str(nbgrader_info["student"])
     return env
