@@ -47,11 +47,11 @@ clean-venv:
 # make release | make collect ZIP=download.zip [ASSIGNMENT=rotations] [ROSTER=worksheet.csv]
 # [LMS=moodle|canvas] [ID_COLUMN=...] [REGEXP=...] | make grade [GRADE_ARGS="--force -j 8 rotations"] |
 # make grades-csv [LMS=moodle|canvas ROSTER=... [ASSIGNMENT=...]] |
-# make feedback-zip ROSTER=worksheet.csv [ASSIGNMENT=...].  See rotkit/classroom/README.md.
+# make feedback-zip ROSTER=worksheet.csv [ASSIGNMENT=...] | make report [ASSIGNMENT=...].  See rotkit/classroom/README.md.
 GRADE_ARGS ?=
 CLASSROOM := $(BIN)/python -m rotkit.classroom
 
-.PHONY: release collect grade grades-csv feedback-zip
+.PHONY: release collect grade grades-csv feedback-zip report
 LMS_ARGS = $(if $(ROSTER),--roster "$(ROSTER)") $(if $(ID_COLUMN),--id-column "$(ID_COLUMN)")
 
 release: $(STAMP)
@@ -71,4 +71,7 @@ grades-csv: $(STAMP)
 feedback-zip: $(STAMP)
 	@test -n "$(ROSTER)" || { echo "usage: make feedback-zip ROSTER=moodle-worksheet.csv [ASSIGNMENT=name]"; exit 1; }
 	$(CLASSROOM) feedback-zip $(ASSIGNMENT) $(LMS_ARGS)
+
+report: $(STAMP)
+	$(CLASSROOM) report $(ASSIGNMENT)
 # --- end class grading ---

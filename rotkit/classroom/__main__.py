@@ -1,5 +1,5 @@
-"""``python -m rotkit.classroom {release,grade,collect,export,feedback-zip}``: the instructor's
-commands.
+"""``python -m rotkit.classroom {release,grade,collect,export,feedback-zip,report}``: the
+instructor's commands.
 
 Run from the course folder (or pass ``--root``). ``--db-url`` (or ``ROTKIT_DB_URL``) points the
 gradebook at PostgreSQL; the default is nbgrader's SQLite ``gradebook.db`` in the course.
@@ -11,7 +11,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from . import collect, course, lms, pipeline
+from . import collect, course, lms, pipeline, report
 
 
 def main(argv=None) -> int:
@@ -59,6 +59,10 @@ def main(argv=None) -> int:
     f.add_argument("--roster", required=True, help=ROSTER_HELP)
     f.add_argument("--id-column", default=None, help=ID_HELP)
     f.add_argument("--to", default=None)
+
+    rp = sub.add_parser("report", help="what the class got wrong: reports/<assignment>.html")
+    rp.add_argument("assignments", nargs="*")
+    rp.add_argument("--to", default=None, help="the folder (default: <root>/reports)")
 
     args = p.parse_args(argv)
     if args.cmd == "release":
@@ -124,6 +128,14 @@ def main(argv=None) -> int:
         for s in r["no_feedback"]:
             print(f"note: {s}: no feedback files for {a}")
         print(f"{len(r['files'])} feedback files: {r['path']}")
+        return 0
+    if args.cmd == "report":
+        cfg = course.load_config(args.root, args.db_url)
+        done = report.report(cfg, args.assignments or None, args.to)
+        for a, page, table in done:
+            print(f"{a}: {page} (and {table.name})")
+        if not done:
+            print("no graded submissions: nothing to report (run make grade first)")
         return 0
     return 2
 
