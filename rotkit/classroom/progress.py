@@ -105,4 +105,6 @@ def format_summary(rows) -> str:
             )
         for note in r.get("identity", []):
             lines.append(f"  identity: {note} (graded as the folder's student)")
+        if r["students"]:
+            lines.append(f"  misconceptions: make report → reports/{r['assignment']}.html")
     return "\n".join(lines)
