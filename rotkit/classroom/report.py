@@ -173,9 +173,10 @@ def _verdicts_of(path: Path) -> dict[str, list[dict]]:
 
 
 def _split(cell_max, cell_score, verdicts):
-    """Per exercise of one graded cell: (points, max). A cell scores its points only when
-    every exercise in it passed, so its points are split by the catalog's points (evenly
-    when unknown) and each exercise gets its share if it passed."""
+    """Per exercise of one graded cell: (points, max). The cell's points are split by the
+    catalog's points of its exercises (evenly when unknown); the cell scores only when every
+    exercise in it passed, so when it did not, an exercise that passed keeps its code ``ok``
+    but gets the points the gradebook gave (its share of a manual score, else zero)."""
     n = len(verdicts)
     if n == 1:
         return [(cell_score, cell_max)]
@@ -187,10 +188,8 @@ def _split(cell_max, cell_score, verdicts):
     if cell_score >= cell_max:
         return list(zip(maxes, maxes, strict=True))
     got = [m if v.get("passed") else 0.0 for m, v in zip(maxes, verdicts, strict=True)]
-    if sum(got) > cell_score:  # a manual grade below the checks' verdict: scale down
-        k = cell_score / sum(got) if sum(got) else 0.0
-        got = [g * k for g in got]
-    return list(zip(got, maxes, strict=True))
+    k = min(1.0, cell_score / sum(got)) if sum(got) else 0.0
+    return [(g * k, m) for g, m in zip(got, maxes, strict=True)]
 
 
 def collect(cd, assignment: str) -> Report | None:
