@@ -269,3 +269,10 @@ def test_is_blank():
     assert report.is_blank("not_numeric", "no answer yet: the answer is still None")
     assert not report.is_blank("not_numeric", "a string, not a number")
     assert not report.is_blank("inverse", "")
+
+
+def test_nothing_graded_yet(tmp_path, capsys):
+    assert report.report(course.load_config(tmp_path)) == []
+    assert cli.main(["--root", str(tmp_path), "report"]) == 0
+    assert "make grade first" in capsys.readouterr().out
+    assert not (tmp_path / "gradebook.db").exists() and not (tmp_path / "reports").exists()

@@ -521,6 +521,8 @@ def report(cfg, assignments=None, to: str | None = None) -> list[tuple[str, Path
     cd = course.coursedir(cfg)
     folder = Path(to) if to else Path(cd.root) / REPORTS
     done = []
+    if cd.db_url.startswith("sqlite:///") and not Path(cd.db_url[len("sqlite:///") :]).exists():
+        return done  # nothing graded yet (and opening it would create an empty gradebook)
     for a in assignments or course.source_assignments(cd):
         rep = collect(cd, a)
         if rep is None or not rep.students:
