@@ -117,15 +117,12 @@ class Report:
 
 
 def _stop_kind(reason: str) -> str:
+    """A time-out or a crash, from the reason the grading record gives for a stopped run
+    (the record has no code for it; the reasons are StudentExecute's own few sentences)."""
     reason = reason.lower()
-    if "longer than" in reason or "would not be interrupted" in reason or "time" in reason:
+    if "longer than" in reason or "time limit" in reason:
         return "time-out"
     return "crash"
-
-
-def _not_run(message: str) -> bool:
-    """Whether a ``no_answer`` verdict says its cell was not run (or not to the end)."""
-    return "this cell was not run" in message or "this cell did not finish" in message
 
 
 def _catalog_title(exercise: str) -> str:
@@ -155,8 +152,9 @@ def _catalog_order(assignment: str) -> list[str]:
         return []
 
 
-def _verdicts_of(path: Path) -> dict[str, list[dict]]:
-    """grade id -> the verdicts recorded in an autograded notebook's graded cells."""
+def _verdicts_of(path: Path) -> dict[str, tuple[int, list[dict]]]:
+    """grade id -> (the cell's index, the verdicts recorded in it), for an autograded
+    notebook's graded cells, in the notebook's order."""
     if not path.exists():
         return {}
     try:
@@ -164,11 +162,11 @@ def _verdicts_of(path: Path) -> dict[str, list[dict]]:
     except Exception:  # noqa: BLE001 - the grader wrote it; a damaged file reads as none
         return {}
     found = {}
-    for cell in nb.cells:
+    for index, cell in enumerate(nb.cells):
         gid = cell.get("metadata", {}).get("nbgrader", {}).get("grade_id")
         verdicts = cell.get("metadata", {}).get("rotkit", {}).get("verdicts")
         if gid and isinstance(verdicts, list):
-            found[gid] = [v for v in verdicts if isinstance(v, dict) and "exercise" in v]
+            found[gid] = (index, [v for v in verdicts if isinstance(v, dict) and "exercise" in v])
     return found
 
 
@@ -225,7 +223,7 @@ def collect(cd, assignment: str) -> Report | None:
                 for g in sorted(snb.grades, key=lambda g: (where.get(g.name, len(where)), g.name)):
                     cell_max = float(g.max_score or 0)
                     cell_score = float(g.score or 0)
-                    verdicts = recorded.get(g.name)
+                    index, verdicts = recorded.get(g.name, (-1, None))
                     if not verdicts and not recorded and codes:
                         continue  # no readable autograded notebook: the record's codes, below
                     if not verdicts:
@@ -239,7 +237,12 @@ def collect(cd, assignment: str) -> Report | None:
                         code = str(v.get("code") or ("ok" if v.get("passed") else "wrong"))
                         msg = str(v.get("message") or "")
                         r = Result(s, ex, round(pts, 6), round(mx, 6), code, msg)
-                        if aborted and code == "no_answer" and _not_run(msg):
+                        # no answer from a cell at or after the one where the run stopped
+                        if (
+                            aborted
+                            and code == "no_answer"
+                            and index >= aborted.get("cell_index", -1)
+                        ):
                             r.stopped = _stop_kind(aborted.get("reason", ""))
                         results[(s, ex)] = r
                         first_seen.append(ex)
