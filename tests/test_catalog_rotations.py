@@ -27,7 +27,8 @@ phi = sp.Symbol("phi")
 
 
 def verdict(exercise_id, answer):
-    feedback = check(exercise_id, answer)
+    """The self-check's verdict on the lecture's numbers (the exercise's ``params``)."""
+    feedback = check(exercise_id, answer, params=dict(exercise(exercise_id).params))
     return feedback.passed, feedback.code, feedback.message
 
 
@@ -66,10 +67,17 @@ def test_the_parameters_are_the_ones_the_prompts_state():
     frames = exercise("ex_dcm_frames").params
     assert np.allclose(frames["frame1"], [[0, 1, 0], [-1, 0, 0], [0, 0, 1]])
     assert np.allclose(frames["frame2"], [[0, 0, 1], [H, H, 0], [-H, H, 0]])
-    assert exercise("ex_passive").params == {"angle": PI / 6}
+    assert exercise("ex_passive").params == {"axis": "z", "angle": PI / 6}
     assert exercise("ex3_4").params == {"phi": PI / 4, "theta": PI / 3}
     for exercise_id in ("ex3_2a", "ex3_2b", "ex3_3a", "ex3_3b"):
-        assert exercise(exercise_id).params == {"alpha": PI / 2, "beta": PI / 2}
+        assert exercise(exercise_id).params == {
+            "first": "z",
+            "alpha": PI / 2,
+            "second": "y",
+            "beta": PI / 2,
+        }
+    for exercise_id in ("ex3_1_angles", "ex3_1"):
+        assert exercise(exercise_id).params == {"axis": "y", "k": 1}
 
 
 def test_exercise_3_4_and_3_5_share_their_axis_and_angle():
@@ -286,8 +294,9 @@ def test_exercise_3_1_angles_blank():
         # body axes composed as if the axes were fixed
         ("ex3_3a", rk.rot_y(PI / 2) @ rk.rot_z(PI / 2), "wrong_order", "body"),
         ("ex3_3b", rk.rot_z(PI / 2) @ rk.rot_y(PI / 2), "wrong_order", "body"),
-        # Exercise 3.4: the slide's R_z(−φ) R_x(θ) R_z(φ) read literally, as a product
-        ("ex3_4", rk.rot_z(-PI / 4) @ rk.rot_x(PI / 3) @ rk.rot_z(PI / 4), "wrong_order", ""),
+        # Exercise 3.4: the slide's R_z(−φ) R_x(θ) R_z(φ) read literally, as a product: the
+        # message explains the two conventions (issue 12 §1.1)
+        ("ex3_4", rk.rot_z(-PI / 4) @ rk.rot_x(PI / 3) @ rk.rot_z(PI / 4), "wrong_order", "slide"),
         ("ex3_4", rk.rot_z(PI / 4) @ rk.rot_x(-PI / 3) @ rk.rot_z(-PI / 4), "inverse", ""),
         ("ex3_4", rk.rot_z(45) @ rk.rot_x(60) @ rk.rot_z(-45), "degrees", "radians"),
     ],

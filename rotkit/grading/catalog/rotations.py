@@ -1,14 +1,24 @@
 """Exercises of part 1, the rotation-matrix assignment ``rotations`` (solutions/rotations/):
 direction cosines, passive transform, elementary rotations (Exercice 3.1), successive
-rotations about fixed and body axes (Exercices 3.2, 3.3), rotation about an axis
-(Exercice 3.4), Rodrigues (10) and matrix → axis/angle (11).
+rotations about fixed and body axes (Exercices 3.2, 3.3, with "predict the frame", the order
+that makes a given matrix and three turns about body axes), rotation about an axis
+(Exercice 3.4, in the plane and tilted), Rodrigues (10) and matrix → axis/angle (11).
 
 Every exercise is defined by its parameters; the expected answer is computed from them
-(``expected`` or the composition of ``factors``), so the notebooks never spell it out and
-the parameters can later be drawn per student. Exercises are registered in the order of
-the notebooks (01-direction-cosines, 02-successive-rotations, 03-axis-angle); the ids and the
-total are computed from them (:data:`IDS`, :data:`TOTAL_POINTS`). The inputs of the
+(``expected`` or the composition of ``factors``), so the notebooks never spell it out.
+``params`` are the lecture's numbers (the worked example of the text); ``draw`` gives each
+student their own (whole degrees, not multiples of 45°, axes and order drawn), redrawn until
+the diagnosable mistakes stay distinct; ``statement`` is what the student reads; ``tools`` what
+the answer may not use. Exercises are registered in the order of the notebooks
+(01-direction-cosines, 02-successive-rotations, 03-axis-angle); the ids and the total are
+computed from them (:data:`IDS`, :data:`TOTAL_POINTS`). The inputs of the
 write-your-own-function exercises stand beside those exercises.
+
+Two needs the core :class:`~rotkit.grading.exercises.Exercise` does not cover are met here by
+a subclass, :class:`RotationsExercise`: two exercises that share one student's numbers
+(``same_numbers_as``: 3.2 b) is 3.2 a)'s turns in the other order; 3.1 a) and b) are one
+turn; (11) applied to 3.2 works on the student's 3.2 rotations), and the diagnosis of a
+choice answer (``choice_mistakes``: which wrong frame or which wrong order was picked).
 """
 
 from __future__ import annotations
@@ -16,32 +26,31 @@ from __future__ import annotations
 import functools
 import math
 import random
+from collections.abc import Callable
+from dataclasses import dataclass
 from math import pi, sqrt
 
 import numpy as np
 import sympy
 
 import rotkit as rk
-from rotkit.grading import registry
+from rotkit.grading import registry, variants
 from rotkit.grading.checks import check_axis_angle_data, check_matrix_data
+from rotkit.grading.diagnose import compose_factors, factor_candidates, normalize_factors
 from rotkit.grading.exercises import Exercise
-from rotkit.grading.feedback import Feedback
+from rotkit.grading.feedback import Feedback, fail
 from rotkit.grading.functions import (
     EDGE_ANGLES,
     FunctionSpec,
     edge_axes,
     random_axis,
 )
+from rotkit.grading.reading import normalize_choice
+from rotkit.grading.tools import ROTATION_LIBRARIES, Tools, numpy_only
 
 register = registry.registrar("rotations")
 
 phi = sympy.Symbol("phi")
-
-
-def _r_y_symbolic():
-    from rotkit.sym import rot_y
-
-    return rot_y(phi)
 
 
 def _sym():
@@ -49,6 +58,193 @@ def _sym():
     from rotkit import sym
 
     return sym
+
+
+@dataclass(frozen=True, eq=False)
+class RotationsExercise(Exercise):
+    """An :class:`Exercise` with two additions of this assignment.
+
+    ``same_numbers_as``: the id of an exercise whose student variant this one shares (its
+    ``draw`` must be the same function): the student's numbers are that exercise's.
+    ``choice_mistakes(**params)``: for kind ``choice``, ``[(names, code, message)]``: a
+    wrong answer that is exactly the set ``names`` gets that code and message. A choice
+    answer is never told ``other_variant`` (its labels are shuffled per student, so a wrong
+    letter may well be another variant's right one by chance)."""
+
+    same_numbers_as: str = ""
+    choice_mistakes: Callable | None = None
+
+    def params_for(self, student=None, salt: str = variants.DEFAULT_SALT):
+        if self.same_numbers_as and student is not None and self.draw is not None:
+            return registry.lookup(self.same_numbers_as).params_for(student, salt)
+        return super().params_for(student, salt)
+
+    def ambiguities(self, params) -> list[str]:
+        """As :meth:`Exercise.ambiguities`, less the coincidences of mistakes that hold for
+        every angle (:func:`real_ambiguities`): those are one mistake with two names, and the
+        first name, the one the student is told, is right."""
+        found = []
+        if self.factors is not None and self.kind in ("matrix", "quaternion"):
+            frame = self.options.get("frame", "fixed")
+            found += real_ambiguities(self.factors(**params), frame, self.kind)
+        if self.mistakes is not None and self.kind in ("matrix", "quaternion", "vector"):
+            expected = np.asarray(self.expected_for(params), dtype=np.float64)
+            for wrong, code, _ in self.mistakes(**params):
+                wrong = np.asarray(wrong, dtype=np.float64)
+                if wrong.shape == expected.shape and np.allclose(wrong, expected, atol=1e-3):
+                    found.append(f"the known mistake {code!r} gives the right answer")
+        return found
+
+    def check_data(self, data, params=None) -> Feedback:
+        feedback = super().check_data(data, params)
+        if feedback.passed or self.kind != "choice" or self.choice_mistakes is None:
+            return feedback
+        if type(data) is not list or not all(type(x) is str for x in data):
+            return feedback
+        got = {normalize_choice(x) for x in data}
+        for names, code, message in self.choice_mistakes(**self._resolve(params)):
+            if got == {normalize_choice(n) for n in names}:
+                return fail(code, message)
+        return feedback
+
+    def judge(self, data, params=None, others=()) -> Feedback:
+        if self.kind == "choice":
+            return self.check_data(data, params)
+        return super().judge(data, params, others)
+
+
+def _collisions(factors, frame, rep, separation) -> dict:
+    """(i, j) → description, for the candidates i > j of :func:`factor_candidates` that give
+    the same rotation with other messages, and (i, -1) for a candidate that is right."""
+    factors = normalize_factors(factors)
+    E = compose_factors(factors, frame)
+    seen, found = [], {}
+    for i, (code, message, M) in enumerate(factor_candidates(factors, frame, rep)):
+        if np.abs(M - E).max() <= separation:
+            found[(i, -1)] = f"{code} ({message[:40]}…) gives the right rotation"
+        for j, (code2, message2, M2) in enumerate(seen):
+            if message2 != message and np.abs(M - M2).max() <= separation:
+                found[(i, j)] = f"{code} ({message[:40]}…) looks like {code2} ({message2[:40]}…)"
+                break
+        seen.append((code, message, M))
+    return found
+
+
+def real_ambiguities(factors, frame: str = "fixed", rep: str = "matrix", separation=1e-3):
+    """:func:`~rotkit.grading.diagnose.ambiguous_mistakes`, less the coincidences that hold
+    for every angle on the same axes (e.g. the other order with every sign reversed *is* the
+    inverse; for a conjugation R_z(φ) R_x(θ) R_z(−φ), the middle turn's sign reversed is
+    too): those do not depend on the draw, the first (simplest) name is right and is the one
+    the student is told."""
+    actual = _collisions(factors, frame, rep, separation)
+    if not actual:
+        return []
+    rng = np.random.default_rng(12345)
+    generic = set()
+    for _ in range(2):
+        probe = [(a, float(rng.uniform(0.3, 2.5)) * (1 if t >= 0 else -1)) for a, t in factors]
+        # keep the structure: equal angles stay equal, opposite stay opposite
+        for k, (a, t) in enumerate(factors):
+            for j in range(k):
+                if abs(abs(float(t)) - abs(float(factors[j][1]))) < 1e-12:
+                    same = 1 if float(t) * float(factors[j][1]) > 0 else -1
+                    probe[k] = (a, same * probe[j][1])
+        generic |= set(_collisions(probe, frame, rep, separation))
+    return [text for key, text in actual.items() if key not in generic]
+
+
+# --- what the statements and the draws share ------------------------------------------------
+
+
+def deg(angle: float) -> str:
+    """An angle in radians as whole degrees for a statement: "35°", "−70°"."""
+    d = round(math.degrees(angle))
+    return f"−{-d}°" if d < 0 else f"{d}°"
+
+
+def _drawn_angle(rng: random.Random, low: int = 20, high: int = 160) -> float:
+    return variants.radians(variants.angle_deg(rng, low, high))
+
+
+def _num(x: float, digits: int = 3) -> str:
+    text = f"{x:.{digits}f}".rstrip("0").rstrip(".")
+    text = "0" if text in ("-0", "") else text
+    return text.replace("-", "−")
+
+
+def _vec(v, digits: int = 3) -> str:
+    return "(" + ",\\ ".join(_num(float(c), digits) for c in v) + ")"
+
+
+def _bmatrix(M, digits: int = 4) -> str:
+    rows = [" & ".join(_num(float(c), digits) for c in row) for row in np.asarray(M)]
+    return r"\begin{bmatrix}" + r"\\ ".join(rows) + r"\end{bmatrix}"
+
+
+def _well_posed(factor_lists, separation: float = 1e-3) -> bool:
+    """No diagnosable mistake of any of these (factors, frame) gives the right answer or
+    looks like another (the shared check of draws whose numbers serve several exercises)."""
+    return all(not real_ambiguities(f, frame, "matrix", separation) for f, frame in factor_lists)
+
+
+def _angle_of(R) -> float:
+    return float(rk.axis_angle(np.asarray(R, dtype=float))[1])
+
+
+def _retry(make, ok):
+    """Draw with ``make()`` until ``ok(drawn)`` (at most :data:`variants.MAX_REDRAWS` times)."""
+    for _ in range(variants.MAX_REDRAWS):
+        drawn = make()
+        if ok(drawn):
+            return drawn
+    raise RuntimeError("no well-posed variant")
+
+
+_R = {"x": rk.rot_x, "y": rk.rot_y, "z": rk.rot_z}
+
+#: What an answer reached through the catalog would be (every exercise refuses it).
+GRADING_INSIDES = (
+    "rotkit.grading.exercise",
+    "rotkit.grading.notebook.exercise",
+    "rotkit.grading.catalog",
+    "rotkit.grading.registry",
+    "rotkit.grading.exercises",
+)
+#: Libraries that turn and compose rotations for you.
+OTHER_LIBRARIES = tuple(lib for lib in ROTATION_LIBRARIES if lib not in ("rotkit", "sympy"))
+#: What does the ordering of successive rotations for you.
+COMPOSERS = (
+    "rotkit.compose",
+    "rotkit.rotation_from_factors",
+    "rotkit.successive_frames",
+    "rotkit.euler_to_matrix",
+    "rotkit.euler",
+    "rotkit.rodrigues",
+    "rotkit.so3_exp",
+    "rotkit.quat_to_matrix",
+    "rotkit.quat_multiply",
+    "rotkit.quat_from_axis_angle",
+    "rotkit.rotation_about_point",
+    "rotkit.sym",
+)
+
+PRODUCT_BY_HAND = Tools(
+    COMPOSERS + OTHER_LIBRARIES + GRADING_INSIDES,
+    "This exercise asks for the product of elementary rotations written by you, with "
+    "rk.rot_x / rk.rot_y / rk.rot_z and @ (or NumPy): not compose, rotation_from_factors, "
+    "successive_frames or Euler angles, which do the ordering for you, nor SciPy's Rotation.",
+)
+CONJUGATION_BY_HAND = Tools(
+    COMPOSERS + ("rotkit.axis_angle", "rotkit.skew") + OTHER_LIBRARIES + GRADING_INSIDES,
+    "Exercise 3.4 asks for a product of elementary rotations (bring w onto x, turn, bring it "
+    "back), written by you with rk.rot_x / rk.rot_y / rk.rot_z and @: not rodrigues, nor "
+    "compose, quaternions or SciPy's Rotation.",
+)
+BY_REASONING = Tools(
+    GRADING_INSIDES,
+    "Answer from the drawing and your own products of rk.rot_x / rk.rot_y / rk.rot_z, not "
+    "from the grader's catalog.",
+)
 
 
 # --- Matrice des Cosinus directeurs: R from two frames ---------------------------------------
@@ -67,104 +263,606 @@ def _columns(basis) -> np.ndarray:
     return np.array(basis, dtype=np.float64).T
 
 
+def _basis(R) -> tuple:
+    """The columns of R as a tuple of basis vectors (plain floats)."""
+    return tuple(tuple(float(c) for c in col) for col in np.asarray(R, dtype=float).T)
+
+
+def _dcm_mistakes(frame1, frame2):
+    F1, F2 = _columns(frame1), _columns(frame2)
+    return [
+        (
+            F2 @ F1.T,
+            "wrong_order",
+            "This is the turn from {1} to {2} written in the reference {0} (F2 F1ᵀ), not in "
+            "{1}: entry (i, j) of R is (basis vector j of {2})·(basis vector i of {1}), "
+            "R = F1ᵀ F2.",
+        ),
+    ]
+
+
+def _draw_frames(rng):
+    def make():
+        a1 = rng.choice("xyz")
+        F1 = _R[a1](_drawn_angle(rng))
+        F2 = rk.rodrigues(np.array(variants.unit_axis(rng)), _drawn_angle(rng))
+        return {"frame1": _basis(F1), "frame2": _basis(F2)}
+
+    def ok(p):
+        F1, F2 = _columns(p["frame1"]), _columns(p["frame2"])
+        E = F1.T @ F2
+        others = [E.T, F2 @ F1.T, F1 @ F2.T, np.eye(3)]
+        return all(np.abs(E - M).max() > 0.05 for M in others) and (
+            np.abs(E.T - F2 @ F1.T).max() > 0.05
+        )
+
+    return _retry(make, ok)
+
+
+def _dcm_statement(frame1, frame2):
+    x1, y1, z1 = (_vec(v) for v in frame1)
+    x2, y2, z2 = (_vec(v) for v in frame2)
+    return (
+        "both frames (*repères*) are given by their basis vectors in a common reference {0} "
+        '(rounded here; `params("ex_dcm_frames")` has all the digits): '
+        f"{{1}}: $\\underline x_1 = {x1}$, $\\underline y_1 = {y1}$, $\\underline z_1 = {z1}$; "
+        f"{{2}}: $\\underline x_2 = {x2}$, $\\underline y_2 = {y2}$, $\\underline z_2 = {z2}$. "
+        "Give the direction cosine matrix $R$ of {2} relative to {1}, $V_1 = R\\,V_2$."
+    )
+
+
 register(
-    Exercise(
+    RotationsExercise(
         id="ex_dcm_frames",
         kind="matrix",
         title="Matrice des Cosinus directeurs: R with V1 = R V2 from two given frames",
         params=FRAMES,
         expected=lambda frame1, frame2: rk.dcm_from_frames(_columns(frame1), _columns(frame2)),
+        mistakes=_dcm_mistakes,
+        draw=_draw_frames,
+        statement=_dcm_statement,
+        tools=Tools(
+            ("rotkit.dcm_from_frames", "rotkit.sym.dcm", "rotkit.sym.dcm_passive")
+            + OTHER_LIBRARIES
+            + GRADING_INSIDES,
+            "This exercise asks for the dot products written by you (NumPy's @ or np.dot): "
+            "not dcm_from_frames, the converter being practised.",
+        ),
         points=2,
     )
 )
 
-# --- Transformation passive: R_p = Rᵀ for frame {2} = frame {1} turned by 30° about z1 ----------
+# --- Transformation passive: R_p = Rᵀ for frame {2} = frame {1} turned about one of its axes ----
+
+
+def _draw_passive(rng):
+    return _retry(
+        lambda: {"axis": rng.choice("xyz"), "angle": _drawn_angle(rng, 20, 70)},
+        lambda p: _well_posed([([(p["axis"], -p["angle"])], "fixed")]),
+    )
+
+
 register(
-    Exercise(
+    RotationsExercise(
         id="ex_passive",
         kind="matrix",
-        title="Transformation passive: R_p (V2 = R_p V1) for {2} = {1} turned by 30° about z",
-        params={"angle": pi / 6},
-        # R_p = R_z(angle)ᵀ = R_z(−angle): as a rotation, −angle about z
-        factors=lambda angle: [("z", -angle)],
+        title="Transformation passive: R_p (V2 = R_p V1) for {2} = {1} turned about one axis",
+        params={"axis": "z", "angle": pi / 6},
+        # R_p = R_axis(angle)ᵀ = R_axis(−angle): as a rotation, −angle about the axis
+        factors=lambda axis, angle: [(axis, -angle)],
+        draw=_draw_passive,
+        statement=lambda axis, angle: (
+            f"frame (*repère*) {{2}} is frame {{1}} turned by **{deg(angle)} about "
+            f"${axis}_1$**. Give $R_p$, the matrix with $V_2 = R_p\\,V_1$."
+        ),
+        tools=Tools(
+            ("rotkit.dcm_from_frames", "rotkit.sym.dcm", "rotkit.sym.dcm_passive")
+            + OTHER_LIBRARIES
+            + GRADING_INSIDES,
+            "This exercise asks for R_p from an elementary rotation (rk.rot_x / rk.rot_y / "
+            "rk.rot_z, transposed or not): not dcm_from_frames or dcm_passive.",
+        ),
         points=1,
     )
 )
 
-# --- Exercice 3.1: R_y(φ) from the direction cosines, symbolic in φ ------------------------------
-# First the table of the angles between the axes (valid for 0 ≤ φ ≤ π/2, where they are the
-# geometric angles), then R_y, the cosines of that table.
+# --- Exercice 3.1: the elementary rotation from the direction cosines, symbolic in φ ----------
+# The slide gives R_x and R_z and asks for R_y. Each student gets one axis and one multiple of
+# φ (the turn k φ about it; not the R_x(φ), R_z(φ) the slide and the notebook derive). First
+# the table of the angles between the axes (valid for 0 ≤ φ ≤ π/4, where they are the
+# geometric angles, in [0, π]), then the matrix, the cosines of that table.
+#: The variants (axis, k) of 3.1: the lecture's (y, 1) and the derived (x, 1), (z, 1) apart.
+VARIANTS_31 = [(a, k) for a in "xyz" for k in (-1, 2, -2)] + [("y", 1)]
+
+
+def _draw_31(rng):
+    axis, k = rng.choice(VARIANTS_31[:-1])
+    return {"axis": axis, "k": k}
+
+
+def _turn_31(k):
+    return sympy.Integer(k) * phi
+
+
+def _angles_31(axis, k):
+    table = _sym().angle_table(axis, _turn_31(k))
+    # the geometric angle between two axes is in [0, π]: |k| φ on the diagonal of the plane
+    return table.applyfunc(lambda e: sympy.Abs(k) * phi if e == _turn_31(k) else e)
+
+
+def _statement_31(what):
+    def statement(axis, k):
+        turn = {1: r"\varphi", -1: r"-\varphi", 2: r"2\varphi", -2: r"-2\varphi"}[k]
+        return (
+            f"frame (*repère*) {{2}} is frame {{1}} turned by ${turn}$ about ${axis}$; "
+            f"{what} $R_{axis}({turn})$, in the symbol `phi` (φ)."
+        )
+
+    return statement
+
+
+SYMBOLIC_BY_HAND = Tools(
+    (
+        "rotkit.sym.angle_table",
+        "rotkit.sym.rot",
+        "rotkit.sym.rot_x",
+        "rotkit.sym.rot_y",
+        "rotkit.sym.rot_z",
+        "rotkit.sym.rotation_from_angles",
+        "rotkit.sym.rodrigues",
+        "rotkit.sym.rodrigues_slide",
+        "rotkit.sym.compose",
+        "rotkit.sym.elementary",
+        "rotkit.rot_x",
+        "rotkit.rot_y",
+        "rotkit.rot_z",
+        "sympy.rot_axis1",
+        "sympy.rot_axis2",
+        "sympy.rot_axis3",
+        "sympy.rot_ccw_axis1",
+        "sympy.rot_ccw_axis2",
+        "sympy.rot_ccw_axis3",
+        "sympy.algebras",
+        "sympy.physics",
+    )
+    + OTHER_LIBRARIES
+    + GRADING_INSIDES,
+    "Exercise 3.1 asks you to build the matrix yourself from the angles between the axes "
+    "(sp.Matrix, sp.cos, sp.sin, sp.pi): not rs.angle_table, rs.rot_x/y/z or SymPy's rot_axis.",
+)
+
 register(
-    Exercise(
+    RotationsExercise(
         id="ex3_1_angles",
         kind="symbolic",
-        title="Exercice 3.1: the angles between the axes of {2} and {1} for a turn φ about y",
-        expected=lambda: _sym().angle_table("y", phi),
-        options={"symbols": {"phi": (0.05, pi / 2 - 0.05)}},
+        title="Exercice 3.1 a): the angles between the axes of {2} and {1}",
+        params={"axis": "y", "k": 1},
+        expected=_angles_31,
+        options={"symbols": {"phi": (0.05, pi / 4 - 0.05)}},
+        draw=_draw_31,
+        statement=lambda axis, k: (
+            _statement_31("the angles of the table of")(axis, k)
+            + r" Entry $(i, j)$: the angle between basis vector j of {2} and basis vector i of "
+            r"{1}, for $0 \le \varphi \le \pi/4$."
+        ),
+        tools=SYMBOLIC_BY_HAND,
         points=1,
     )
 )
 register(
-    Exercise(
+    RotationsExercise(
         id="ex3_1",
         kind="symbolic",
-        title="Exercice 3.1: R_y(φ)",
-        expected=lambda: _sym().rot_y(phi),
-        factors=lambda: [("y", phi)],
-        options={"symbols": {"phi": (-3.0, 3.0)}},
-        points=2,
+        title="Exercice 3.1 b): the elementary rotation matrix",
+        params={"axis": "y", "k": 1},
+        expected=lambda axis, k: _sym().rot(axis, _turn_31(k)),
+        factors=lambda axis, k: [(axis, _turn_31(k))],
+        options={"symbols": {"phi": (-1.5, 1.5)}},
+        draw=_draw_31,
+        same_numbers_as="ex3_1_angles",
+        statement=_statement_31("the rotation matrix"),
+        tools=SYMBOLIC_BY_HAND,
+        points=1,
     )
 )
 
 # --- Exercice 3.2: successive rotations about fixed axes, R = R_n ⋯ R_1 ------------------------
+# a) α about the first axis, then β about the second; b) the same turns in the other order.
+# (11) is applied to the same two rotations in 03-axis-angle: one draw for the four exercises.
+TWO_TURNS = {"first": "z", "alpha": pi / 2, "second": "y", "beta": pi / 2}
+
+
+def _turns_a(first, alpha, second, beta, **_):
+    return [(first, alpha), (second, beta)]
+
+
+def _turns_b(first, alpha, second, beta, **_):
+    return [(second, beta), (first, alpha)]
+
+
+def _draw_two_turns(rng, frame: str = "fixed"):
+    def make():
+        first, second = variants.two_axes(rng)
+        return {
+            "first": first,
+            "alpha": _drawn_angle(rng),
+            "second": second,
+            "beta": _drawn_angle(rng),
+        }
+
+    def ok(p):
+        a, b = _turns_a(**p), _turns_b(**p)
+        if not _well_posed([(a, frame), (b, frame)]):
+            return False
+        angles = [_angle_of(compose_factors(normalize_factors(f), frame)) for f in (a, b)]
+        return all(0.3 < t < pi - 0.3 for t in angles)
+
+    return _retry(make, ok)
+
+
+def _two_turns_text(turns, frame="fixed"):
+    (a1, t1), (a2, t2) = turns
+    if frame == "fixed":
+        return (
+            f"a rotation by {deg(t1)} about ${a1}$, then by {deg(t2)} about the fixed ${a2}$ axis"
+        )
+    return (
+        f"a rotation by {deg(t1)} about ${a1}$, then by {deg(t2)} about the body's new "
+        f"${a2}'$ axis (*axes liés au corps*)"
+    )
+
+
 register(
-    Exercise(
+    RotationsExercise(
         id="ex3_2a",
         kind="matrix",
-        title="Exercice 3.2 a): 90° about z, then 90° about y (fixed axes)",
-        params={"alpha": pi / 2, "beta": pi / 2},
-        factors=lambda alpha, beta: [("z", alpha), ("y", beta)],
+        title="Exercice 3.2 a): two turns about fixed axes",
+        params=TWO_TURNS,
+        factors=_turns_a,
+        draw=_draw_two_turns,
+        statement=lambda **p: f"a) {_two_turns_text(_turns_a(**p))}. Give `R_a`.",
+        tools=PRODUCT_BY_HAND,
         points=1,
     )
 )
 register(
-    Exercise(
+    RotationsExercise(
         id="ex3_2b",
         kind="matrix",
-        title="Exercice 3.2 b): 90° about y, then 90° about z (fixed axes)",
-        params={"alpha": pi / 2, "beta": pi / 2},
-        factors=lambda alpha, beta: [("y", alpha), ("z", beta)],
+        title="Exercice 3.2 b): the same turns in the other order",
+        params=TWO_TURNS,
+        factors=_turns_b,
+        draw=_draw_two_turns,
+        same_numbers_as="ex3_2a",
+        statement=lambda **p: (
+            f"b) the same two turns in the other order: {_two_turns_text(_turns_b(**p))}. "
+            "Give `R_b`."
+        ),
+        tools=PRODUCT_BY_HAND,
+        points=1,
+    )
+)
+
+# --- Exercice 3.3, predict the frame: which of four drawn end frames is right? ----------------
+# Three turns about fixed axes; the candidates: the right end frame, the turns about body axes
+# instead (R1 R2 R3), the first two turns swapped (R3 R1 R2), one turn with its sign wrong.
+#: The candidates of "predict the frame", and what picking a wrong one means.
+PREDICT_KINDS = ("right", "body", "order", "sign")
+LETTERS = ("A", "B", "C", "D")
+THREE_TURNS = {
+    "first": "z",
+    "alpha": pi / 2,
+    "second": "y",
+    "beta": pi / 2,
+    "third": "x",
+    "gamma": pi / 2,
+    "labels": PREDICT_KINDS,
+    "sign_turn": 2,
+}
+
+
+def _turns_3(first, alpha, second, beta, third, gamma, **_):
+    return [(first, alpha), (second, beta), (third, gamma)]
+
+
+def predict_candidates(**p) -> dict:
+    """Letter → the 3×3 end frame of each candidate of "predict the frame" (composed by
+    :func:`rotkit.rotation_from_factors`), in the student's order of letters."""
+    turns = _turns_3(**p)
+    wrong_sign = list(turns)
+    k = p["sign_turn"]
+    wrong_sign[k] = (turns[k][0], -turns[k][1])
+    frames = {
+        "right": rk.rotation_from_factors(turns, "fixed"),
+        "body": rk.rotation_from_factors(turns, "body"),
+        "order": rk.rotation_from_factors([turns[1], turns[0], turns[2]], "fixed"),
+        "sign": rk.rotation_from_factors(wrong_sign, "fixed"),
+    }
+    return {letter: frames[kind] for letter, kind in zip(LETTERS, p["labels"], strict=True)}
+
+
+def _letter(labels, kind):
+    return LETTERS[list(labels).index(kind)]
+
+
+def _draw_predict(rng):
+    def make():
+        axes = [rng.choice("xyz")]
+        for _ in range(2):
+            axes.append(rng.choice([a for a in "xyz" if a != axes[-1]]))
+        labels = list(PREDICT_KINDS)
+        rng.shuffle(labels)
+        return {
+            "first": axes[0],
+            "alpha": _drawn_angle(rng, 30, 120),
+            "second": axes[1],
+            "beta": _drawn_angle(rng, 30, 120),
+            "third": axes[2],
+            "gamma": _drawn_angle(rng, 30, 120),
+            "labels": tuple(labels),
+            "sign_turn": rng.randrange(3),
+        }
+
+    def ok(p):
+        frames = list(predict_candidates(**p).values()) + [np.eye(3)]
+        return all(
+            np.abs(frames[i] - frames[j]).max() > 0.5 for i in range(len(frames)) for j in range(i)
+        )
+
+    return _retry(make, ok)
+
+
+def _three_turns_text(turns, frame="fixed"):
+    (a1, t1), (a2, t2), (a3, t3) = turns
+    if frame == "fixed":
+        return (
+            f"{deg(t1)} about ${a1}$, then {deg(t2)} about the fixed ${a2}$, "
+            f"then {deg(t3)} about the fixed ${a3}$"
+        )
+    return (
+        f"{deg(t1)} about ${a1}$, then {deg(t2)} about the body's new ${a2}'$, "
+        f"then {deg(t3)} about the body's ${a3}''$ (*axes liés au corps*)"
+    )
+
+
+def _predict_mistakes(**p):
+    labels = p["labels"]
+    turn = ("first", "second", "third")[p["sign_turn"]]
+    return [
+        (
+            {_letter(labels, "body")},
+            "wrong_order",
+            "That frame is where the turns lead about the body's own axes (R = R₁R₂R₃); "
+            "about fixed axes the last turn stands on the left, R = R₃R₂R₁.",
+        ),
+        (
+            {_letter(labels, "order")},
+            "wrong_order",
+            "That frame has the first two turns swapped: about fixed axes every turn acts on "
+            "the frame the earlier ones left, in the order performed.",
+        ),
+        (
+            {_letter(labels, "sign")},
+            "inverse",
+            f"That frame has the {turn} turn the wrong way round: counter-clockwise seen from "
+            "the tip of the axis is positive (right-hand rule).",
+        ),
+    ]
+
+
+register(
+    RotationsExercise(
+        id="ex3_3_predict",
+        kind="choice",
+        title="Exercice 3.3: predict the end frame of three turns about fixed axes",
+        params=THREE_TURNS,
+        expected=lambda **p: {_letter(p["labels"], "right")},
+        options={"choices": LETTERS},
+        draw=_draw_predict,
+        choice_mistakes=_predict_mistakes,
+        statement=lambda **p: (
+            f"the turns {_three_turns_text(_turns_3(**p))} (fixed axes of the *repère*). "
+            "Which of the frames A, B, C, D drawn below is the end frame? Answer one letter, "
+            'e.g. `{"A"}`.'
+        ),
+        tools=BY_REASONING,
         points=1,
     )
 )
 
 # --- Exercice 3.3: the same turns about the body's own axes, R = R_1 R_2 ⋯ R_n -----------------
+# cas a: α about the first axis, then β about the body's new second axis; cas b: the turns in
+# the other order.
 register(
-    Exercise(
+    RotationsExercise(
         id="ex3_3a",
         kind="matrix",
-        title="Exercice 3.3 cas a: 90° about z, then 90° about the new y' (body axes)",
-        params={"alpha": pi / 2, "beta": pi / 2},
-        factors=lambda alpha, beta: [("z", alpha), ("y", beta)],
+        title="Exercice 3.3 cas a: two turns about body axes",
+        params=TWO_TURNS,
+        factors=_turns_a,
         options={"frame": "body"},
+        draw=functools.partial(_draw_two_turns, frame="body"),
+        statement=lambda **p: f"cas a: {_two_turns_text(_turns_a(**p), 'body')}. Give `R_body_a`.",
+        tools=PRODUCT_BY_HAND,
         points=1,
     )
 )
 register(
-    Exercise(
+    RotationsExercise(
         id="ex3_3b",
         kind="matrix",
-        title="Exercice 3.3 cas b: 90° about y, then 90° about the new z' (body axes)",
-        params={"alpha": pi / 2, "beta": pi / 2},
-        factors=lambda alpha, beta: [("y", alpha), ("z", beta)],
+        title="Exercice 3.3 cas b: the same turns about body axes, in the other order",
+        params=TWO_TURNS,
+        factors=_turns_b,
         options={"frame": "body"},
+        draw=functools.partial(_draw_two_turns, frame="body"),
+        same_numbers_as="ex3_3a",
+        statement=lambda **p: (
+            f"cas b: the same two turns in the other order, "
+            f"{_two_turns_text(_turns_b(**p), 'body')}. Give `R_body_b`."
+        ),
+        tools=PRODUCT_BY_HAND,
+        points=1,
+    )
+)
+
+# --- The inverse problem: which sequences (fixed or body axes, which first) give a matrix M? ---
+# Four descriptions of the same two turns; M is the product of one of them. The right set is
+# always one fixed and one body description (body axes = fixed axes in the reverse order).
+ORDER_KINDS = ("fixed_ab", "fixed_ba", "body_ab", "body_ba")
+ORDER_PARAMS = {**TWO_TURNS, "truth": "fixed_ab", "labels": ORDER_KINDS}
+#: the description → the (order of the turns, frame) it composes
+_ORDER_OF = {
+    "fixed_ab": ("ab", "fixed"),
+    "fixed_ba": ("ba", "fixed"),
+    "body_ab": ("ab", "body"),
+    "body_ba": ("ba", "body"),
+}
+
+
+def _order_factors(kind, p):
+    order, frame = _ORDER_OF[kind]
+    return (_turns_a(**p) if order == "ab" else _turns_b(**p)), frame
+
+
+def order_matrix(**p) -> np.ndarray:
+    """M of the inverse problem: the rotation made by the description ``truth``."""
+    factors, frame = _order_factors(p["truth"], p)
+    return rk.rotation_from_factors(factors, frame)
+
+
+def _order_right(p) -> set:
+    M = order_matrix(**p)
+    return {
+        LETTERS[i]
+        for i, kind in enumerate(p["labels"])
+        if np.allclose(rk.rotation_from_factors(*_order_factors(kind, p)), M, atol=1e-9)
+    }
+
+
+def _draw_order(rng):
+    def make():
+        p = _draw_two_turns(rng)
+        labels = list(ORDER_KINDS)
+        rng.shuffle(labels)
+        return {**p, "truth": rng.choice(ORDER_KINDS), "labels": tuple(labels)}
+
+    return _retry(make, lambda p: len(_order_right(p)) == 2)
+
+
+def _order_text(kind, p):
+    factors, frame = _order_factors(kind, p)
+    return _two_turns_text(factors, frame)
+
+
+def _order_statement(**p):
+    lines = "; ".join(
+        f"**{LETTERS[i]}**: {_order_text(kind, p)}" for i, kind in enumerate(p["labels"])
+    )
+    return (
+        f'the matrix $M = {_bmatrix(order_matrix(**p))}$ (`params("ex3_3_order")["M"]`). '
+        f"Which of these sequences turn the frame by $M$? {lines}. Answer the set of all the "
+        'right letters, e.g. `{"A", "C"}`.'
+    )
+
+
+def _order_mistakes(**p):
+    right = sorted(_order_right(p))
+    wrong = sorted(set(LETTERS) - set(right))
+    kinds = dict(zip(LETTERS, p["labels"], strict=True))
+    fixed_right = [x for x in right if kinds[x].startswith("fixed")]
+    body_right = [x for x in right if kinds[x].startswith("body")]
+    same_order = {x for x in LETTERS if kinds[x].endswith(kinds[fixed_right[0]][-2:])}
+    return [
+        (
+            set(fixed_right),
+            "wrong",
+            "One is missing: a sequence about the body's own axes (*axes liés au corps*) gives "
+            "M too, with the turns in the reverse order (R = R₁R₂ about body axes).",
+        ),
+        (
+            set(body_right),
+            "wrong",
+            "One is missing: a sequence about fixed axes gives M too, with the turns in the "
+            "reverse order (R = R₂R₁ about fixed axes).",
+        ),
+        (
+            same_order,
+            "wrong_order",
+            "The same turns in the same order do not give the same matrix about fixed and "
+            "about body axes: about body axes the product reverses (R = R₁R₂ instead of R₂R₁).",
+        ),
+        (
+            set(wrong),
+            "inverse",
+            "These give M's turns in the other order: about fixed axes the last turn stands "
+            "on the left, R = R₂R₁; about body axes the first, R = R₁R₂.",
+        ),
+    ]
+
+
+register(
+    RotationsExercise(
+        id="ex3_3_order",
+        kind="choice",
+        title="Rotation autour d'axes liés au corps: which orders give this matrix?",
+        params={**ORDER_PARAMS, "M": tuple(map(tuple, order_matrix(**ORDER_PARAMS)))},
+        expected=lambda **p: _order_right(p),
+        options={"choices": LETTERS},
+        draw=lambda rng: (lambda d: {**d, "M": tuple(map(tuple, order_matrix(**d)))})(
+            _draw_order(rng)
+        ),
+        choice_mistakes=_order_mistakes,
+        statement=_order_statement,
+        tools=BY_REASONING,
+        points=1,
+    )
+)
+
+# --- Three turns about body axes (and the equivalence: reversed fixed) ------------------------
+
+
+def _draw_three_body(rng):
+    def make():
+        axes = [rng.choice("xyz")]
+        for _ in range(2):
+            axes.append(rng.choice([a for a in "xyz" if a != axes[-1]]))
+        return {
+            "first": axes[0],
+            "alpha": _drawn_angle(rng),
+            "second": axes[1],
+            "beta": _drawn_angle(rng),
+            "third": axes[2],
+            "gamma": _drawn_angle(rng),
+        }
+
+    return _retry(make, lambda p: _well_posed([(_turns_3(**p), "body")]))
+
+
+THREE_BODY = {k: THREE_TURNS[k] for k in ("first", "alpha", "second", "beta", "third", "gamma")}
+register(
+    RotationsExercise(
+        id="ex3_3_three",
+        kind="matrix",
+        title="Rotation autour d'axes liés au corps: three turns about body axes",
+        params=THREE_BODY,
+        factors=_turns_3,
+        options={"frame": "body"},
+        draw=_draw_three_body,
+        statement=lambda **p: (
+            f"the turns {_three_turns_text(_turns_3(**p), 'body')}. Give `R_three`, the "
+            "matrix of the whole motion."
+        ),
+        tools=PRODUCT_BY_HAND,
         points=1,
     )
 )
 
 # --- Exercice 3.4: rotation by θ about w = R_z(φ) x̂ = (cos φ, sin φ, 0) ---------------------------
 # Erratum 3: bring w onto x (R_z(−φ)), turn by θ about x, bring it back (R_z(φ)):
-# R = R_z(φ) R_x(θ) R_z(−φ). Also used by Exercice 3.5 (catalog.quaternions).
+# R = R_z(φ) R_x(θ) R_z(−φ). The slide prints R(−φ) R(θ) R(φ), the same product for the
+# mirrored axis (cos φ, −sin φ, 0); the statement says so and the diagnosis recognises it.
+# W_PARAMS and _w are also used by Exercice 3.5 (catalog.quaternions).
 W_PARAMS = {"phi": pi / 4, "theta": pi / 3}
 
 
@@ -173,15 +871,108 @@ def _w(phi):
     return np.array([np.cos(phi), np.sin(phi), 0.0])
 
 
+def _factors_34(phi, theta):
+    return [("z", -phi), ("x", theta), ("z", phi)]
+
+
+def _mistakes_34(phi, theta):
+    return [
+        (
+            rk.rot_z(-phi) @ rk.rot_x(theta) @ rk.rot_z(phi),
+            "wrong_order",
+            "This is the slide's product R_z(−φ) R_x(θ) R_z(φ) as printed: it turns about the "
+            "mirrored axis (cos φ, −sin φ, 0). Here w = (cos φ, sin φ, 0): the factor applied "
+            "first, R_z(−φ) (bring w onto x), stands on the right: R = R_z(φ) R_x(θ) R_z(−φ). "
+            "Both conventions are right for their own axis.",
+        ),
+    ]
+
+
+def _draw_34(rng):
+    return _retry(
+        lambda: {"phi": _drawn_angle(rng, 20, 160), "theta": _drawn_angle(rng, 20, 160)},
+        lambda p: _well_posed([(_factors_34(**p), "fixed")]),
+    )
+
+
 register(
-    Exercise(
+    RotationsExercise(
         id="ex3_4",
         kind="matrix",
         title="Exercice 3.4: rotation by θ about w = (cos φ, sin φ, 0)",
         params=W_PARAMS,
-        factors=lambda phi, theta: [("z", -phi), ("x", theta), ("z", phi)],
+        factors=_factors_34,
         expected=lambda phi, theta: rk.rodrigues(_w(phi), theta),
-        points=2,
+        mistakes=_mistakes_34,
+        draw=_draw_34,
+        statement=lambda phi, theta: (
+            f"the rotation by $\\theta = {deg(theta)}$ about "
+            f"$\\underline w = (\\cos\\varphi, \\sin\\varphi, 0)$, $\\varphi = {deg(phi)}$, as "
+            "a product of elementary rotations. (The slide's $R(-\\varphi)R(\\theta)R(\\varphi)$ "
+            "is the same construction for the axis $(\\cos\\varphi, -\\sin\\varphi, 0)$; with "
+            "this $\\underline w$ the factors are in the reverse order.)"
+        ),
+        tools=CONJUGATION_BY_HAND,
+        points=1,
+    )
+)
+
+# --- Exercice 3.4, the axis off the plane: w at azimuth φ and elevation ψ ---------------------
+# w = R_z(φ) R_y(−ψ) x̂ = (cos ψ cos φ, cos ψ sin φ, sin ψ). Bring it onto x: R_z(−φ), then
+# R_y(ψ); turn by θ about x; bring it back: R_y(−ψ), then R_z(φ).
+TILTED = {"phi": pi / 4, "psi": pi / 6, "theta": pi / 3}
+
+
+def _w_tilted(phi, psi):
+    return np.array([np.cos(psi) * np.cos(phi), np.cos(psi) * np.sin(phi), np.sin(psi)])
+
+
+def _factors_tilted(phi, psi, theta):
+    return [("z", -phi), ("y", psi), ("x", theta), ("y", -psi), ("z", phi)]
+
+
+def _mistakes_tilted(phi, psi, theta):
+    mirrored = _w_tilted(phi, -psi)
+    return [
+        (
+            rk.rodrigues(mirrored, theta),
+            "wrong_axis",
+            "This turns about (cos ψ cos φ, cos ψ sin φ, −sin ψ), w mirrored in the xy-plane: "
+            "the turns about y have the wrong signs. After R_z(−φ), w = (cos ψ, 0, sin ψ); "
+            "R_y(+ψ) brings it down onto x (check with the right-hand rule about y).",
+        ),
+    ]
+
+
+def _draw_tilted(rng):
+    return _retry(
+        lambda: {
+            "phi": _drawn_angle(rng, 20, 160),
+            "psi": _drawn_angle(rng, 15, 70),
+            "theta": _drawn_angle(rng, 20, 160),
+        },
+        lambda p: _well_posed([(_factors_tilted(**p), "fixed")]),
+    )
+
+
+register(
+    RotationsExercise(
+        id="ex3_4_tilted",
+        kind="matrix",
+        title="Exercice 3.4 with the axis off the xy-plane (azimuth φ, elevation ψ)",
+        params=TILTED,
+        factors=_factors_tilted,
+        expected=lambda phi, psi, theta: rk.rodrigues(_w_tilted(phi, psi), theta),
+        mistakes=_mistakes_tilted,
+        draw=_draw_tilted,
+        statement=lambda phi, psi, theta: (
+            f"the rotation by $\\theta = {deg(theta)}$ about "
+            "$\\underline w = (\\cos\\psi\\cos\\varphi, \\cos\\psi\\sin\\varphi, \\sin\\psi)$, "
+            f"$\\varphi = {deg(phi)}$, $\\psi = {deg(psi)}$, as a product of elementary "
+            "rotations (bring w onto x in two turns, turn, bring it back)."
+        ),
+        tools=CONJUGATION_BY_HAND,
+        points=1,
     )
 )
 
@@ -241,7 +1032,7 @@ def compare_axis_angle(output, args, diagnose: bool = True) -> Feedback:
 
 # --- The student's own Rodrigues formula (10) and matrix → axis/angle (11), robust at 0 and π --
 register(
-    Exercise(
+    RotationsExercise(
         id="ex_rodrigues",
         kind="function",
         title="Your Rodrigues formula (10): rodrigues(axis, angle) → 3×3",
@@ -253,35 +1044,75 @@ register(
             forbidden=("quat_to_matrix", "screw_to_transform"),
             signature="def rodrigues(axis, angle)",
         ),
-        points=3,
+        tools=numpy_only("the Rodrigues formula (10)"),
+        points=2,
     )
 )
 
-# --- Application de (11) à l'ex. 3.2: axis and angle of the rotations of 3.2 a) and b) ----------
+# --- Application de (11) à l'ex. 3.2: axis and angle of the student's rotations of 3.2 a), b) ---
+EQ11_TOOLS = Tools(
+    (
+        "rotkit.axis_angle",
+        "rotkit.textbook",
+        "rotkit.so3_log",
+        "rotkit.quat_from_matrix",
+        "rotkit.quat_to_axis_angle",
+        "rotkit.screw_from_transform",
+        "rotkit.sym.axis_angle",
+        "rotkit.sym.axis_angle_eq11",
+        "rotkit.sym.so3_log",
+    )
+    + OTHER_LIBRARIES
+    + GRADING_INSIDES,
+    "This exercise asks you to apply (11) yourself (trace and differences f − h, g − c, "
+    "b − d, with NumPy): not rk.axis_angle, axis_angle_eq11 or another converter.",
+)
+
+
+def _eq11_statement(case):
+    turns = _turns_a if case == "a" else _turns_b
+
+    def statement(**p):
+        return (
+            f"the rotation of your Exercise 3.2 {case}): {_two_turns_text(turns(**p))}. Give its "
+            r"unit axis and its angle in radians, $0 \le \theta \le \pi$."
+        )
+
+    return statement
+
+
 register(
-    Exercise(
+    RotationsExercise(
         id="ex3_2a_axis_angle",
         kind="axis_angle",
         title="Application de (11) à l'ex. 3.2 a): axis and angle",
-        params={"alpha": pi / 2, "beta": pi / 2},
-        expected=lambda alpha, beta: rk.axis_angle(rk.rot_y(beta) @ rk.rot_z(alpha)),
+        params=TWO_TURNS,
+        expected=lambda **p: rk.axis_angle(compose_factors(normalize_factors(_turns_a(**p)))),
+        draw=_draw_two_turns,
+        same_numbers_as="ex3_2a",
+        statement=_eq11_statement("a"),
+        tools=EQ11_TOOLS,
         points=1,
     )
 )
 register(
-    Exercise(
+    RotationsExercise(
         id="ex3_2b_axis_angle",
         kind="axis_angle",
         title="Application de (11) à l'ex. 3.2 b): axis and angle",
-        params={"alpha": pi / 2, "beta": pi / 2},
-        expected=lambda alpha, beta: rk.axis_angle(rk.rot_z(beta) @ rk.rot_y(alpha)),
+        params=TWO_TURNS,
+        expected=lambda **p: rk.axis_angle(compose_factors(normalize_factors(_turns_b(**p)))),
+        draw=_draw_two_turns,
+        same_numbers_as="ex3_2a",
+        statement=_eq11_statement("b"),
+        tools=EQ11_TOOLS,
         points=1,
     )
 )
 
 
 register(
-    Exercise(
+    RotationsExercise(
         id="ex_axis_angle",
         kind="function",
         title="Your matrix → axis/angle (11), robust near 0 and π: axis_angle(R) → (axis, angle)",
@@ -293,7 +1124,8 @@ register(
             forbidden=("quat_from_matrix", "quat_to_axis_angle", "screw_from_transform"),
             signature="def axis_angle(R)",
         ),
-        points=3,
+        tools=numpy_only("the conversion matrix → axis/angle (11)"),
+        points=2,
     )
 )
 
