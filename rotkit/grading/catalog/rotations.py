@@ -241,7 +241,8 @@ CONJUGATION_BY_HAND = Tools(
     "compose, quaternions or SciPy's Rotation.",
 )
 BY_REASONING = Tools(
-    GRADING_INSIDES,
+    tuple(g for g in GRADING_INSIDES if g != "rotkit.grading.catalog")
+    + ("rotkit.grading.catalog.get", "rotkit.grading.catalog.rotations.registry"),
     "Answer from the drawing and your own products of rk.rot_x / rk.rot_y / rk.rot_z, not "
     "from the grader's catalog.",
 )
@@ -556,7 +557,7 @@ THREE_TURNS = {
     "beta": pi / 2,
     "third": "x",
     "gamma": pi / 2,
-    "labels": PREDICT_KINDS,
+    "labels": "0123",
     "sign_turn": 2,
 }
 
@@ -578,11 +579,24 @@ def predict_candidates(**p) -> dict:
         "order": rk.rotation_from_factors([turns[1], turns[0], turns[2]], "fixed"),
         "sign": rk.rotation_from_factors(wrong_sign, "fixed"),
     }
-    return {letter: frames[kind] for letter, kind in zip(LETTERS, p["labels"], strict=True)}
+    kinds = _decode(p["labels"], PREDICT_KINDS)
+    return {letter: frames[kind] for letter, kind in zip(LETTERS, kinds, strict=True)}
+
+
+def _decode(labels: str, kinds: tuple) -> tuple:
+    """The kinds shown as A, B, C, D: ``labels`` is a string of four digits, digit i the
+    index in ``kinds`` of the option lettered LETTERS[i] (a shuffle per student)."""
+    return tuple(kinds[int(c)] for c in labels)
+
+
+def _shuffled(rng) -> str:
+    order = list("0123")
+    rng.shuffle(order)
+    return "".join(order)
 
 
 def _letter(labels, kind):
-    return LETTERS[list(labels).index(kind)]
+    return LETTERS[_decode(labels, PREDICT_KINDS).index(kind)]
 
 
 def _draw_predict(rng):
@@ -590,8 +604,6 @@ def _draw_predict(rng):
         axes = [rng.choice("xyz")]
         for _ in range(2):
             axes.append(rng.choice([a for a in "xyz" if a != axes[-1]]))
-        labels = list(PREDICT_KINDS)
-        rng.shuffle(labels)
         return {
             "first": axes[0],
             "alpha": _drawn_angle(rng, 30, 120),
@@ -599,7 +611,7 @@ def _draw_predict(rng):
             "beta": _drawn_angle(rng, 30, 120),
             "third": axes[2],
             "gamma": _drawn_angle(rng, 30, 120),
-            "labels": tuple(labels),
+            "labels": _shuffled(rng),
             "sign_turn": rng.randrange(3),
         }
 
@@ -710,7 +722,7 @@ register(
 # Four descriptions of the same two turns; M is the product of one of them. The right set is
 # always one fixed and one body description (body axes = fixed axes in the reverse order).
 ORDER_KINDS = ("fixed_ab", "fixed_ba", "body_ab", "body_ba")
-ORDER_PARAMS = {**TWO_TURNS, "truth": "fixed_ab", "labels": ORDER_KINDS}
+ORDER_PARAMS = {**TWO_TURNS, "truth": 0, "labels": "0123"}
 #: the description → the (order of the turns, frame) it composes
 _ORDER_OF = {
     "fixed_ab": ("ab", "fixed"),
@@ -727,15 +739,26 @@ def _order_factors(kind, p):
 
 def order_matrix(**p) -> np.ndarray:
     """M of the inverse problem: the rotation made by the description ``truth``."""
-    factors, frame = _order_factors(p["truth"], p)
+    factors, frame = _order_factors(ORDER_KINDS[p["truth"]], p)
     return rk.rotation_from_factors(factors, frame)
+
+
+def _plain_matrix(M) -> tuple:
+    return tuple(tuple(float(c) for c in row) for row in np.asarray(M))
+
+
+def order_options(**p) -> dict:
+    """Letter → (turns in the order performed, "fixed" or "body"): the options of the
+    inverse problem as data (what the statement lists)."""
+    kinds = _decode(p["labels"], ORDER_KINDS)
+    return {LETTERS[i]: _order_factors(kind, p) for i, kind in enumerate(kinds)}
 
 
 def _order_right(p) -> set:
     M = order_matrix(**p)
     return {
         LETTERS[i]
-        for i, kind in enumerate(p["labels"])
+        for i, kind in enumerate(_decode(p["labels"], ORDER_KINDS))
         if np.allclose(rk.rotation_from_factors(*_order_factors(kind, p)), M, atol=1e-9)
     }
 
@@ -743,9 +766,7 @@ def _order_right(p) -> set:
 def _draw_order(rng):
     def make():
         p = _draw_two_turns(rng)
-        labels = list(ORDER_KINDS)
-        rng.shuffle(labels)
-        return {**p, "truth": rng.choice(ORDER_KINDS), "labels": tuple(labels)}
+        return {**p, "truth": rng.randrange(4), "labels": _shuffled(rng)}
 
     return _retry(make, lambda p: len(_order_right(p)) == 2)
 
@@ -757,7 +778,8 @@ def _order_text(kind, p):
 
 def _order_statement(**p):
     lines = "; ".join(
-        f"**{LETTERS[i]}**: {_order_text(kind, p)}" for i, kind in enumerate(p["labels"])
+        f"**{LETTERS[i]}**: {_order_text(kind, p)}"
+        for i, kind in enumerate(_decode(p["labels"], ORDER_KINDS))
     )
     return (
         f'the matrix $M = {_bmatrix(order_matrix(**p))}$ (`params("ex3_3_order")["M"]`). '
@@ -769,7 +791,7 @@ def _order_statement(**p):
 def _order_mistakes(**p):
     right = sorted(_order_right(p))
     wrong = sorted(set(LETTERS) - set(right))
-    kinds = dict(zip(LETTERS, p["labels"], strict=True))
+    kinds = dict(zip(LETTERS, _decode(p["labels"], ORDER_KINDS), strict=True))
     fixed_right = [x for x in right if kinds[x].startswith("fixed")]
     body_right = [x for x in right if kinds[x].startswith("body")]
     same_order = {x for x in LETTERS if kinds[x].endswith(kinds[fixed_right[0]][-2:])}
@@ -806,12 +828,10 @@ register(
         id="ex3_3_order",
         kind="choice",
         title="Rotation autour d'axes liés au corps: which orders give this matrix?",
-        params={**ORDER_PARAMS, "M": tuple(map(tuple, order_matrix(**ORDER_PARAMS)))},
+        params={**ORDER_PARAMS, "M": _plain_matrix(order_matrix(**ORDER_PARAMS))},
         expected=lambda **p: _order_right(p),
         options={"choices": LETTERS},
-        draw=lambda rng: (lambda d: {**d, "M": tuple(map(tuple, order_matrix(**d)))})(
-            _draw_order(rng)
-        ),
+        draw=lambda rng: (lambda d: {**d, "M": _plain_matrix(order_matrix(**d))})(_draw_order(rng)),
         choice_mistakes=_order_mistakes,
         statement=_order_statement,
         tools=BY_REASONING,
