@@ -75,9 +75,18 @@ class RotationsExercise(Exercise):
     choice_mistakes: Callable | None = None
 
     def params_for(self, student=None, salt: str = variants.DEFAULT_SALT):
-        if self.same_numbers_as and student is not None and self.draw is not None:
+        if student is None or self.draw is None:
+            return super().params_for(student, salt)
+        if self.same_numbers_as:
             return registry.lookup(self.same_numbers_as).params_for(student, salt)
-        return super().params_for(student, salt)
+        # a draw (with its redraws) costs up to ~0.1 s: computed once per student and salt
+        key = ("params", student, salt)
+        cache = self._cache
+        if key not in cache:
+            if len(cache) > 256:
+                cache.clear()
+            cache[key] = super().params_for(student, salt)
+        return dict(cache[key])
 
     def ambiguities(self, params) -> list[str]:
         """As :meth:`Exercise.ambiguities`, less the coincidences of mistakes that hold for
@@ -284,8 +293,7 @@ def _dcm_mistakes(frame1, frame2):
 
 def _draw_frames(rng):
     def make():
-        a1 = rng.choice("xyz")
-        F1 = _R[a1](_drawn_angle(rng))
+        F1 = rk.rodrigues(np.array(variants.unit_axis(rng)), _drawn_angle(rng))
         F2 = rk.rodrigues(np.array(variants.unit_axis(rng)), _drawn_angle(rng))
         return {"frame1": _basis(F1), "frame2": _basis(F2)}
 
