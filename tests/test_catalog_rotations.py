@@ -67,17 +67,10 @@ def test_the_parameters_are_the_ones_the_prompts_state():
     frames = exercise("ex_dcm_frames").params
     assert np.allclose(frames["frame1"], [[0, 1, 0], [-1, 0, 0], [0, 0, 1]])
     assert np.allclose(frames["frame2"], [[0, 0, 1], [H, H, 0], [-H, H, 0]])
-    assert exercise("ex_passive").params == {"axis": "z", "angle": PI / 6}
+    assert exercise("ex_passive").params == {"angle": PI / 6}
     assert exercise("ex3_4").params == {"phi": PI / 4, "theta": PI / 3}
     for exercise_id in ("ex3_2a", "ex3_2b", "ex3_3a", "ex3_3b"):
-        assert exercise(exercise_id).params == {
-            "first": "z",
-            "alpha": PI / 2,
-            "second": "y",
-            "beta": PI / 2,
-        }
-    for exercise_id in ("ex3_1_angles", "ex3_1"):
-        assert exercise(exercise_id).params == {"axis": "y", "k": 1}
+        assert exercise(exercise_id).params == {"alpha": PI / 2, "beta": PI / 2}
 
 
 def test_exercise_3_4_and_3_5_share_their_axis_and_angle():

@@ -356,11 +356,11 @@ register(
         id="ex_passive",
         kind="matrix",
         title="Transformation passive: R_p (V2 = R_p V1) for {2} = {1} turned about one axis",
-        params={"axis": "z", "angle": pi / 6},
+        params={"angle": pi / 6},  # about z, the default axis
         # R_p = R_axis(angle)ᵀ = R_axis(−angle): as a rotation, −angle about the axis
-        factors=lambda axis, angle: [(axis, -angle)],
+        factors=lambda angle, axis="z": [(axis, -angle)],
         draw=_draw_passive,
-        statement=lambda axis, angle: (
+        statement=lambda angle, axis="z": (
             f"frame (*repère*) {{2}} is frame {{1}} turned by **{deg(angle)} about "
             f"${axis}_1$**. Give $R_p$, the matrix with $V_2 = R_p\\,V_1$."
         ),
@@ -393,14 +393,14 @@ def _turn_31(k):
     return sympy.Integer(k) * phi
 
 
-def _angles_31(axis, k):
+def _angles_31(axis="y", k=1):
     table = _sym().angle_table(axis, _turn_31(k))
     # the geometric angle between two axes is in [0, π]: |k| φ on the diagonal of the plane
     return table.applyfunc(lambda e: sympy.Abs(k) * phi if e == _turn_31(k) else e)
 
 
 def _statement_31(what):
-    def statement(axis, k):
+    def statement(axis="y", k=1):
         turn = {1: r"\varphi", -1: r"-\varphi", 2: r"2\varphi", -2: r"-2\varphi"}[k]
         return (
             f"frame (*repère*) {{2}} is frame {{1}} turned by ${turn}$ about ${axis}$; "
@@ -445,11 +445,11 @@ register(
         id="ex3_1_angles",
         kind="symbolic",
         title="Exercice 3.1 a): the angles between the axes of {2} and {1}",
-        params={"axis": "y", "k": 1},
+        params={},  # the slide's R_y(φ): axis "y", k = 1 by default
         expected=_angles_31,
         options={"symbols": {"phi": (0.05, pi / 4 - 0.05)}},
         draw=_draw_31,
-        statement=lambda axis, k: (
+        statement=lambda axis="y", k=1: (
             _statement_31("the angles of the table of")(axis, k)
             + r" Entry $(i, j)$: the angle between basis vector j of {2} and basis vector i of "
             r"{1}, for $0 \le \varphi \le \pi/4$."
@@ -463,9 +463,9 @@ register(
         id="ex3_1",
         kind="symbolic",
         title="Exercice 3.1 b): the elementary rotation matrix",
-        params={"axis": "y", "k": 1},
-        expected=lambda axis, k: _sym().rot(axis, _turn_31(k)),
-        factors=lambda axis, k: [(axis, _turn_31(k))],
+        params={},  # the slide's R_y(φ): axis "y", k = 1 by default
+        expected=lambda axis="y", k=1: _sym().rot(axis, _turn_31(k)),
+        factors=lambda axis="y", k=1: [(axis, _turn_31(k))],
         options={"symbols": {"phi": (-1.5, 1.5)}},
         draw=_draw_31,
         same_numbers_as="ex3_1_angles",
@@ -478,14 +478,16 @@ register(
 # --- Exercice 3.2: successive rotations about fixed axes, R = R_n ⋯ R_1 ------------------------
 # a) α about the first axis, then β about the second; b) the same turns in the other order.
 # (11) is applied to the same two rotations in 03-axis-angle: one draw for the four exercises.
-TWO_TURNS = {"first": "z", "alpha": pi / 2, "second": "y", "beta": pi / 2}
+#: The lecture's numbers; the axes (``first``, ``second``, drawn per student) default to the
+#: slide's z and y.
+TWO_TURNS = {"alpha": pi / 2, "beta": pi / 2}
 
 
-def _turns_a(first, alpha, second, beta, **_):
+def _turns_a(alpha, beta, first="z", second="y", **_):
     return [(first, alpha), (second, beta)]
 
 
-def _turns_b(first, alpha, second, beta, **_):
+def _turns_b(alpha, beta, first="z", second="y", **_):
     return [(second, beta), (first, alpha)]
 
 
