@@ -127,16 +127,56 @@ def _collisions(factors, frame, rep, separation) -> dict:
     the same rotation with other messages, and (i, -1) for a candidate that is right."""
     factors = normalize_factors(factors)
     E = compose_factors(factors, frame)
-    seen, found = [], {}
-    for i, (code, message, M) in enumerate(factor_candidates(factors, frame, rep)):
-        if np.abs(M - E).max() <= separation:
+    found_candidates = list(factor_candidates(factors, frame, rep))
+    stack = np.array([M for _, _, M in found_candidates])
+    close = np.abs(stack[:, None] - stack[None, :]).max(axis=(2, 3)) <= separation
+    right = np.abs(stack - E).max(axis=(1, 2)) <= separation
+    found = {}
+    for i, (code, message, _) in enumerate(found_candidates):
+        if right[i]:
             found[(i, -1)] = f"{code} ({message[:40]}…) gives the right rotation"
-        for j, (code2, message2, M2) in enumerate(seen):
-            if message2 != message and np.abs(M - M2).max() <= separation:
-                found[(i, j)] = f"{code} ({message[:40]}…) looks like {code2} ({message2[:40]}…)"
+        for j in np.flatnonzero(close[i, :i]):
+            code2, message2, _ = found_candidates[j]
+            if message2 != message:
+                found[(i, int(j))] = (
+                    f"{code} ({message[:40]}…) looks like {code2} ({message2[:40]}…)"
+                )
                 break
-        seen.append((code, message, M))
     return found
+
+
+def _structure(factors):
+    """The axes and the pattern of equal and opposite angles: what identities depend on."""
+    axes = tuple(a if isinstance(a, str) else tuple(np.round(a, 12)) for a, _ in factors)
+    angles = [float(t) for _, t in factors]
+    pattern = tuple(
+        next(
+            (
+                (j, 1 if t * angles[j] > 0 else -1)
+                for j in range(k)
+                if abs(abs(t) - abs(angles[j])) < 1e-12
+            ),
+            (k, 1 if t >= 0 else -1),
+        )
+        for k, t in enumerate(angles)
+    )
+    return axes, pattern
+
+
+@functools.lru_cache(maxsize=256)
+def _identities(axes, pattern, frame, rep, separation) -> frozenset:
+    """The collisions that hold for generic angles of this structure."""
+    rng = np.random.default_rng(12345)
+    generic = set()
+    for _ in range(2):
+        angles = []
+        for k, (j, sign) in enumerate(pattern):
+            angles.append(sign * angles[j] if j < k else sign * float(rng.uniform(0.3, 2.5)))
+        probe = [
+            (a if isinstance(a, str) else np.array(a), t) for a, t in zip(axes, angles, strict=True)
+        ]
+        generic |= set(_collisions(probe, frame, rep, separation))
+    return frozenset(generic)
 
 
 def real_ambiguities(factors, frame: str = "fixed", rep: str = "matrix", separation=1e-3):
@@ -148,17 +188,7 @@ def real_ambiguities(factors, frame: str = "fixed", rep: str = "matrix", separat
     actual = _collisions(factors, frame, rep, separation)
     if not actual:
         return []
-    rng = np.random.default_rng(12345)
-    generic = set()
-    for _ in range(2):
-        probe = [(a, float(rng.uniform(0.3, 2.5)) * (1 if t >= 0 else -1)) for a, t in factors]
-        # keep the structure: equal angles stay equal, opposite stay opposite
-        for k, (a, t) in enumerate(factors):
-            for j in range(k):
-                if abs(abs(float(t)) - abs(float(factors[j][1]))) < 1e-12:
-                    same = 1 if float(t) * float(factors[j][1]) > 0 else -1
-                    probe[k] = (a, same * probe[j][1])
-        generic |= set(_collisions(probe, frame, rep, separation))
+    generic = _identities(*_structure(normalize_factors(factors)), frame, rep, separation)
     return [text for key, text in actual.items() if key not in generic]
 
 
