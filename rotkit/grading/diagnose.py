@@ -23,6 +23,7 @@ the mistake, never the expected answer.
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Iterator, Sequence
 
 import numpy as np
@@ -441,43 +442,89 @@ def diagnose_quaternion(
     return fail("wrong", _("This is a unit quaternion, but not of the rotation asked for."))
 
 
-def _coinciding(candidates, separation) -> set[tuple[int, int]]:
-    """Index pairs (i < j) of candidates with different messages and the same rotation."""
-    return {
-        (i, j)
-        for i, (_, m1, M1) in enumerate(candidates)
-        for j, (_, m2, M2) in enumerate(candidates)
-        if i < j and m1 != m2 and _close(M1, M2, separation)
-    }
+def _collisions(factors, frame, rep, separation) -> dict:
+    """(i, j) → description, for the candidates i > j of :func:`factor_candidates` that give
+    the same rotation with other messages, and (i, -1) for a candidate that is right."""
+    factors = normalize_factors(factors)
+    E = compose_factors(factors, frame)
+    found_candidates = list(factor_candidates(factors, frame, rep))
+    stack = np.array([candidate[2] for candidate in found_candidates])
+    close = np.abs(stack[:, None] - stack[None, :]).max(axis=(2, 3)) <= separation
+    right = np.abs(stack - E).max(axis=(1, 2)) <= separation
+    found = {}
+    for i, (code, message, _matrix) in enumerate(found_candidates):
+        if right[i]:
+            found[(i, -1)] = f"{code} ({message[:40]}…) gives the right rotation"
+        for j in np.flatnonzero(close[i, :i]):
+            code2, message2, _matrix2 = found_candidates[j]
+            if message2 != message:
+                found[(i, int(j))] = (
+                    f"{code} ({message[:40]}…) looks like {code2} ({message2[:40]}…)"
+                )
+                break
+    return found
+
+
+def _structure(factors):
+    """The axes and the pattern of equal and opposite angles: what identities depend on."""
+    axes = tuple(a if isinstance(a, str) else tuple(np.round(a, 12)) for a, _ in factors)
+    angles = [float(t) for _, t in factors]
+    pattern = tuple(
+        next(
+            (
+                (j, 1 if t * angles[j] > 0 else -1)
+                for j in range(k)
+                if abs(abs(t) - abs(angles[j])) < 1e-12
+            ),
+            (k, 1 if t >= 0 else -1),
+        )
+        for k, t in enumerate(angles)
+    )
+    return axes, pattern
+
+
+@functools.lru_cache(maxsize=256)
+def _identities(axes, pattern, frame, rep, separation) -> frozenset:
+    """The collisions that hold for generic angles of this structure."""
+    rng = np.random.default_rng(12345)
+    generic = set()
+    for _probe in range(2):
+        angles = []
+        for k, (j, sign) in enumerate(pattern):
+            angles.append(sign * angles[j] if j < k else sign * float(rng.uniform(0.3, 2.5)))
+        probe = [
+            (a if isinstance(a, str) else np.array(a), t) for a, t in zip(axes, angles, strict=True)
+        ]
+        generic |= set(_collisions(probe, frame, rep, separation))
+    return frozenset(generic)
+
+
+def _identity_free(factors, frame: str = "fixed", rep: str = "matrix", separation=1e-3):
+    """The collisions of these factors, less those that hold for every angle on the same
+    axes with the same ties between angles (e.g. the other order with every sign reversed
+    *is* the inverse; for a conjugation R_z(φ) R_x(θ) R_z(−φ), the middle turn's sign
+    reversed is too): those do not depend on the draw, and the first (simplest) name, the
+    one the student is told, is right."""
+    actual = _collisions(factors, frame, rep, separation)
+    if not actual:
+        return []
+    generic = _identities(*_structure(normalize_factors(factors)), frame, rep, separation)
+    return [text for key, text in actual.items() if key not in generic]
 
 
 def ambiguous_mistakes(
     factors, frame: str = "fixed", rep: str = "matrix", separation: float = 1e-3
 ) -> list[str]:
     """Why these factors make a poor exercise: the diagnosable mistakes (of
-    :func:`factor_candidates`) that give the right rotation, or that give the same rotation
-    as another mistake with another message (the first would hide the second). Empty when
-    every mistake stays distinct by more than ``separation`` (entry-wise). For a quaternion
-    exercise, also a rotation whose quaternion reads the same scalar-first and scalar-last."""
-    factors = normalize_factors(factors)
-    E = compose_factors(factors, frame)
-    # Pairs equal for any angles (e.g. "other order and every sign" is the transpose) are
-    # the same mistake said twice, the first message winning always: only pairs that meet
-    # at these particular angles hide a mistake. Generic angles tell the two apart.
-    generic = [(a, 0.3 + 0.71 * k) for k, (a, _) in enumerate(factors)]
-    always = _coinciding(list(factor_candidates(generic, frame, rep)), separation)
-    found = []
-    candidates = list(factor_candidates(factors, frame, rep))
-    for code, message, M in candidates:
-        if _close(M, E, separation):
-            found.append(f"{code} ({message[:40]}…) gives the right rotation")
-    for i, j in sorted(_coinciding(candidates, separation) - always):
-        (c1, m1, _), (c2, m2, _) = candidates[i], candidates[j]
-        found.append(f"{c2} ({m2[:40]}…) looks like {c1} ({m1[:40]}…)")
+    :func:`factor_candidates`) that give the right rotation, or the same rotation as another
+    mistake with another message (the first would hide the second), at these angles but not
+    at every angle. Empty when every mistake stays distinct by more than ``separation``
+    (entry-wise). For a quaternion exercise, also a rotation whose quaternion reads the same
+    scalar-first and scalar-last, or equals its own conjugate."""
+    found = _identity_free(factors, frame, rep, separation)
     if rep == "quaternion":
-        q = rk.quat_from_matrix(E)
-        last = np.roll(q, -1)
-        if np.max(np.abs(np.abs(last) - np.abs(q))) < separation:
+        q = rk.quat_from_matrix(compose_factors(normalize_factors(factors), frame))
+        if np.max(np.abs(np.abs(np.roll(q, -1)) - np.abs(q))) < separation:
             found.append("scalar_last: the quaternion reads the same scalar first and last")
         conj = rk.quat_conjugate(q)
         if min(np.max(np.abs(conj - q)), np.max(np.abs(conj + q))) < separation:

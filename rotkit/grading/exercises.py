@@ -34,7 +34,7 @@ from rotkit.grading.diagnose import ambiguous_mistakes, compose_factors, normali
 from rotkit.grading.feedback import Feedback, fail
 from rotkit.grading.i18n import _
 from rotkit.grading.kinds import KINDS, kind
-from rotkit.grading.reading import to_plain
+from rotkit.grading.reading import normalize_choice, to_plain
 from rotkit.grading.tools import forbidden_in_answer
 from rotkit.quaternions import quat_from_matrix
 
@@ -61,6 +61,10 @@ class Exercise:
     (Markdown with ``$…$`` LaTeX), e.g. "a rotation by 35° about z, then by −70° about y".
     ``tools``: a :class:`rotkit.grading.tools.Tools`, what the answer may not use (checked
     on the answer's source by the self-check and by the grader: :meth:`forbidden`).
+    ``same_numbers_as``: the id of an exercise whose variant this one shares (3.2 b is 3.2 a's
+    turns in the other order): the seed is drawn from that id, so with the same ``draw``
+    the student's numbers are the same. For kind ``choice``, ``mistakes`` lists wrong sets
+    of names: ``(names, code, message)``.
     """
 
     id: str
@@ -76,6 +80,7 @@ class Exercise:
     mistakes: Callable[..., Sequence] | None = None
     statement: Callable[..., str] | None = None
     tools: Any = None
+    same_numbers_as: str = ""
 
     def __post_init__(self):
         if self.kind not in KINDS:
@@ -92,11 +97,18 @@ class Exercise:
     def params_for(self, student: str | None = None, salt: str = variants.DEFAULT_SALT):
         """The parameters of ``student``'s variant: the defaults (the lecture's numbers) for
         ``student=None`` or an exercise without ``draw``; otherwise drawn from the seed of
-        (salt, exercise id, student id), so always the same for the same three. A draw whose
-        diagnosable mistakes would look alike (:meth:`ambiguities`) is drawn again."""
+        (salt, exercise id — or ``same_numbers_as`` —, student id), so always the same for
+        the same three. A draw whose diagnosable mistakes would look alike
+        (:meth:`ambiguities`) is drawn again. Computed once per student and salt."""
         if student is None or self.draw is None:
             return dict(self.params)
-        return self.draw_params(variants.rng_for(salt, self.id, student))
+        seed_id = self.same_numbers_as or self.id
+        drawn = self._cached(
+            f"draw:{seed_id}:{salt}:{student}",
+            None,
+            lambda _: self.draw_params(variants.rng_for(salt, seed_id, student)),
+        )
+        return dict(drawn)
 
     def draw_params(self, rng: random.Random) -> dict[str, Any]:
         """Parameters drawn with ``rng`` (also a practice variant's), well posed."""
@@ -182,6 +194,8 @@ class Exercise:
     def _known_mistake(self, data, expected, params) -> Feedback | None:
         """The exercise's own diagnosis of a wrong answer: a listed mistake, or wrong rows."""
         rows = self.options.get("rows")
+        if self.kind == "choice" and self.mistakes is not None:
+            return self._known_choice(data, params)
         if not kind(self.kind).arrays or (self.mistakes is None and not rows):
             return None
         expected = np.asarray(to_numbers(expected), dtype=np.float64)
@@ -213,6 +227,15 @@ class Exercise:
             )
         return None
 
+    def _known_choice(self, data, params) -> Feedback | None:
+        if type(data) is not list or not all(type(x) is str for x in data):
+            return None
+        got = {normalize_choice(x) for x in data}
+        for names, code, message in self.mistakes(**self._resolve(params)):
+            if got == {normalize_choice(n) for n in names}:
+                return fail(code, message)
+        return None
+
     def check(self, answer, params=None) -> Feedback:
         """Serialize, then check the data: exactly what the graded cell and the grader do."""
         return self.check_data(self.serialize(answer, params), params)
@@ -236,7 +259,9 @@ class Exercise:
         ``others``, ``(label, params)`` pairs of other variants (the lecture's numbers, other
         students'): then the code is ``other_variant``, and the answer still scores zero."""
         feedback = self.check_data(data, params)
-        if feedback.passed or self.kind == "function":
+        # a choice's labels are shuffled per student: a wrong letter may be another
+        # variant's right one by chance, so it says nothing
+        if feedback.passed or self.kind in ("function", "choice"):
             return feedback
         for label, other in others:
             if other != params and self.check_data(data, other).passed:

@@ -14,11 +14,11 @@ the answer may not use. Exercises are registered in the order of the notebooks
 computed from them (:data:`IDS`, :data:`TOTAL_POINTS`). The inputs of the
 write-your-own-function exercises stand beside those exercises.
 
-Two needs the core :class:`~rotkit.grading.exercises.Exercise` does not cover are met here by
-a subclass, :class:`RotationsExercise`: two exercises that share one student's numbers
-(``same_numbers_as``: 3.2 b) is 3.2 a)'s turns in the other order; 3.1 a) and b) are one
-turn; (11) applied to 3.2 works on the student's 3.2 rotations), and the diagnosis of a
-choice answer (``choice_mistakes``: which wrong frame or which wrong order was picked).
+Some exercises share one student's numbers (``same_numbers_as``: 3.2 b) is 3.2 a)'s turns in
+the other order; 3.1 a) and b) are one turn; (11) applied to 3.2 works on the student's 3.2
+rotations): their draws check every exercise they serve (``_well_posed``), so that the
+shared numbers are well posed for each. A choice answer's ``mistakes`` name which wrong
+frame or which wrong order was picked.
 """
 
 from __future__ import annotations
@@ -26,8 +26,6 @@ from __future__ import annotations
 import functools
 import math
 import random
-from collections.abc import Callable
-from dataclasses import dataclass
 from math import pi, sqrt
 
 import numpy as np
@@ -36,16 +34,15 @@ import sympy
 import rotkit as rk
 from rotkit.grading import registry, variants
 from rotkit.grading.checks import check_axis_angle_data, check_matrix_data
-from rotkit.grading.diagnose import compose_factors, factor_candidates, normalize_factors
+from rotkit.grading.diagnose import ambiguous_mistakes, compose_factors, normalize_factors
 from rotkit.grading.exercises import Exercise
-from rotkit.grading.feedback import Feedback, fail
+from rotkit.grading.feedback import Feedback
 from rotkit.grading.functions import (
     EDGE_ANGLES,
     FunctionSpec,
     edge_axes,
     random_axis,
 )
-from rotkit.grading.reading import normalize_choice
 from rotkit.grading.tools import ROTATION_LIBRARIES, Tools, numpy_only
 
 register = registry.registrar("rotations")
@@ -58,138 +55,6 @@ def _sym():
     from rotkit import sym
 
     return sym
-
-
-@dataclass(frozen=True, eq=False)
-class RotationsExercise(Exercise):
-    """An :class:`Exercise` with two additions of this assignment.
-
-    ``same_numbers_as``: the id of an exercise whose student variant this one shares (its
-    ``draw`` must be the same function): the student's numbers are that exercise's.
-    ``choice_mistakes(**params)``: for kind ``choice``, ``[(names, code, message)]``: a
-    wrong answer that is exactly the set ``names`` gets that code and message. A choice
-    answer is never told ``other_variant`` (its labels are shuffled per student, so a wrong
-    letter may well be another variant's right one by chance)."""
-
-    same_numbers_as: str = ""
-    choice_mistakes: Callable | None = None
-
-    def params_for(self, student=None, salt: str = variants.DEFAULT_SALT):
-        if student is None or self.draw is None:
-            return super().params_for(student, salt)
-        if self.same_numbers_as:
-            return registry.lookup(self.same_numbers_as).params_for(student, salt)
-        # a draw (with its redraws) costs up to ~0.1 s: computed once per student and salt
-        key = ("params", student, salt)
-        cache = self._cache
-        if key not in cache:
-            if len(cache) > 256:
-                cache.clear()
-            cache[key] = super().params_for(student, salt)
-        return dict(cache[key])
-
-    def ambiguities(self, params) -> list[str]:
-        """As :meth:`Exercise.ambiguities`, less the coincidences of mistakes that hold for
-        every angle (:func:`real_ambiguities`): those are one mistake with two names, and the
-        first name, the one the student is told, is right."""
-        found = []
-        if self.factors is not None and self.kind in ("matrix", "quaternion"):
-            frame = self.options.get("frame", "fixed")
-            found += real_ambiguities(self.factors(**params), frame, self.kind)
-        if self.mistakes is not None and self.kind in ("matrix", "quaternion", "vector"):
-            expected = np.asarray(self.expected_for(params), dtype=np.float64)
-            for wrong, code, _ in self.mistakes(**params):
-                wrong = np.asarray(wrong, dtype=np.float64)
-                if wrong.shape == expected.shape and np.allclose(wrong, expected, atol=1e-3):
-                    found.append(f"the known mistake {code!r} gives the right answer")
-        return found
-
-    def check_data(self, data, params=None) -> Feedback:
-        feedback = super().check_data(data, params)
-        if feedback.passed or self.kind != "choice" or self.choice_mistakes is None:
-            return feedback
-        if type(data) is not list or not all(type(x) is str for x in data):
-            return feedback
-        got = {normalize_choice(x) for x in data}
-        for names, code, message in self.choice_mistakes(**self._resolve(params)):
-            if got == {normalize_choice(n) for n in names}:
-                return fail(code, message)
-        return feedback
-
-    def judge(self, data, params=None, others=()) -> Feedback:
-        if self.kind == "choice":
-            return self.check_data(data, params)
-        return super().judge(data, params, others)
-
-
-def _collisions(factors, frame, rep, separation) -> dict:
-    """(i, j) → description, for the candidates i > j of :func:`factor_candidates` that give
-    the same rotation with other messages, and (i, -1) for a candidate that is right."""
-    factors = normalize_factors(factors)
-    E = compose_factors(factors, frame)
-    found_candidates = list(factor_candidates(factors, frame, rep))
-    stack = np.array([M for _, _, M in found_candidates])
-    close = np.abs(stack[:, None] - stack[None, :]).max(axis=(2, 3)) <= separation
-    right = np.abs(stack - E).max(axis=(1, 2)) <= separation
-    found = {}
-    for i, (code, message, _) in enumerate(found_candidates):
-        if right[i]:
-            found[(i, -1)] = f"{code} ({message[:40]}…) gives the right rotation"
-        for j in np.flatnonzero(close[i, :i]):
-            code2, message2, _ = found_candidates[j]
-            if message2 != message:
-                found[(i, int(j))] = (
-                    f"{code} ({message[:40]}…) looks like {code2} ({message2[:40]}…)"
-                )
-                break
-    return found
-
-
-def _structure(factors):
-    """The axes and the pattern of equal and opposite angles: what identities depend on."""
-    axes = tuple(a if isinstance(a, str) else tuple(np.round(a, 12)) for a, _ in factors)
-    angles = [float(t) for _, t in factors]
-    pattern = tuple(
-        next(
-            (
-                (j, 1 if t * angles[j] > 0 else -1)
-                for j in range(k)
-                if abs(abs(t) - abs(angles[j])) < 1e-12
-            ),
-            (k, 1 if t >= 0 else -1),
-        )
-        for k, t in enumerate(angles)
-    )
-    return axes, pattern
-
-
-@functools.lru_cache(maxsize=256)
-def _identities(axes, pattern, frame, rep, separation) -> frozenset:
-    """The collisions that hold for generic angles of this structure."""
-    rng = np.random.default_rng(12345)
-    generic = set()
-    for _ in range(2):
-        angles = []
-        for k, (j, sign) in enumerate(pattern):
-            angles.append(sign * angles[j] if j < k else sign * float(rng.uniform(0.3, 2.5)))
-        probe = [
-            (a if isinstance(a, str) else np.array(a), t) for a, t in zip(axes, angles, strict=True)
-        ]
-        generic |= set(_collisions(probe, frame, rep, separation))
-    return frozenset(generic)
-
-
-def real_ambiguities(factors, frame: str = "fixed", rep: str = "matrix", separation=1e-3):
-    """:func:`~rotkit.grading.diagnose.ambiguous_mistakes`, less the coincidences that hold
-    for every angle on the same axes (e.g. the other order with every sign reversed *is* the
-    inverse; for a conjugation R_z(φ) R_x(θ) R_z(−φ), the middle turn's sign reversed is
-    too): those do not depend on the draw, the first (simplest) name is right and is the one
-    the student is told."""
-    actual = _collisions(factors, frame, rep, separation)
-    if not actual:
-        return []
-    generic = _identities(*_structure(normalize_factors(factors)), frame, rep, separation)
-    return [text for key, text in actual.items() if key not in generic]
 
 
 # --- what the statements and the draws share ------------------------------------------------
@@ -223,7 +88,7 @@ def _bmatrix(M, digits: int = 4) -> str:
 def _well_posed(factor_lists, separation: float = 1e-3) -> bool:
     """No diagnosable mistake of any of these (factors, frame) gives the right answer or
     looks like another (the shared check of draws whose numbers serve several exercises)."""
-    return all(not real_ambiguities(f, frame, "matrix", separation) for f, frame in factor_lists)
+    return all(not ambiguous_mistakes(f, frame, "matrix", separation) for f, frame in factor_lists)
 
 
 def _angle_of(R) -> float:
@@ -351,7 +216,7 @@ def _dcm_statement(frame1, frame2):
 
 
 register(
-    RotationsExercise(
+    Exercise(
         id="ex_dcm_frames",
         kind="matrix",
         title="Matrice des Cosinus directeurs: R with V1 = R V2 from two given frames",
@@ -382,7 +247,7 @@ def _draw_passive(rng):
 
 
 register(
-    RotationsExercise(
+    Exercise(
         id="ex_passive",
         kind="matrix",
         title="Transformation passive: R_p (V2 = R_p V1) for {2} = {1} turned about one axis",
@@ -471,7 +336,7 @@ SYMBOLIC_BY_HAND = Tools(
 )
 
 register(
-    RotationsExercise(
+    Exercise(
         id="ex3_1_angles",
         kind="symbolic",
         title="Exercice 3.1 a): the angles between the axes of {2} and {1}",
@@ -489,7 +354,7 @@ register(
     )
 )
 register(
-    RotationsExercise(
+    Exercise(
         id="ex3_1",
         kind="symbolic",
         title="Exercice 3.1 b): the elementary rotation matrix",
@@ -554,7 +419,7 @@ def _two_turns_text(turns, frame="fixed"):
 
 
 register(
-    RotationsExercise(
+    Exercise(
         id="ex3_2a",
         kind="matrix",
         title="Exercice 3.2 a): two turns about fixed axes",
@@ -567,7 +432,7 @@ register(
     )
 )
 register(
-    RotationsExercise(
+    Exercise(
         id="ex3_2b",
         kind="matrix",
         title="Exercice 3.2 b): the same turns in the other order",
@@ -703,7 +568,7 @@ def _predict_mistakes(**p):
 
 
 register(
-    RotationsExercise(
+    Exercise(
         id="ex3_3_predict",
         kind="choice",
         title="Exercice 3.3: predict the end frame of three turns about fixed axes",
@@ -711,7 +576,7 @@ register(
         expected=lambda **p: {_letter(p["labels"], "right")},
         options={"choices": LETTERS},
         draw=_draw_predict,
-        choice_mistakes=_predict_mistakes,
+        mistakes=_predict_mistakes,
         statement=lambda **p: (
             f"the turns {_three_turns_text(_turns_3(**p))} (fixed axes of the *repère*). "
             "Which of the frames A, B, C, D drawn below is the end frame? Answer one letter, "
@@ -726,7 +591,7 @@ register(
 # cas a: α about the first axis, then β about the body's new second axis; cas b: the turns in
 # the other order.
 register(
-    RotationsExercise(
+    Exercise(
         id="ex3_3a",
         kind="matrix",
         title="Exercice 3.3 cas a: two turns about body axes",
@@ -740,7 +605,7 @@ register(
     )
 )
 register(
-    RotationsExercise(
+    Exercise(
         id="ex3_3b",
         kind="matrix",
         title="Exercice 3.3 cas b: the same turns about body axes, in the other order",
@@ -864,7 +729,7 @@ def _order_mistakes(**p):
 
 
 register(
-    RotationsExercise(
+    Exercise(
         id="ex3_3_order",
         kind="choice",
         title="Rotation autour d'axes liés au corps: which orders give this matrix?",
@@ -872,7 +737,7 @@ register(
         expected=lambda **p: _order_right(p),
         options={"choices": LETTERS},
         draw=lambda rng: (lambda d: {**d, "M": _plain_matrix(order_matrix(**d))})(_draw_order(rng)),
-        choice_mistakes=_order_mistakes,
+        mistakes=_order_mistakes,
         statement=_order_statement,
         tools=BY_REASONING,
         points=1,
@@ -901,7 +766,7 @@ def _draw_three_body(rng):
 
 THREE_BODY = {k: THREE_TURNS[k] for k in ("first", "alpha", "second", "beta", "third", "gamma")}
 register(
-    RotationsExercise(
+    Exercise(
         id="ex3_3_three",
         kind="matrix",
         title="Rotation autour d'axes liés au corps: three turns about body axes",
@@ -956,7 +821,7 @@ def _draw_34(rng):
 
 
 register(
-    RotationsExercise(
+    Exercise(
         id="ex3_4",
         kind="matrix",
         title="Exercice 3.4: rotation by θ about w = (cos φ, sin φ, 0)",
@@ -1016,7 +881,7 @@ def _draw_tilted(rng):
 
 
 register(
-    RotationsExercise(
+    Exercise(
         id="ex3_4_tilted",
         kind="matrix",
         title="Exercice 3.4 with the axis off the xy-plane (azimuth φ, elevation ψ)",
@@ -1092,7 +957,7 @@ def compare_axis_angle(output, args, diagnose: bool = True) -> Feedback:
 
 # --- The student's own Rodrigues formula (10) and matrix → axis/angle (11), robust at 0 and π --
 register(
-    RotationsExercise(
+    Exercise(
         id="ex_rodrigues",
         kind="function",
         title="Your Rodrigues formula (10): rodrigues(axis, angle) → 3×3",
@@ -1142,7 +1007,7 @@ def _eq11_statement(case):
 
 
 register(
-    RotationsExercise(
+    Exercise(
         id="ex3_2a_axis_angle",
         kind="axis_angle",
         title="Application de (11) à l'ex. 3.2 a): axis and angle",
@@ -1156,7 +1021,7 @@ register(
     )
 )
 register(
-    RotationsExercise(
+    Exercise(
         id="ex3_2b_axis_angle",
         kind="axis_angle",
         title="Application de (11) à l'ex. 3.2 b): axis and angle",
@@ -1172,7 +1037,7 @@ register(
 
 
 register(
-    RotationsExercise(
+    Exercise(
         id="ex_axis_angle",
         kind="function",
         title="Your matrix → axis/angle (11), robust near 0 and π: axis_angle(R) → (axis, angle)",
