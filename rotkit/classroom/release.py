@@ -4,7 +4,8 @@ A student on the course's JupyterHub gets the released notebook alone, without
 ``nbgrader_config.py``; yet their kernel must draw the same numbers as the grader. So
 ``make release`` runs nbgrader's ``generate_assignment`` with one more preprocessor,
 :class:`StampCourse`, which turns the identity cell's ``me(STUDENT_ID)`` into
-``me(STUDENT_ID, salt="…", pattern="…")`` with the values of ``c.RotkitCourse``. The salt is
+``me(STUDENT_ID, salt="…", pattern="…")`` with the values of ``c.RotkitCourse`` (and
+``id_source="unix-user"`` when the course takes the id from the Unix account). The salt is
 not a secret (the grader recomputes every variant from the student id it trusts).
 """
 
@@ -28,7 +29,10 @@ class StampCourse(Preprocessor):
     def preprocess_cell(self, cell, resources, index):
         if cell.cell_type == "code" and CALL.search(cell.source):
             course = RotkitCourse(config=self.config)
-            call = f"me(STUDENT_ID, salt={course.salt!r}, pattern={course.student_id_pattern!r})"
+            call = f"me(STUDENT_ID, salt={course.salt!r}, pattern={course.student_id_pattern!r}"
+            if course.student_id_source != "typed":
+                call += f", id_source={course.student_id_source!r}"
+            call += ")"
             cell.source = CALL.sub(lambda _: call, cell.source)
         return cell, resources
 

@@ -2,10 +2,10 @@
 
 from __future__ import annotations
 
-from traitlets import Unicode
+from traitlets import Enum, Unicode
 from traitlets.config import Configurable
 
-from rotkit.grading import variants
+from rotkit.grading import student, variants
 
 
 class RotkitCourse(Configurable):
@@ -18,4 +18,13 @@ class RotkitCourse(Configurable):
     ).tag(config=True)
     student_id_pattern = Unicode(
         variants.ID_PATTERN, help="the form of a student id (a regular expression)"
+    ).tag(config=True)
+    student_id_source = Enum(
+        list(student.ID_SOURCES),
+        "typed",
+        help="where a student's kernel takes the student id from when neither the grader "
+        "(ROTKIT_STUDENT) nor JupyterHub (JUPYTERHUB_USER) gives it: 'typed', the id typed in "
+        "the notebook; 'unix-user', the Unix account running the kernel (a shared server "
+        "whose students submit through nbgrader's exchange, which files each submission "
+        "under that account)",
     ).tag(config=True)

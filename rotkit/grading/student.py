@@ -5,17 +5,24 @@ The first code cell of every notebook calls :func:`me` with the id the student t
 
 1. ``ROTKIT_STUDENT``: set by the grader (``make grade``) to the id of ``submitted/<id>/``;
 2. ``JUPYTERHUB_USER``: the student's account on the course's JupyterHub;
-3. the id typed in the notebook, checked against the course's form of an id.
+3. with ``c.RotkitCourse.student_id_source = "unix-user"`` (a shared server whose students
+   submit through nbgrader's exchange, which files each submission under the Unix account
+   that made it): the Unix account running the kernel (:func:`getpass.getuser`);
+4. the id typed in the notebook, checked against the course's form of an id.
 
 The salt (so that next year's class gets new numbers) comes from ``ROTKIT_SALT`` (the
 grader), else the ``salt=`` that the release writes into :func:`me`'s call, else the
-``c.RotkitCourse.salt`` of the ``nbgrader_config.py`` above the working directory (the
-instructor's course folder), else :data:`~rotkit.grading.variants.DEFAULT_SALT`. None of it
+``c.RotkitCourse.salt`` of the course's ``nbgrader_config.py``, else
+:data:`~rotkit.grading.variants.DEFAULT_SALT`. The course's config is the nearest
+``nbgrader_config.py`` above the working directory (the instructor's course folder) over the
+ones in Jupyter's config path (``/etc/jupyter/nbgrader_config.py``, where a shared server
+configures the exchange for everyone), as nbgrader reads them. None of it
 is a secret and none of it is trusted: the grader recomputes every student's numbers itself.
 """
 
 from __future__ import annotations
 
+import getpass
 import os
 from dataclasses import dataclass
 from pathlib import Path
@@ -46,33 +53,67 @@ class Identity:
 
 _current: Identity | None = None
 
+#: The keys of ``c.RotkitCourse`` that the kernel reads.
+KEYS = ("salt", "student_id_pattern", "student_id_source")
+#: Where the student id comes from when neither the grader nor JupyterHub gives it.
+ID_SOURCES = ("typed", "unix-user")
+
+
+def _config_files(start: str | os.PathLike | None) -> list[Path]:
+    """The ``nbgrader_config.py`` files that apply, lowest priority first: Jupyter's config
+    path (last entry first, as Jupyter reads it), then the nearest one at or above ``start``."""
+    from jupyter_core.paths import jupyter_config_path
+
+    files = [Path(d, "nbgrader_config.py") for d in reversed(jupyter_config_path())]
+    folder = Path(start or os.getcwd()).resolve()
+    nearest = next(
+        (d / "nbgrader_config.py" for d in (folder, *folder.parents)
+         if (d / "nbgrader_config.py").is_file()),
+        None,
+    )  # fmt: skip
+    return [p for p in dict.fromkeys([*files, nearest]) if p is not None and p.is_file()]
+
 
 def course_settings(start: str | os.PathLike | None = None) -> dict:
-    """``RotkitCourse`` settings (``salt``, ``student_id_pattern``) of the nearest
-    ``nbgrader_config.py`` at or above ``start`` (default: the working directory)."""
-    folder = Path(start or os.getcwd()).resolve()
-    for directory in (folder, *folder.parents):
-        path = directory / "nbgrader_config.py"
-        if path.is_file():
-            from traitlets.config.loader import PyFileConfigLoader
+    """``RotkitCourse`` settings (``salt``, ``student_id_pattern``, ``student_id_source``) of
+    the course's ``nbgrader_config.py``: the nearest at or above ``start`` (default: the
+    working directory) over those in Jupyter's config path. An unreadable file is skipped."""
+    from traitlets.config.loader import PyFileConfigLoader
 
-            config = PyFileConfigLoader(path.name, path=str(directory)).load_config()
-            section = config.get("RotkitCourse", {})
-            return {key: section[key] for key in ("salt", "student_id_pattern") if key in section}
-    return {}
+    found: dict = {}
+    for path in _config_files(start):
+        try:
+            config = PyFileConfigLoader(path.name, path=str(path.parent)).load_config()
+        except Exception:  # noqa: BLE001 - a broken or closed file says nothing here
+            continue
+        section = config.get("RotkitCourse", {})
+        found.update({key: section[key] for key in KEYS if key in section})
+    return found
 
 
-def me(student_id: str = "", *, salt: str | None = None, pattern: str | None = None) -> Identity:
-    """Set (and show) whose exercises this notebook draws; see the module docstring."""
+def me(
+    student_id: str = "",
+    *,
+    salt: str | None = None,
+    pattern: str | None = None,
+    id_source: str | None = None,
+) -> Identity:
+    """Set (and show) whose exercises this notebook draws; see the module docstring.
+    ``salt``, ``pattern`` and ``id_source`` (``"typed"`` or ``"unix-user"``), when given,
+    win over the course's config (the release writes them into the call)."""
     global _current
-    settings = {} if salt is not None and pattern is not None else course_settings()
+    given = salt is not None and pattern is not None and id_source is not None
+    settings = {} if given else course_settings()
     salt = os.environ.get("ROTKIT_SALT") or salt or settings.get("salt") or variants.DEFAULT_SALT
     pattern = pattern or settings.get("student_id_pattern") or variants.ID_PATTERN
+    id_source = id_source or settings.get("student_id_source") or "typed"
     typed = student_id.strip() if isinstance(student_id, str) else ""
     if os.environ.get("ROTKIT_STUDENT"):
         _current = Identity(os.environ["ROTKIT_STUDENT"], salt, "the grader", typed)
     elif os.environ.get("JUPYTERHUB_USER"):
         _current = Identity(os.environ["JUPYTERHUB_USER"], salt, "your JupyterHub account", typed)
+    elif id_source == "unix-user":
+        _current = Identity(getpass.getuser(), salt, "your account on this server", typed)
     elif not typed:
         _current = Identity(
             None,
