@@ -26,6 +26,9 @@ from .jobs import ExecuteJob, FeedbackJob, FeedbackNotebook, NotebookJob, aborte
 from .preprocessors import exercises_in
 from .steps import GradingSteps
 
+#: The secret nbgrader's exchange ``submit`` puts in each submission (feedback is named by it).
+SECRET = "submission_secret.txt"
+
 # nbgrader's update_or_create_submission trips a harmless SQLAlchemy autoflush warning
 warnings.filterwarnings("ignore", message=".*not in session.*")
 
@@ -212,6 +215,12 @@ class GradebookWriter:
         """Record the submission as graded, once its grades and its feedback are written
         (atomically: a run killed here leaves either no record or the whole one)."""
         dest = submissions.autograded_dir(self.cd, job.student, job.assignment)
+        # nbgrader's release_feedback names each file by the secret that the exchange's
+        # submit put in the submission, and reads it beside the feedback (as nbgrader's own
+        # generate_feedback leaves it)
+        secret = submissions.submission_dir(self.cd, job.student, job.assignment) / SECRET
+        if secret.is_file() and Path(job.dest).is_dir():
+            shutil.copy(secret, Path(job.dest) / SECRET)
         submissions.write_atomic(
             dest / submissions.STATE, json.dumps(job.state, indent=1, default=str)
         )
