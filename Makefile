@@ -22,8 +22,15 @@ $(STAMP): environment.txt pyproject.toml
 # Jupyter refuses to run as root without --allow-root (containers, CI machines).
 ROOT_FLAG := $(if $(filter 0,$(shell id -u)),--allow-root)
 
+# The student's view (nbgrader's Validate and Assignments, without the instructor's Create
+# Assignment, Formgrader and Courses) for the release, the instructor's for the sources:
+# lab/student-view/ goes first on Jupyter's config path (see lab/README.md).
+LAB_VIEW ?= $(if $(filter solutions solutions/,$(LAB_DIR)),instructor,student)
+LAB_CONFIG_PATH := $(if $(filter student,$(LAB_VIEW)),$(abspath lab/student-view))
+LAB_ENV := $(if $(LAB_CONFIG_PATH),JUPYTER_CONFIG_PATH="$(LAB_CONFIG_PATH)$(if $(JUPYTER_CONFIG_PATH),:$(JUPYTER_CONFIG_PATH))")
+
 lab: $(STAMP)
-	$(BIN)/jupyter lab --notebook-dir=$(LAB_DIR) $(ROOT_FLAG) $(LAB_ARGS)
+	$(LAB_ENV) $(BIN)/jupyter lab --notebook-dir=$(LAB_DIR) $(ROOT_FLAG) $(LAB_ARGS)
 
 test: $(STAMP)
 	$(BIN)/ruff check rotkit tests benchmarks
