@@ -5,7 +5,7 @@ nbgrader's own exchange (``nbgrader.exchange.default``) is a folder everyone can
 but not list them; set-group-id, so what a student creates there takes the *instructor's*
 group), and ``submit`` then makes the student's submission world-readable (files ``0644``,
 folders ``0755``) and its top folder ``0777``. A classmate who learns the submission's name
-(``<user>+<assignment>+<timestamp>+<random>``, printed by ``submit`` and shown in the Lab)
+(``<user>+<assignment>+<timestamp>+<random>``, printed in ``submit``'s log)
 can read it, rewrite it or delete it. And ``collect`` files each submission under the name
 it *claims* (``nbgrader submit --student=bob`` run by alice makes a submission "of bob"):
 with ``check_owner`` it only logs a warning, then collects it as bob's.
@@ -24,8 +24,8 @@ file, "On a shared server"):
   whose Unix owner is not the student it names is not collected (an error names it); the
   latest submission that is the student's own is collected instead.
 
-It also closes the student's cache to others (``0700``): nbgrader makes it with the umask,
-and it holds a copy of each submission and its secret.
+:class:`PrivateSubmit` also closes the student's cache to others (``0700``): nbgrader makes it
+with the umask, and it holds a copy of each submission and its secret.
 
 Feedback needs nothing more: ``release_feedback`` writes each file as
 ``<root>/<course>/feedback/<hash>.html`` in a folder others can traverse but not list, the
