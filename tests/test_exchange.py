@@ -405,3 +405,22 @@ def test_the_ids_are_the_unix_accounts_that_submitted(server):
         assert draws["params"] == json.loads(json.dumps(plain_params(ex.params_for(student, SALT))))
         assert draws["seed"] == variants.seed(SALT, WRONG[1], student)
     assert server.log[f"draws {alice}"]["seed"] != server.log[f"draws {bob}"]["seed"]
+
+
+def test_with_nbgraders_own_submit_a_classmate_could_read_it(server):
+    """Why the course configures PrivateSubmit: nbgrader's submit (after the course's run,
+    so the grades above are untouched) leaves the submission world-readable and its folder
+    world-writable; only its unguessable name hides it."""
+    alice, bob = server.roles["alice"], server.roles["bob"]
+    inbound = server.exchange / COURSE / "inbound"
+    before = set(inbound.iterdir())
+    server.nbgrader(
+        bob,
+        "submit",
+        ASSIGNMENT,
+        "--ExchangeFactory.submit=nbgrader.exchange.default.submit.ExchangeSubmit",
+    )
+    (submission,) = set(inbound.iterdir()) - before
+    assert submission.stat().st_mode & 0o777 == 0o777
+    notebook = next(submission.glob("*.ipynb"))
+    assert server.probe(alice, inbound, notebook) == {inbound: "PermissionError", notebook: "ok"}
