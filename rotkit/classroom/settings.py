@@ -5,7 +5,7 @@ from __future__ import annotations
 from traitlets import Enum, Unicode
 from traitlets.config import Configurable
 
-from rotkit.grading import i18n, variants
+from rotkit.grading import i18n, student, variants
 
 
 class RotkitCourse(Configurable):
@@ -25,4 +25,13 @@ class RotkitCourse(Configurable):
         help="the language of the feedback (rotkit.grading's messages): 'en' (the language "
         "of the notebooks' text) or 'fr'; a student may choose otherwise with "
         "rotkit.grading.language(...)",
+    ).tag(config=True)
+    student_id_source = Enum(
+        list(student.ID_SOURCES),
+        "typed",
+        help="where a student's kernel takes the student id from when neither the grader "
+        "(ROTKIT_STUDENT) nor JupyterHub (JUPYTERHUB_USER) gives it: 'typed', the id typed in "
+        "the notebook; 'unix-user', the Unix account running the kernel (a shared server "
+        "whose students submit through nbgrader's exchange, which files each submission "
+        "under that account)",
     ).tag(config=True)
