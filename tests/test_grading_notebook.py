@@ -9,10 +9,21 @@ import pytest
 import sympy as sp
 
 import rotkit as rk
-from rotkit.grading import MIME, check, exercise, get, grade, ids, verdict
+from rotkit.grading import MIME, check, exercise, get, grade, ids, student, verdict
 from rotkit.grading.exercises import Exercise
 from rotkit.grading.payload import make_payload
 from rotkit.grading.registry import register
+
+
+@pytest.fixture(autouse=True)
+def lecture_numbers():
+    """These tests check the lecture's numbers, the worked example of the text: a preview,
+    as an instructor reading the course would run it (tests/test_variants.py checks the
+    students' own numbers)."""
+    student.preview()
+    yield
+    student.forget()
+
 
 R_32A = rk.rot_y(pi / 2) @ rk.rot_z(pi / 2)
 
@@ -372,7 +383,8 @@ def test_in_a_real_kernel_the_payload_is_in_the_outputs():
     nb = nbformat.v4.new_notebook()
     nb.cells = [
         nbformat.v4.new_code_cell(
-            "import numpy as np, rotkit as rk\nfrom rotkit.grading import check, grade\n"
+            "import numpy as np, rotkit as rk\nfrom rotkit.grading import check, grade, preview\n"
+            "preview()  # the lecture's numbers, as the rest of this module\n"
             "R = rk.rot_z(np.pi / 2) @ rk.rot_y(np.pi / 2)"
         ),
         nbformat.v4.new_code_cell("check('ex3_2a', R)"),

@@ -205,6 +205,18 @@ def test_honest_answers_pass_the_rule(source):
     assert forbidden_uses(source, RULE, SETUP) == []
 
 
+def test_numpy_only_allows_the_notebooks_own_params_and_check():
+    rule = numpy_only("the Rodrigues formula").forbid
+    cell = "p = params('ex')\nfrom rotkit.grading import check\nR = np.eye(3) * p['a']"
+    context = SETUP + "from rotkit.grading import params\nimport rotkit.grading as g\n"
+    assert forbidden_uses(cell, rule, context) == []
+    assert forbidden_uses("x = g.params('ex')", rule, context) == []
+    grader = "x = rk.grading.catalog.get('ex').expected_for({})"
+    assert forbidden_uses(grader, rule, context) == [
+        "rotkit.grading.catalog.get"
+    ] or forbidden_uses(grader, rule, context)
+
+
 def test_numpy_only_refuses_scipy_and_rotkit_but_not_numpy():
     rule = numpy_only("the Rodrigues formula").forbid
     scipy_way = (
@@ -215,6 +227,25 @@ def test_numpy_only_refuses_scipy_and_rotkit_but_not_numpy():
     assert forbidden_uses("def f(a, t):\n    return rk.rodrigues(a, t)", rule, SETUP)
     own = "def f(a, t):\n    K = np.cross(np.eye(3), a)\n    return np.eye(3) + np.sin(t) * K"
     assert forbidden_uses(own, rule, SETUP) == []
+
+
+@pytest.mark.parametrize(
+    "source",
+    [
+        "R_a = exercise('test_variant_turns').expected_for(params('test_variant_turns'))",
+        "R_a = get('test_variant_turns').expected_for(None)",
+        "import rotkit.grading.catalog as c\nR_a = c.get('test_variant_turns').expected_for(None)",
+        "R_a = rk.grading.verdict",
+    ],
+)
+def test_no_exercise_takes_its_answer_from_the_grader(source):
+    context = SETUP + "from rotkit.grading import exercise, get, params\n"
+    cells = [context, source, "check('test_variant_turns', R_a)"]
+    refused = TURNS.forbidden(cells, 2)
+    assert refused is not None and "grader" in refused.message
+    rules_free = Exercise(id="test_no_tools", kind="number", expected=lambda: 1.0)
+    cells = [context, source.replace("R_a", "x"), "check('test_no_tools', x)"]
+    assert rules_free.forbidden(cells, 2) is not None, "every exercise refuses the grader"
 
 
 def test_the_answer_is_traced_back_through_the_cells_that_made_it():

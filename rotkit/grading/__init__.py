@@ -47,7 +47,7 @@ from rotkit.grading.notebook import (
 )
 from rotkit.grading.payload import MIME, deserialize_answer, serialize_answer
 from rotkit.grading.registry import register
-from rotkit.grading.student import me
+from rotkit.grading.student import me, preview
 from rotkit.grading.symbolic import check_symbolic
 from rotkit.grading.verdict import verdict
 
@@ -78,6 +78,7 @@ __all__ = [
     "me",
     "params",
     "practice",
+    "preview",
     "register",
     "serialize_answer",
     "statement",

@@ -35,7 +35,7 @@ from rotkit.grading.feedback import Feedback, fail
 from rotkit.grading.i18n import _
 from rotkit.grading.kinds import KINDS, kind
 from rotkit.grading.reading import normalize_choice, to_plain
-from rotkit.grading.tools import forbidden_in_answer
+from rotkit.grading.tools import GRADER, GRADER_WHY, NOTEBOOK_API, forbidden_in_answer
 from rotkit.quaternions import quat_from_matrix
 
 
@@ -242,17 +242,19 @@ class Exercise:
 
     def forbidden(self, cells: list[str], current: int) -> Feedback | None:
         """The ``forbidden`` Feedback if the cells that made the answer checked in
-        ``cells[current]`` use a tool this exercise does not allow; None otherwise."""
-        if self.tools is None:
-            return None
-        used = forbidden_in_answer(cells, current, self.id, self.tools.forbid)
-        if not used:
-            return None
-        shown = ", ".join(f"`{u.strip('<>')}`" for u in used[:3])
-        return fail(
-            "forbidden",
-            _("{why} (your answer uses {names}.)").format(why=self.tools.reason(), names=shown),
-        )
+        ``cells[current]`` use a tool this exercise does not allow, or the grader itself
+        (every exercise refuses that: :data:`rotkit.grading.tools.GRADER`); None otherwise."""
+        rules = [(GRADER, NOTEBOOK_API, _(GRADER_WHY))]
+        if self.tools is not None:
+            rules.insert(0, (self.tools.forbid, self.tools.allow, self.tools.reason()))
+        for forbid, allow, why in rules:
+            used = forbidden_in_answer(cells, current, self.id, forbid, allow)
+            if used:
+                shown = ", ".join(f"`{u.strip('<>')}`" for u in used[:3])
+                return fail(
+                    "forbidden", _("{why} (your answer uses {shown}.)").format(why=why, shown=shown)
+                )
+        return None
 
     def judge(self, data, params=None, others=()) -> Feedback:
         """:meth:`check_data`, and for a wrong answer whether it is right for one of the

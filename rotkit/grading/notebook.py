@@ -62,6 +62,8 @@ def _params_or_problem(ex: Exercise):
     if ex.draw is None:
         return dict(ex.params), None
     who = _student.current()
+    if who.lecture:
+        return dict(ex.params), None
     if who.student is None:
         return None, fail(
             "no_identity",
@@ -99,6 +101,12 @@ def statement(exercise_id: str) -> Statement:
     values, problem = _params_or_problem(ex)
     if problem is not None:
         return Statement(f"**{ex.title}**: *{problem.message}*")
+    if ex.draw is not None and _student.current().lecture:
+        return Statement(
+            _("**The lecture's numbers** ({title}): {statement}").format(
+                title=ex.title, statement=ex.statement_for(values)
+            )
+        )
     return Statement(
         _("**Your numbers** ({title}): {statement}").format(
             title=ex.title, statement=ex.statement_for(values)
@@ -113,10 +121,11 @@ def how_it_works() -> Statement:
 
 
 def _kernel_forbidden(ex: Exercise) -> Feedback | None:
-    """The tools rule, on the cells this kernel ran (IPython's ``In``): the self-check's
-    early word; the grader decides again on the submitted notebook."""
+    """The tools rules (the exercise's, and no answer from the grader itself), on the cells
+    this kernel ran (IPython's ``In``): the self-check's early word; the grader decides
+    again on the submitted notebook."""
     shell = _ipython()
-    if ex.tools is None or shell is None:
+    if shell is None:
         return None
     cells = [c for c in list(shell.user_ns.get("In", []))[1:] if isinstance(c, str)]
     return ex.forbidden(cells, len(cells) - 1) if cells else None

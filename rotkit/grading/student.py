@@ -42,15 +42,22 @@ SOURCES = (N_("the grader"), N_("your JupyterHub account"), N_("typed"))
 class Identity:
     """``student``: the id (None: not known yet); ``salt``; ``source``: where the id came
     from; ``typed``: the id typed in the notebook (may differ from ``student`` at grading);
-    ``problem``: why there is no id, in words."""
+    ``problem``: why there is no id, in words; ``lecture``: a preview with the lecture's
+    numbers (:func:`preview`), not a student's variant."""
 
     student: str | None
     salt: str
     source: str
     typed: str = ""
     problem: str = ""
+    lecture: bool = False
 
     def _repr_markdown_(self) -> str:
+        if self.lecture:
+            return _(
+                "**Preview with the lecture's numbers**: not a student's variant (an "
+                "instructor's view; a student runs me(STUDENT_ID))."
+            )
         if self.student is None:
             return _("**No student id yet.** {problem}").format(problem=self.problem)
         return _(
@@ -141,6 +148,17 @@ def me(
         except (TypeError, ValueError) as error:
             problem = _("{error}. Check it and run again.").format(error=error)
             _current = Identity(None, salt, "", typed, problem=problem)
+    return _current
+
+
+def preview() -> Identity:
+    """Run the notebook with the lecture's numbers instead of a student's (the instructor
+    reading the course, the package's own tests). Never used by grading: the grader sets
+    the student (``ROTKIT_STUDENT``), which wins over a preview."""
+    global _current
+    if os.environ.get("ROTKIT_STUDENT"):
+        return me()
+    _current = Identity(None, variants.DEFAULT_SALT, "lecture", lecture=True)
     return _current
 
 

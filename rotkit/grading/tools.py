@@ -46,6 +46,21 @@ ROTATION_LIBRARIES = (
 )
 
 
+#: What the notebook gives every answer cell: the student's numbers and the checks.
+NOTEBOOK_API = tuple(
+    f"rotkit.grading.{name}"
+    for name in ("params", "check", "grade", "statement", "practice", "me", "preview",
+                 "how_it_works", "language")
+)  # fmt: skip
+#: Refused in every answer, whatever the exercise allows: the grader itself (its catalog
+#: computes every expected answer) beyond the notebook's API.
+GRADER = ("rotkit.grading",)
+GRADER_WHY = N_(
+    "The answer may not be taken from the grader (rotkit.grading, whose catalog computes the "
+    "expected answers): compute it yourself."
+)
+
+
 @dataclass(frozen=True)
 class Tools:
     """What an exercise does not allow. ``forbid``: dotted names; a use of the name or of
@@ -57,6 +72,9 @@ class Tools:
 
     forbid: tuple[str, ...]
     why: str
+    #: names below a forbidden one that stay allowed (by default the notebook's own
+    #: ``params(...)``, ``check``…, which every answer cell may use)
+    allow: tuple[str, ...] = NOTEBOOK_API
     what: str = ""
 
     def __post_init__(self):
@@ -78,7 +96,7 @@ def numpy_only(what: str) -> Tools:
             "This exercise asks you to write {what} yourself, with NumPy and math only: no "
             "rotkit, SciPy's Rotation, transforms3d, pytransform3d or SymPy's Quaternion."
         ),
-        what,
+        what=what,
     )
 
 
@@ -135,7 +153,11 @@ def _literal(node) -> str | None:
 
 def _uses(tree, names) -> set[str]:
     uses: set[str] = set()
+    # in a chain a.b.c only the whole chain is a use, not a, nor a.b on their own
+    inner = {id(n.value) for n in ast.walk(tree) if isinstance(n, ast.Attribute)}
     for node in ast.walk(tree):
+        if id(node) in inner:
+            continue
         # an import alone does nothing: what counts is a use of what it bound
         if isinstance(node, (ast.Attribute, ast.Name)):
             dotted = _dotted(node, names)
@@ -190,7 +212,7 @@ def _matches(use: str, forbidden: str) -> bool:
     return callable(target) and _resolve(use) is target
 
 
-def forbidden_uses(source: str, forbid, context: str = "") -> list[str]:
+def forbidden_uses(source: str, forbid, context: str = "", allow=NOTEBOOK_API) -> list[str]:
     """The forbidden names ``source`` uses (sorted), resolving names with the imports of
     ``source`` and ``context``. Code built at run time counts as forbidden ("<exec>").
     Source that does not parse gives ``[]`` (running it will say what is wrong)."""
@@ -207,7 +229,7 @@ def forbidden_uses(source: str, forbid, context: str = "") -> list[str]:
     for use in _uses(tree, names):
         if use.startswith("<"):
             found.add(use)
-        elif any(_matches(use, f) for f in forbid):
+        elif any(_matches(use, f) for f in forbid) and not any(_matches(use, a) for a in allow):
             found.add(use)
     return sorted(found)
 
@@ -276,11 +298,13 @@ def answer_cells(cells: list[str], current: int, exercise_id: str) -> list[int]:
     return sorted(found)
 
 
-def forbidden_in_answer(cells: list[str], current: int, exercise_id: str, forbid) -> list[str]:
+def forbidden_in_answer(
+    cells: list[str], current: int, exercise_id: str, forbid, allow=NOTEBOOK_API
+) -> list[str]:
     """The forbidden names used by the cells that made the answer checked in
     ``cells[current]`` (:func:`answer_cells`), names resolved with every cell before it."""
     context = "\n".join(c for c in cells[:current])
     found = set()
     for k in answer_cells(cells, current, exercise_id):
-        found.update(forbidden_uses(cells[k], forbid, context))
+        found.update(forbidden_uses(cells[k], forbid, context, allow))
     return sorted(found)
