@@ -8,6 +8,8 @@ from pathlib import Path
 import nbformat
 from nbclient import NotebookClient
 
+from rotkit.classroom._kernel_client import SteadyKernelClient
+
 ROOT = Path(__file__).resolve().parent.parent
 SOLUTIONS = ROOT / "solutions"
 RELEASE = ROOT / "notebooks"
@@ -27,10 +29,14 @@ def is_graded_test(cell) -> bool:
     return cell.cell_type == "code" and meta.get("grade", False) and not meta.get("solution", False)
 
 
+class _Client(SteadyKernelClient, NotebookClient):
+    """nbclient without its widget stall (a slider cell idling for the whole cell timeout)."""
+
+
 def execute(path: Path, allow_errors: bool = False):
     """Run a notebook top to bottom in its own folder; returns (notebook, seconds)."""
     nb = nbformat.read(path, as_version=4)
-    client = NotebookClient(
+    client = _Client(
         nb,
         timeout=CELL_TIMEOUT,
         kernel_name="python3",

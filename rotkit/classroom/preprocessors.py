@@ -43,6 +43,7 @@ from traitlets import Float, Integer, List, Unicode
 
 from rotkit.grading.payload import MAX_PAYLOAD, MIME
 
+from ._kernel_client import SteadyKernelClient
 from ._nbgrader_regions import Regions
 from .sandbox import SandboxKernelManager, kill_user_processes
 
@@ -188,8 +189,9 @@ class RestoreCells(OverwriteCells):
         return nb, resources
 
 
-class StudentExecute(Execute):
-    """nbgrader's Execute, with the kernel started as the student and the run never lost."""
+class StudentExecute(SteadyKernelClient, Execute):
+    """nbgrader's Execute, with the kernel started as the student and the run never lost
+    (and without nbclient's widget stall, see :mod:`rotkit.classroom._kernel_client`)."""
 
     kernel_manager_class = SandboxKernelManager
     sandbox = AnyTrait(None, allow_none=True, help="a rotkit.classroom.sandbox.Sandbox")
