@@ -152,12 +152,15 @@ class _Run:
         pending = list(self.inflight.values())
         self.inflight.clear()
         for job, attempts in pending:
-            if attempts >= 2 and isinstance(job, jobs.ExecuteJob):
+            if attempts < 2:
+                self.inflight[self.pool.submit(job)] = (job, attempts + 1)
+            elif isinstance(job, jobs.ExecuteJob):
                 fjob = self.writer.save(job, jobs.fallback(job, self.writer.cfg,
                                                            "the grader crashed"))  # fmt: skip
                 self.inflight[self.pool.submit(fjob)] = (fjob, 1)
-            else:
-                self.inflight[self.pool.submit(job)] = (job, attempts + 1)
+            else:  # the feedback crashed its worker twice: reported, not retried for ever
+                self._error((job.assignment, job.student), "a worker crashed twice on the feedback")
+                self.progress.step(f"{job.label} (ERROR)")
 
     def run(self):
         while self.todo or self.inflight:
