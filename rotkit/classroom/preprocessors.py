@@ -39,7 +39,7 @@ from nbgrader.api import Gradebook
 from nbgrader.preprocessors import Execute, OverwriteCells
 from nbgrader.preprocessors.base import NbGraderPreprocessor
 from traitlets import Any as AnyTrait
-from traitlets import Float, Integer, List, Unicode
+from traitlets import Enum, Float, Integer, List, Unicode
 
 from rotkit.grading.payload import MAX_PAYLOAD, MIME
 
@@ -200,6 +200,14 @@ class StudentExecute(SteadyKernelClient, Execute):
         2_000_000, help="stream and display bytes kept per cell while it runs (the rest dropped)"
     ).tag(config=True)
     max_answer_payloads = Integer(200, help="answer payloads kept per cell").tag(config=True)
+    shutdown_kernel = Enum(
+        ["graceful", "immediate"],
+        default_value="immediate",
+        help="how the kernel stops after the last cell: every output has arrived by then, "
+        "and nothing the student's kernel would do on a graceful exit matters to the grade "
+        "(its directory is thrown away), so it is killed rather than waited for (1-2 s a "
+        "notebook)",
+    ).tag(config=True)
     notebook_timeout = Integer(
         900, help="seconds for a whole notebook; past that the kernel is killed"
     ).tag(config=True)
