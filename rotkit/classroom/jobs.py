@@ -130,6 +130,7 @@ class Worker:
         self.cfg = cfg
         self.box = box or sandbox.Sandbox()
         self.steps = GradingSteps(config=cfg)
+        self._exporter = None
 
     def execute(self, job: ExecuteJob) -> list[NotebookResult]:
         """Run the prepared notebooks of one submission; no gradebook access."""
@@ -150,16 +151,29 @@ class Worker:
             out.append(_result(item, nb, resources))
         return out
 
+    def _feedback_exporter(self):
+        """nbgrader's feedback template in an HTMLExporter, with the feedback preprocessors:
+        made once per worker (loading and compiling the templates costs more than
+        rendering one notebook)."""
+        if self._exporter is None:
+            c = Config(self.cfg)
+            nbgrader_dir = Path(utils.__file__).parent
+            c.HTMLExporter.template_name = "feedback"
+            c.HTMLExporter.extra_template_basedirs = [
+                str(nbgrader_dir / "server_extensions" / "formgrader" / "templates")
+            ]
+            static = nbgrader_dir / "server_extensions" / "formgrader" / "static"
+            c.HTMLExporter.extra_template_paths = [str(static / "node_modules/bootstrap/dist/css")]
+            exporter = HTMLExporter(config=c)
+            pps = GradingSteps(config=c).build("feedback", notes=[])
+            for pp in pps:
+                exporter.register_preprocessor(pp, enabled=True)
+            self._exporter = (exporter, [pp for pp in pps if pp.has_trait("notes")])
+        return self._exporter
+
     def feedback(self, job: FeedbackJob) -> str:
         """Render the feedback HTML of one submission (nbgrader's feedback template)."""
-        c = Config(self.cfg)
-        nbgrader_dir = Path(utils.__file__).parent
-        c.HTMLExporter.template_name = "feedback"
-        c.HTMLExporter.extra_template_basedirs = [
-            str(nbgrader_dir / "server_extensions" / "formgrader" / "templates")
-        ]
-        static = nbgrader_dir / "server_extensions" / "formgrader" / "static"
-        c.HTMLExporter.extra_template_paths = [str(static / "node_modules/bootstrap/dist/css")]
+        exporter, with_notes = self._feedback_exporter()
         dest = Path(job.dest)
         dest.parent.mkdir(parents=True, exist_ok=True)
         # written beside dest, then swapped in: a killed run leaves no half-written feedback
@@ -167,11 +181,9 @@ class Worker:
             shutil.rmtree(stale, ignore_errors=True)
         tmp = dest.with_name(f".{dest.name}.partial-{os.getpid()}")
         tmp.mkdir()
-        steps = GradingSteps(config=c)
         for item in job.notebooks:
-            exporter = HTMLExporter(config=c)
-            for pp in steps.build("feedback", notes=item.notes):
-                exporter.register_preprocessor(pp, enabled=True)
+            for pp in with_notes:
+                pp.notes = list(item.notes)
             resources = {"nbgrader": dict(item.nbgrader), "unique_key": item.name}
             body, _ = exporter.from_notebook_node(nbformat.from_dict(item.nb), resources=resources)
             (tmp / f"{item.name}.html").write_text(body, encoding="utf-8")
