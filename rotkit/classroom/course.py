@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import contextlib
+import hashlib
+import json
 import logging
 import os
 import sys
@@ -61,6 +63,55 @@ def _api(cd, cfg):
     return NbGraderAPI(coursedir=cd, config=cfg)
 
 
+REGISTERED = ".rotkit-registered.json"
+
+
+def _fingerprint(cd, cfg, assignment) -> str:
+    """What the gradebook's record of an assignment depends on: its source files and the
+    course's config."""
+    h = hashlib.sha256()
+    src = Path(cd.root, cd.source_directory, assignment)
+    for p in sorted(src.rglob("*")):
+        if p.is_file() and ".ipynb_checkpoints" not in p.parts:
+            h.update(str(p.relative_to(src)).encode() + b"\0" + p.read_bytes() + b"\0")
+    conf = Path(cd.root, "nbgrader_config.py")
+    if conf.exists():
+        h.update(conf.read_bytes())
+    h.update(repr(sorted((k, repr(v)) for k, v in cfg.get("ClearSolutions", {}).items())).encode())
+    return h.hexdigest()
+
+
+def _registered(cd) -> dict:
+    try:
+        data = json.loads(Path(cd.root, REGISTERED).read_text())
+    except (OSError, ValueError):
+        return {}
+    return data.get(cd.db_url, {}) if isinstance(data, dict) else {}
+
+
+def _remember(cd, cfg, assignments) -> None:
+    path = Path(cd.root, REGISTERED)
+    try:
+        data = json.loads(path.read_text())
+    except (OSError, ValueError):
+        data = {}
+    mine = data.setdefault(cd.db_url, {})
+    for a in assignments:
+        mine[a] = _fingerprint(cd, cfg, a)
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    tmp.write_text(json.dumps(data, indent=1))
+    os.replace(tmp, path)
+
+
+def _in_gradebook(cd, assignment) -> bool:
+    n = len(list(Path(cd.root, cd.source_directory, assignment).glob("*.ipynb")))
+    try:
+        with gradebook(cd) as gb:
+            return len(gb.find_assignment(assignment).notebooks) == n
+    except Exception:  # noqa: BLE001 - missing, or no gradebook yet: register it
+        return False
+
+
 def release(cfg: Config, assignments=None) -> list[str]:
     """``nbgrader generate_assignment --force`` for each assignment: the student version in the
     release folder, and the assignment's cells in the gradebook."""
@@ -71,22 +122,34 @@ def release(cfg: Config, assignments=None) -> list[str]:
         if not result["success"]:
             raise RuntimeError(f"generate_assignment {a} failed:\n{result.get('error', '')}")
         done.append(a)
+    _remember(cd, cfg, done)
     return done
 
 
-def register(cfg: Config, assignments) -> None:
+def register(cfg: Config, assignments) -> list[str]:
     """Put each assignment's source cells in the gradebook (what ``generate_assignment``
     records) without touching the release folder: the release is generated into a scratch
-    folder and thrown away."""
+    folder and thrown away. Skips an assignment whose source and config did not change since
+    it was last recorded in this gradebook (by ``release`` or here). Returns those it did."""
+    cd0 = coursedir(cfg)
+    known = _registered(cd0)
+    todo = [
+        a for a in assignments
+        if known.get(a) != _fingerprint(cd0, cfg, a) or not _in_gradebook(cd0, a)
+    ]  # fmt: skip
+    if not todo:
+        return []
     with tempfile.TemporaryDirectory(prefix="rotkit-release-") as scratch:
         cfg2 = Config(cfg)
         cfg2.merge(Config({"CourseDirectory": {"release_directory": scratch}}))
         cd = coursedir(cfg2)
         cd.release_directory = os.path.relpath(scratch, cd.root)
-        for a in assignments:
+        for a in todo:
             result = _api(cd, cfg2).generate_assignment(a, force=True, create=True)
             if not result["success"]:
                 raise RuntimeError(f"generate_assignment {a} failed:\n{result.get('error', '')}")
+    _remember(cd0, cfg, todo)
+    return todo
 
 
 @contextlib.contextmanager
