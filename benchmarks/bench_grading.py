@@ -10,6 +10,11 @@ and graded twice in the same run, each on its own copy of the course and its own
 
 N defaults to 24; ``ROTKIT_BENCH_N=200 python -m benchmarks`` or
 ``python benchmarks/bench_grading.py 200`` for a class of 200.
+
+The second case is the course itself (issue 13 §6): its own assignments (``solutions/``,
+released in ``notebooks/``), ``ROTKIT_BENCH_STUDENTS`` students (default 6), half of them
+handing in the instructor's solution, half the blank release; ``--course`` runs only it,
+``--fixture`` only the first.
 """
 
 from __future__ import annotations
@@ -44,21 +49,76 @@ def run_ours(root: Path) -> float:
     return elapsed, result
 
 
-def run_nbgrader(root: Path) -> float:
+def run_nbgrader(root: Path, assignments=("rot1",)) -> float:
     nbgrader = str(Path(sys.executable).with_name("nbgrader"))
     env = dict(os.environ, PATH=str(Path(sys.executable).parent) + os.pathsep + os.environ["PATH"])
-    subprocess.run([nbgrader, "generate_assignment", "rot1", "--force"], cwd=root, env=env,
-                   check=True, capture_output=True)  # fmt: skip
+    for a in assignments:
+        subprocess.run([nbgrader, "generate_assignment", a, "--force"], cwd=root, env=env,
+                       check=True, capture_output=True)  # fmt: skip
     t = time.perf_counter()
-    subprocess.run(
-        [nbgrader, "autograde", "rot1", "--force"], cwd=root, env=env, capture_output=True
-    )  # fmt: skip  (non-zero: some submissions failed)
+    for a in assignments:
+        subprocess.run(
+            [nbgrader, "autograde", a, "--force"], cwd=root, env=env, capture_output=True
+        )  # fmt: skip  (non-zero: some submissions failed)
     return time.perf_counter() - t
 
 
+def _build_course(root: Path, students: int) -> tuple[list[str], int]:
+    """The course itself: half the students hand in the solutions, half the blank release."""
+    repo = HERE.parent
+    root.mkdir(parents=True)
+    shutil.copy(repo / "nbgrader_config.py", root)
+    shutil.copytree(repo / "solutions", root / "solutions")
+    shutil.copytree(repo / "notebooks", root / "notebooks")
+    assignments = sorted(p.name for p in (root / "solutions").iterdir() if p.is_dir())
+    notebooks = 0
+    for i in range(students):
+        src = root / ("solutions" if i % 2 == 0 else "notebooks")
+        for a in assignments:
+            dest = root / "submitted" / f"student{i:02d}" / a
+            dest.mkdir(parents=True)
+            for nb in sorted((src / a).glob("*.ipynb")):
+                shutil.copy(nb, dest)
+                notebooks += 1
+    return assignments, notebooks
+
+
+def main_course(students: int | None = None) -> dict:
+    if students is None:
+        students = int(os.environ.get("ROTKIT_BENCH_STUDENTS", 6))
+    base = Path(tempfile.mkdtemp(prefix="rotkit-bench-course-"))
+    try:
+        ours_root, plain_root = base / "ours", base / "plain"
+        assignments, notebooks = _build_course(ours_root, students)
+        shutil.copytree(ours_root, plain_root)
+        from rotkit.classroom import course
+
+        course.release(course.load_config(ours_root))  # what `make release` leaves
+        ours, result = run_ours(ours_root)
+        plain = run_nbgrader(plain_root, assignments)
+    finally:
+        shutil.rmtree(base, ignore_errors=True)
+    print(f"\nGrading the course: {students} students x {len(assignments)} assignments "
+          f"({notebooks} notebooks, half right, half blank) on {os.cpu_count()} cores")  # fmt: skip
+    print(f"{'pipeline':<32} {'total s':>9} {'s/notebook':>11}")
+    for name, total in (("rotkit.classroom (make grade)", ours),
+                        ("nbgrader autograde (serial)", plain)):  # fmt: skip
+        print(f"{name:<32} {total:>9.1f} {total / notebooks:>11.2f}")
+    print(f"nbgrader serial / rotkit.classroom: {plain / ours:.2f}x "
+          f"({result['workers']} workers, feedback + csv included)")  # fmt: skip
+    return {"students": students, "ours_s": ours, "nbgrader_s": plain, "speedup": plain / ours}
+
+
 def main(n: int | None = None) -> dict:
+    """Both cases (``python -m benchmarks`` calls this)."""
+    result = main_fixture(n)
+    result["course"] = main_course()
+    return result
+
+
+def main_fixture(n: int | None = None) -> dict:
     if n is None:
-        n = int(sys.argv[1]) if len(sys.argv) > 1 else int(os.environ.get("ROTKIT_BENCH_N", 24))
+        n = int(os.environ.get("ROTKIT_BENCH_N", 24))
     base = Path(tempfile.mkdtemp(prefix="rotkit-bench-grading-"))
     try:
         ours_root, plain_root = base / "ours", base / "plain"
@@ -84,4 +144,8 @@ def main(n: int | None = None) -> dict:
 
 
 if __name__ == "__main__":
-    main()
+    args = [a for a in sys.argv[1:] if not a.startswith("--")]
+    if "--course" not in sys.argv:
+        main_fixture(int(args[0]) if args else None)
+    if "--fixture" not in sys.argv:
+        main_course()
