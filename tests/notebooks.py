@@ -10,6 +10,8 @@ from pathlib import Path
 import nbformat
 from nbclient import NotebookClient
 
+from rotkit.classroom._kernel_client import SteadyKernelClient
+
 ROOT = Path(__file__).resolve().parent.parent
 SOLUTIONS = ROOT / "solutions"
 RELEASE = ROOT / "notebooks"
@@ -48,11 +50,15 @@ def student_env(student: str | None):
 DEFAULT_STUDENT = "100001"
 
 
+class _Client(SteadyKernelClient, NotebookClient):
+    """nbclient without its widget stall (a slider cell idling for the whole cell timeout)."""
+
+
 def execute(path: Path, allow_errors: bool = False, student: str | None = DEFAULT_STUDENT):
     """Run a notebook top to bottom in its own folder, as ``student`` (the grader's way of
     saying whose variant: ``ROTKIT_STUDENT``); returns (notebook, seconds)."""
     nb = nbformat.read(path, as_version=4)
-    client = NotebookClient(
+    client = _Client(
         nb,
         timeout=CELL_TIMEOUT,
         kernel_name="python3",

@@ -40,10 +40,11 @@ from nbgrader.api import Gradebook
 from nbgrader.preprocessors import Execute, OverwriteCells
 from nbgrader.preprocessors.base import NbGraderPreprocessor
 from traitlets import Any as AnyTrait
-from traitlets import Float, Integer, List, Unicode
+from traitlets import Enum, Float, Integer, List, Unicode
 
 from rotkit.grading.payload import MAX_PAYLOAD, MIME
 
+from ._kernel_client import SteadyKernelClient
 from ._nbgrader_regions import Regions
 from .sandbox import SandboxKernelManager, kill_user_processes
 
@@ -202,8 +203,9 @@ def variant_env(config, nbgrader_info: dict) -> dict:
     return env
 
 
-class StudentExecute(Execute):
-    """nbgrader's Execute, with the kernel started as the student and the run never lost."""
+class StudentExecute(SteadyKernelClient, Execute):
+    """nbgrader's Execute, with the kernel started as the student and the run never lost
+    (and without nbclient's widget stall, see :mod:`rotkit.classroom._kernel_client`)."""
 
     kernel_manager_class = SandboxKernelManager
     sandbox = AnyTrait(None, allow_none=True, help="a rotkit.classroom.sandbox.Sandbox")
@@ -212,6 +214,14 @@ class StudentExecute(Execute):
         2_000_000, help="stream and display bytes kept per cell while it runs (the rest dropped)"
     ).tag(config=True)
     max_answer_payloads = Integer(200, help="answer payloads kept per cell").tag(config=True)
+    shutdown_kernel = Enum(
+        ["graceful", "immediate"],
+        default_value="immediate",
+        help="how the kernel stops after the last cell: every output has arrived by then, "
+        "and nothing the student's kernel would do on a graceful exit matters to the grade "
+        "(its directory is thrown away), so it is killed rather than waited for (1-2 s a "
+        "notebook)",
+    ).tag(config=True)
     notebook_timeout = Integer(
         900, help="seconds for a whole notebook; past that the kernel is killed"
     ).tag(config=True)
