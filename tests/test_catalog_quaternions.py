@@ -18,7 +18,9 @@ one, i, j, k = np.eye(4)
 
 
 def verdict(exercise_id, answer):
-    feedback = check(exercise_id, answer)
+    """The verdict for the lecture's numbers (the exercises' ``params``; students draw
+    their own, tests/test_quaternions_variants.py)."""
+    feedback = check(exercise_id, answer, params=dict(exercise(exercise_id).params))
     return feedback.passed, feedback.code, feedback.message
 
 
@@ -62,9 +64,11 @@ def test_unit_products_commutativity_assumed():
 
 
 def test_unit_products_one_row_wrong_is_named():
+    assert exercise("ex_unit_products").params["products"][2] == "k·j·i"
     answer = np.array([-k, -j, -one, -2 * k])  # k·j·i taken as i·j·k
     passed, _, message = verdict("ex_unit_products", answer)
-    assert not passed and "k·j·i" in message and "j·i," not in message
+    # the products are drawn per student, so the diagnosis names the row by its place
+    assert not passed and "3rd product" in message and "1st" not in message
 
 
 def test_unit_products_wrong_shape():
@@ -131,7 +135,10 @@ def test_exercise_3_5():
     qz_back = rk.quat_from_axis_angle([0, 0, 1], -phi)
     right = rk.quat_multiply(qz, rk.quat_multiply(qx, qz_back))
     assert verdict("ex3_5", right)[0]
-    assert np.allclose(rk.quat_to_matrix(right), exercise("ex3_4").expected_for())
+    # Exercice 3.4's form R_z(φ) R_x(θ) R_z(−φ), about w = (cos φ, sin φ, 0) (3.5 has its own
+    # parameters and axis, so it does not follow changes to the rotations catalog)
+    assert np.allclose(rk.quat_to_matrix(right), rk.rot_z(phi) @ rk.rot_x(theta) @ rk.rot_z(-phi))
+    assert exercise("ex3_5").params == {"phi": phi, "theta": theta}
     assert verdict("ex3_5", rk.quat_conjugate(right))[1] == "inverse"
     reversed_order = rk.quat_multiply(qz_back, rk.quat_multiply(qx, qz))
     assert verdict("ex3_5", reversed_order)[1] == "wrong_order"
