@@ -264,6 +264,7 @@ def _draw_unit_products(rng: random.Random) -> dict:
     units = "ijk"
     triples = [f"{a}·{b}·{c}" for a in units for b in units for c in units]
     triples.remove("i·j·k")  # printed in the notebook
+    triples.remove("k·j·i")  # the lecture's worked example
     sums = []
     for a in units:
         for b in units:
@@ -273,6 +274,7 @@ def _draw_unit_products(rng: random.Random) -> dict:
                         for s in "+−":
                             for t in "+−":
                                 sums.append(f"({a} {s} {b})·({c} {t} {d})")
+    sums.remove("(i + j)·(i − j)")  # the lecture's worked example
     while True:
         chosen = rng.sample(triples, 2) + rng.sample(sums, 2)
         rows = _products(chosen)
@@ -931,7 +933,7 @@ def _chain_answers(name: str, what: str):
 
 def _chain_statement(what: str, written: str):
     return lambda k: (
-        f"composing $k = {k}$ rotations given as {what} ({written}), multiplied two at a time "
+        f"composing $k = {k}$ rotations given as {written}, multiplied two at a time "
         "with general entries (no zeros, no symmetry used): (multiplications, additions); a "
         "subtraction counts as an addition."
     )
