@@ -5,6 +5,7 @@ is told ``other_variant``, and each tools rule refuses its shortcut but not the 
 
 from __future__ import annotations
 
+import functools
 import re
 
 import numpy as np
@@ -24,9 +25,15 @@ FEW_VALUES = {
 }
 
 
-def variants(exercise_id):
+@functools.cache
+def _drawn(exercise_id):
     ex = catalog.get(exercise_id)
-    return ex, [ex.params_for(s) for s in STUDENTS]
+    return tuple(ex.params_for(s) for s in STUDENTS)
+
+
+def variants(exercise_id):
+    """The exercise and its parameters for the 200 students (drawn once per session)."""
+    return catalog.get(exercise_id), [dict(p) for p in _drawn(exercise_id)]
 
 
 def _key(value) -> str:
@@ -97,6 +104,7 @@ def test_statement_shows_the_numbers_not_the_answer(exercise_id):
 def test_each_mistake_gets_its_own_code_from_the_students_numbers(exercise_id):
     ex, drawn = variants(exercise_id)
     for p in drawn:
+        assert Q.distinguishable(exercise_id, p), (exercise_id, p)
         for answer, code in Q.diagnosable(exercise_id, p):
             feedback = check(exercise_id, answer, params=p)
             got = "ok" if feedback.passed else feedback.code

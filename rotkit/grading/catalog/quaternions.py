@@ -100,15 +100,28 @@ def _drawn(exercise_id: str, make, *, quaternion: bool = False, key=None, tries:
     """A draw function: ``make(rng)`` again until the exercise's diagnosable answers
     (:func:`diagnosable`, through ``key`` if they are not arrays) are :func:`separated`."""
 
+    _SEPARATION[exercise_id] = (key, quaternion)
+
     def draw(rng: random.Random) -> dict:
         for _ in range(tries):
             params = make(rng)
-            answers = [a if key is None else key(a) for a, _ in diagnosable(exercise_id, params)]
-            if separated(answers, quaternion=quaternion):
+            if distinguishable(exercise_id, params):
                 return params
         raise RuntimeError(f"{exercise_id}: no separated variant in {tries} draws")
 
     return draw
+
+
+#: exercise id → (key, quaternion): how its diagnosable answers are compared.
+_SEPARATION: dict = {}
+
+
+def distinguishable(exercise_id: str, params: dict) -> bool:
+    """Whether the diagnosable mistakes of the exercise, for these parameters, all give
+    different answers (and none the right one): :func:`separated` over :func:`diagnosable`."""
+    key, quaternion = _SEPARATION.get(exercise_id, (None, False))
+    answers = [a if key is None else key(a) for a, _ in diagnosable(exercise_id, params)]
+    return separated(answers, quaternion=quaternion)
 
 
 #: exercise id → params → [(answer, code)], the expected answer first (code "ok"), then the
