@@ -17,7 +17,7 @@ from rotkit.grading import registry
 from rotkit.grading.exercises import Exercise
 
 #: Catalog modules (= assignments), in course order.
-MODULES = ("rotations", "quaternions")
+MODULES = ("rotations", "quaternions", "kinematics")
 
 _loaded = False
 
