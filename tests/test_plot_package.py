@@ -54,6 +54,13 @@ CALLS = {
     "axial_vector_figure": lambda: rp.axial_vector_figure(
         [1.0, 0.0, 0.6], [0.0, 1.0, 0.3], np.diag([1.0, 1.0, -1.0])
     ),
+    "gimbal_figure": lambda: rp.gimbal_figure([0.5, np.pi / 2, 0.3]),
+    "jacobian_conditioning_figure": lambda: rp.jacobian_conditioning_figure(
+        [0.0, 90.0], [[1.5, 1.0, 0.8], [1.4, 1.0, 0.0]]
+    ),
+    "euler_extraction_figure": lambda: rp.euler_extraction_figure([1e-9, 1e-3], {"a": [1e-7, 0]}),
+    "angular_velocity_figure": lambda: rp.angular_velocity_figure(rk.rot_z(0.5), [0.3, 0, 1]),
+    "drift_figure": lambda: rp.drift_figure([0, 1], {"euler": ([1, 1.01], [0, 0.01])}),
 }
 
 

@@ -29,6 +29,9 @@ The map (every name is re-exported here, ``rp.<name>``):
     ``argand_figure``, ``vector_part_figure``, ``period_figure``,
     ``quaternion_rotation_figure``, ``sgn_error_figure``, ``slerp_figure``, ``cost_figure``,
     ``rotation_about_point_figure``, ``screw_figure``, ``axial_vector_figure``.
+``kinematics`` — assignment ``kinematics`` (solutions/kinematics/, beyond the slides)
+    ``gimbal_figure`` (and ``gimbal_slider``), ``jacobian_conditioning_figure``,
+    ``euler_extraction_figure``, ``angular_velocity_figure``, ``drift_figure``.
 
 A module per assignment: a new assignment (e.g. ``kinematics``) adds its module beside these
 and its names to ``__all__`` below. Successive rotations are composed by the kernels
@@ -38,7 +41,15 @@ quaternions scalar first).
 """
 
 from rotkit.elementary import AXIS_NAMES, axis_vector, successive_frames
-from rotkit.plot import primitives, quaternions, rotations, widgets
+from rotkit.plot import kinematics, primitives, quaternions, rotations, widgets
+from rotkit.plot.kinematics import (
+    angular_velocity_figure,
+    drift_figure,
+    euler_extraction_figure,
+    gimbal_figure,
+    gimbal_slider,
+    jacobian_conditioning_figure,
+)
 from rotkit.plot.primitives import (
     AXIS_COLOURS,
     TURN_COLOUR,
@@ -109,6 +120,11 @@ FIGURES = (
     "rotation_about_point_figure",
     "screw_figure",
     "axial_vector_figure",
+    "gimbal_figure",
+    "jacobian_conditioning_figure",
+    "euler_extraction_figure",
+    "angular_velocity_figure",
+    "drift_figure",
 )
 
 __all__ = [
@@ -117,6 +133,7 @@ __all__ = [
     "FIGURES",
     "TURN_COLOUR",
     "active_passive_figure",
+    "angular_velocity_figure",
     "arc_2d",
     "argand_figure",
     "arrow_2d",
@@ -133,7 +150,13 @@ __all__ = [
     "draw_axis",
     "draw_frame",
     "draw_screw",
+    "drift_figure",
+    "euler_extraction_figure",
     "frames_figure",
+    "gimbal_figure",
+    "gimbal_slider",
+    "jacobian_conditioning_figure",
+    "kinematics",
     "period_figure",
     "plane_axes",
     "primitives",
