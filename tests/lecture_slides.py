@@ -41,4 +41,6 @@ PART2 = [  # solutions/quaternions/: "Solution: Quaternions!" to "Polar and Axia
     "Polar and Axial Vectors",
 ]
 
-ASSIGNMENTS = {"rotations": PART1, "quaternions": PART2}
+PART3: list[str] = []  # solutions/kinematics/: beyond the slides (Euler angles, ω, integration)
+
+ASSIGNMENTS = {"rotations": PART1, "quaternions": PART2, "kinematics": PART3}

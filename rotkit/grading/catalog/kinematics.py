@@ -662,7 +662,7 @@ DRIFT_EXAMPLE = {"omega": (0.5, -1.0, 2.0), "dt": 0.05, "steps": 200}
 
 def _draw_drift(rng: random.Random) -> dict:
     omega = _omega(rng, 0.5, 3.0)
-    dt = rng.choice((0.02, 0.04, 0.05, 0.1))
+    dt = rng.choice((0.04, 0.05, 0.08, 0.1))
     h2 = dt * dt * sum(c * c for c in omega)
     steps = rng.randint(max(5, math.ceil(0.3 / h2)), max(10, math.floor(2.0 / h2)))
     return {"omega": omega, "dt": dt, "steps": steps}
