@@ -94,18 +94,37 @@ SEPARATION = 1e-3
 def factor_mistakes(factors, frame: str) -> list:
     """The candidates of :func:`rotkit.grading.diagnose.factor_candidates` as
     ``(matrix, code, message)``, each distinct matrix once (first explanation kept)."""
-    out: list = []
-    for code, message, M in factor_candidates(normalize_factors(factors), frame):
-        if not any(np.allclose(M, other, atol=1e-9) for other, _, _ in out):
-            out.append((M, code, message))
-    return out
+    key = (
+        frame,
+        tuple(
+            (a if isinstance(a, str) else tuple(np.asarray(a, float)), float(t)) for a, t in factors
+        ),
+    )
+    return list(_factor_mistakes(key))
+
+
+@functools.lru_cache(maxsize=512)
+def _factor_mistakes(key) -> tuple:
+    frame, factors = key
+    found = [
+        (M, code, message)
+        for code, message, M in factor_candidates(
+            normalize_factors([(a if isinstance(a, str) else np.array(a), t) for a, t in factors]),
+            frame,
+        )
+    ]
+    mats = np.array([M for M, _, _ in found])
+    close = np.abs(mats[:, None] - mats[None, :]).max(axis=(2, 3)) <= 1e-9
+    keep = [k for k in range(len(found)) if not close[k, :k].any()]
+    return tuple(found[k] for k in keep)
 
 
 def well_separated(factors, frame: str) -> bool:
     """True if no mistake gives the right rotation and no two give the same one."""
     E = compose_factors(normalize_factors(factors), frame)
-    mats = [E] + [M for M, _, _ in factor_mistakes(factors, frame)]
-    return all(np.abs(a - b).max() > SEPARATION for k, a in enumerate(mats) for b in mats[k + 1 :])
+    mats = np.array([E] + [M for M, _, _ in factor_mistakes(factors, frame)])
+    distance = np.abs(mats[:, None] - mats[None, :]).max(axis=(2, 3))
+    return bool(np.all(distance[np.triu_indices(len(mats), 1)] > SEPARATION))
 
 
 def _redrawn(draw, factors, frame):
