@@ -365,7 +365,7 @@ def _euler_cases() -> tuple:
         ("pitch exactly −90°, yaw −30°, roll 60°", _locked_matrix(rad(-30), -math.pi / 2, rad(60))),
         ("pitch 1e-9 below +90°", rk.euler_to_matrix([rad(50), math.pi / 2 - 1e-9, rad(-20)])),
         ("pitch 1e-9 above −90°", rk.euler_to_matrix([rad(-110), -math.pi / 2 + 1e-9, rad(35)])),
-        ("pitch 1e-6 below +90°", rk.euler_to_matrix([rad(-80), math.pi / 2 - 1e-6, rad(15)])),
+        ("pitch 1e-7 below +90°", rk.euler_to_matrix([rad(-80), math.pi / 2 - 1e-7, rad(15)])),
         ("pitch 1e-4 above −90°", rk.euler_to_matrix([rad(130), -math.pi / 2 + 1e-4, rad(-75)])),
     ]
     return tuple((label, _frozen(R)) for label, R in out)
@@ -373,7 +373,7 @@ def _euler_cases() -> tuple:
 
 def euler_cases() -> list:
     """Inputs R for a student's matrix → ZYX angles: general angles, quarter and half turns,
-    at gimbal lock exactly (θ = ±90°, with exact zeros) and within 1e-9, 1e-6, 1e-4 of it."""
+    at gimbal lock exactly (θ = ±90°, with exact zeros) and within 1e-9, 1e-7, 1e-4 of it."""
     return [(label, [[list(row) for row in R]]) for label, R in _euler_cases()]
 
 
@@ -423,7 +423,7 @@ def compare_matrix_to_euler(output, args, diagnose: bool = True) -> Feedback:
             "These are the angles of R = R_x(φ) R_y(θ) R_z(ψ), turns about the fixed axes "
             "(extrinsic); ZYX is intrinsic, R = R_z(ψ) R_y(θ) R_x(φ).",
         )
-    if abs(abs(R[2, 0]) - 1.0) < 1e-6:
+    if abs(abs(R[2, 0]) - 1.0) < ATOL:
         return fail(
             "wrong",
             "At or near gimbal lock (|r31| ≈ 1) only ψ − φ (or ψ + φ) is defined, and r11, "
