@@ -140,6 +140,29 @@ def _redrawn(draw, factors, frame):
     return well_posed_draw
 
 
+def _apart(draw, expected, mistakes):
+    """``draw`` repeated until the exercise's own known mistakes stay apart from the right
+    answer and from each other (by more than SEPARATION, entry-wise), so that each one is
+    named as itself (Exercise.ambiguities checks them against the right answer only)."""
+
+    def well_posed_draw(rng: random.Random) -> dict:
+        for _ in range(variants.MAX_REDRAWS):
+            drawn = draw(rng)
+            values = [np.atleast_1d(np.asarray(expected(**drawn), dtype=np.float64))]
+            values += [
+                np.atleast_1d(np.asarray(w, dtype=np.float64)) for w, _, _ in mistakes(**drawn)
+            ]
+            if all(
+                np.abs(a - b).max() > SEPARATION
+                for k, a in enumerate(values)
+                for b in values[k + 1 :]
+            ):
+                return drawn
+        raise RuntimeError("no well-separated draw")
+
+    return well_posed_draw
+
+
 # === 01-euler-angles ============================================================================
 
 EULER_TOOLS = Tools(
@@ -323,7 +346,7 @@ register(
         kind="vector",
         title="Near gimbal lock: the angle rates (ψ̇, θ̇, φ̇) that give a wanted ω (ZYX)",
         params=RATES_EXAMPLE,
-        draw=_draw_rates,
+        draw=_apart(_draw_rates, _rates, _rates_mistakes),
         expected=_rates,
         mistakes=_rates_mistakes,
         statement=lambda psi, theta, phi, omega: (
@@ -514,7 +537,11 @@ register(
         kind="vector",
         title="ω in the fixed frame from R and Ṙ: [ω]× = Ṙ Rᵀ",
         params=OMEGA_EXAMPLE,
-        draw=_motion,
+        draw=_apart(
+            _motion,
+            lambda R, R_dot: _omega_of(R, R_dot, "fixed"),
+            lambda R, R_dot: _omega_mistakes(R, R_dot, "fixed"),
+        ),
         expected=lambda R, R_dot: _omega_of(R, R_dot, "fixed"),
         mistakes=lambda R, R_dot: _omega_mistakes(R, R_dot, "fixed"),
         statement=lambda R, R_dot: (
@@ -531,7 +558,11 @@ register(
         kind="vector",
         title="ω in the body frame from R and Ṙ: [ω]× = Rᵀ Ṙ",
         params=OMEGA_EXAMPLE,
-        draw=_motion,
+        draw=_apart(
+            _motion,
+            lambda R, R_dot: _omega_of(R, R_dot, "body"),
+            lambda R, R_dot: _omega_mistakes(R, R_dot, "body"),
+        ),
         expected=lambda R, R_dot: _omega_of(R, R_dot, "body"),
         mistakes=lambda R, R_dot: _omega_mistakes(R, R_dot, "body"),
         statement=lambda R, R_dot: (
@@ -587,7 +618,11 @@ register(
         kind="vector",
         title="The quaternion rate q̇ = ½ {0, ω} ⊗ q (ω in the fixed frame)",
         params=QUAT_RATE_EXAMPLE,
-        draw=_draw_quat_rate,
+        draw=_apart(
+            _draw_quat_rate,
+            lambda q, omega: rk.quat_derivative(q, omega, "fixed"),
+            _quat_rate_mistakes,
+        ),
         expected=lambda q, omega: rk.quat_derivative(q, omega, "fixed"),
         mistakes=_quat_rate_mistakes,
         statement=lambda q, omega: (
@@ -650,7 +685,7 @@ register(
         kind="vector",
         title="Rodrigues (11) as the logarithm: the rotation vector v = θ n of R",
         params=LOG_EXAMPLE,
-        draw=_draw_log,
+        draw=_apart(_draw_log, lambda R: rk.so3_log(np.array(R)), _log_mistakes),
         expected=lambda R: rk.so3_log(np.array(R)),
         mistakes=_log_mistakes,
         statement=lambda R: (
@@ -698,37 +733,45 @@ def _drift_statement(omega, dt, steps, what) -> str:
     )
 
 
+def _drift_det_expected(omega, dt, steps):
+    return (1 + _h2(omega, dt)) ** steps
+
+
+def _drift_det_mistakes(omega, dt, steps):
+    return [
+        (
+            (1 + _h2(omega, dt)) ** (1.5 * steps),
+            "wrong",
+            "This assumes all three directions stretch by √(1 + Δt²‖ω‖²) per step; the "
+            "direction of ω is not stretched at all (it is an eigenvector of [ω]× with "
+            "eigenvalue 0). det(I + Δt[ω]×) is the product of its eigenvalues.",
+        ),
+        (
+            (1 + _h2(omega, dt)) ** (0.5 * steps),
+            "wrong",
+            "This is the growth of one column's length (√(1 + Δt²‖ω‖²) per step for a "
+            "column perpendicular to ω); the determinant is the product of the three "
+            "eigenvalues of I + Δt[ω]×.",
+        ),
+        (
+            1 + steps * _h2(omega, dt),
+            "wrong",
+            "This is the first-order estimate n Δt²‖ω‖²: the factor multiplies at every "
+            "step, so it compounds.",
+        ),
+        (1.0, "wrong", "Explicit Euler does not keep det R = 1: compute det(I + Δt[ω]×)."),
+    ]
+
+
 register(
     Exercise(
         id="ex_drift_det",
         kind="number",
         title="Predict the drift: det R after n explicit Euler steps R ← (I + Δt[ω]×) R",
         params=DRIFT_EXAMPLE,
-        draw=_draw_drift,
-        expected=lambda omega, dt, steps: (1 + _h2(omega, dt)) ** steps,
-        mistakes=lambda omega, dt, steps: [
-            (
-                (1 + _h2(omega, dt)) ** (1.5 * steps),
-                "wrong",
-                "This assumes all three directions stretch by √(1 + Δt²‖ω‖²) per step; the "
-                "direction of ω is not stretched at all (it is an eigenvector of [ω]× with "
-                "eigenvalue 0). det(I + Δt[ω]×) is the product of its eigenvalues.",
-            ),
-            (
-                (1 + _h2(omega, dt)) ** (0.5 * steps),
-                "wrong",
-                "This is the growth of one column's length (√(1 + Δt²‖ω‖²) per step for a "
-                "column perpendicular to ω); the determinant is the product of the three "
-                "eigenvalues of I + Δt[ω]×.",
-            ),
-            (
-                1 + steps * _h2(omega, dt),
-                "wrong",
-                "This is the first-order estimate n Δt²‖ω‖²: the factor multiplies at every "
-                "step, so it compounds.",
-            ),
-            (1.0, "wrong", "Explicit Euler does not keep det R = 1: compute det(I + Δt[ω]×)."),
-        ],
+        draw=_apart(_draw_drift, _drift_det_expected, _drift_det_mistakes),
+        expected=_drift_det_expected,
+        mistakes=_drift_det_mistakes,
         statement=lambda omega, dt, steps: (
             _drift_statement(omega, dt, steps, "$R_0 = I$")
             + "Give `det_n`, the determinant of $R_n$, from a formula you derive."
@@ -751,31 +794,40 @@ register(
 
 QUAT_DRIFT_EXAMPLE = {"omega": (0.5, -1.0, 2.0), "dt": 0.05, "steps": 200}
 
+
+def _quat_drift_expected(omega, dt, steps):
+    return (1 + _h2(omega, dt) / 4) ** (steps / 2)
+
+
+def _quat_drift_mistakes(omega, dt, steps):
+    return [
+        (
+            (1 + _h2(omega, dt)) ** (steps / 2),
+            "half_angle",
+            "The ½ of q̇ = ½ {0, ω} ⊗ q is missing: one step multiplies q by {1, ½ Δt ω}.",
+        ),
+        (
+            (1 + _h2(omega, dt) / 4) ** steps,
+            "wrong",
+            "This is ‖q‖², not ‖q‖: one step multiplies the norm by √(1 + Δt²‖ω‖²/4).",
+        ),
+        (
+            1.0,
+            "wrong",
+            "Explicit Euler does not keep ‖q‖ = 1: compute the norm of {1, ½ Δt ω} ⊗ q.",
+        ),
+    ]
+
+
 register(
     Exercise(
         id="ex_quat_drift",
         kind="number",
         title="Predict the drift: ‖q‖ after n explicit Euler steps q ← q + Δt q̇",
         params=QUAT_DRIFT_EXAMPLE,
-        draw=_draw_drift,
-        expected=lambda omega, dt, steps: (1 + _h2(omega, dt) / 4) ** (steps / 2),
-        mistakes=lambda omega, dt, steps: [
-            (
-                (1 + _h2(omega, dt)) ** (steps / 2),
-                "half_angle",
-                "The ½ of q̇ = ½ {0, ω} ⊗ q is missing: one step multiplies q by {1, ½ Δt ω}.",
-            ),
-            (
-                (1 + _h2(omega, dt) / 4) ** steps,
-                "wrong",
-                "This is ‖q‖², not ‖q‖: one step multiplies the norm by √(1 + Δt²‖ω‖²/4).",
-            ),
-            (
-                1.0,
-                "wrong",
-                "Explicit Euler does not keep ‖q‖ = 1: compute the norm of {1, ½ Δt ω} ⊗ q.",
-            ),
-        ],
+        draw=_apart(_draw_drift, _quat_drift_expected, _quat_drift_mistakes),
+        expected=_quat_drift_expected,
+        mistakes=_quat_drift_mistakes,
         statement=lambda omega, dt, steps: (
             _drift_statement(omega, dt, steps, "$q_0 = \\{1, 0, 0, 0\\}$")
             + "Give `norm_n`, the norm of $q_n$, from a formula you derive."
@@ -893,34 +945,42 @@ def _draw_project(rng: random.Random) -> dict:
     return {"M": _frozen(M)}
 
 
+def _project_expected(M):
+    return rk.project_to_so3(np.array(M))
+
+
+def _project_mistakes(M):
+    return [
+        (
+            gram_schmidt(M),
+            "wrong",
+            "This is Gram–Schmidt on the columns (x first): a rotation, but not the nearest "
+            "to M, it favours x. The nearest is the polar factor, from the SVD.",
+        ),
+        (
+            gram_schmidt(np.asarray(M).T).T,
+            "wrong",
+            "This is Gram–Schmidt on the rows: a rotation, but not the nearest to M. The "
+            "nearest is the polar factor, from the SVD.",
+        ),
+        (
+            _columns_normalised(M),
+            "not_orthogonal",
+            "Normalising the columns is not enough: they are not perpendicular. Use the "
+            "SVD M = U S Vᵀ.",
+        ),
+    ]
+
+
 register(
     Exercise(
         id="ex_project",
         kind="matrix",
         title="Back onto SO(3): the rotation nearest to a drifted matrix M",
         params=PROJECT_EXAMPLE,
-        draw=_draw_project,
-        expected=lambda M: rk.project_to_so3(np.array(M)),
-        mistakes=lambda M: [
-            (
-                gram_schmidt(M),
-                "wrong",
-                "This is Gram–Schmidt on the columns (x first): a rotation, but not the nearest "
-                "to M, it favours x. The nearest is the polar factor, from the SVD.",
-            ),
-            (
-                gram_schmidt(np.asarray(M).T).T,
-                "wrong",
-                "This is Gram–Schmidt on the rows: a rotation, but not the nearest to M. The "
-                "nearest is the polar factor, from the SVD.",
-            ),
-            (
-                _columns_normalised(M),
-                "not_orthogonal",
-                "Normalising the columns is not enough: they are not perpendicular. Use the "
-                "SVD M = U S Vᵀ.",
-            ),
-        ],
+        draw=_apart(_draw_project, _project_expected, _project_mistakes),
+        expected=_project_expected,
+        mistakes=_project_mistakes,
         statement=lambda M: (
             f"$M = {_bmatrix(M)}$ (exact values in `p`), a rotation matrix after explicit "
             "Euler steps. Give `R_near`, the rotation nearest to M (Frobenius norm)."
