@@ -131,8 +131,9 @@ def angular_velocity_figure(R, omega, title: str | None = None):
     draw_frame(ax, np.eye(3), label="", alpha=0.25, linestyle=":")
     draw_frame(ax, R, label="b")
     scale = 0.5 / max(float(np.linalg.norm(w)), 1e-12)
-    ax.quiver(0, 0, 0, *(w * scale * 2.4), color=TURN_COLOUR, linewidth=2.5, arrow_length_ratio=0.1)
-    ax.text(*(w * scale * 2.6), "ω", color=TURN_COLOUR)
+    ax.quiver(0, 0, 0, *(w * scale * 2.6), color=TURN_COLOUR, linewidth=3.0, arrow_length_ratio=0.1)
+    ax.text(*(w * scale * 2.85), "ω", color=TURN_COLOUR, fontsize=13)
+    ax.view_init(elev=18, azim=-25)
     for k in range(3):
         tip = R[:, k]
         v = np.cross(w, tip) * scale
