@@ -298,3 +298,20 @@ def test_the_release_stamps_the_salt_into_the_identity_cell():
     assert "me(STUDENT_ID, salt='epfl-2031', pattern='\\\\d{6}')" in stamped.source
     namespace = {"me": lambda sid, salt, pattern: (salt, pattern), "STUDENT_ID": ""}
     exec(stamped.source.splitlines()[1], namespace)  # the stamped call is valid Python
+
+
+def test_every_released_notebook_carries_the_courses_salt():
+    """The committed release was made with the stamp (a student on a hub has no config)."""
+    import json
+    from pathlib import Path
+
+    from rotkit.grading.student import course_settings
+
+    root = Path(__file__).resolve().parents[1]
+    salt = course_settings(root)["salt"]
+    released = sorted((root / "notebooks").glob("*/*.ipynb"))
+    assert released
+    for path in released:
+        sources = ["".join(c["source"]) for c in json.loads(path.read_text())["cells"]]
+        stamped = [s for s in sources if f"me(STUDENT_ID, salt={salt!r}" in s]
+        assert len(stamped) == 1, f"{path.name}: no identity cell stamped with the course's salt"

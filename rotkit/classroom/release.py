@@ -16,6 +16,7 @@ import re
 
 from nbconvert.preprocessors import Preprocessor
 from nbgrader.converters import GenerateAssignment
+from traitlets import Bool
 from traitlets.config import Config
 
 from .settings import RotkitCourse
@@ -26,6 +27,8 @@ CALL = re.compile(r"^me\(STUDENT_ID\)\s*$", re.M)
 
 class StampCourse(Preprocessor):
     """Write the course's salt and id pattern (and language) into the ``me(STUDENT_ID)`` call."""
+
+    enabled = Bool(True)  # nbconvert's preprocessors are off unless enabled
 
     def preprocess_cell(self, cell, resources, index):
         if cell.cell_type == "code" and CALL.search(cell.source):
