@@ -7,9 +7,10 @@ a student does, and checks what the page shows:
 
 - solution: no error output; formulas typeset by MathJax; at least one figure; a slider
   that, moved with the keyboard, redraws its figure; every self-check line green;
-- release: the only errors are the graded cells' AssertionErrors; formulas typeset; an
-  answer typed in wrong on purpose (the inverse rotation) gets a red self-check line that
-  says so in words.
+- release: the student types their id first; the notebook then says whose numbers its
+  exercises use and shows the student's own statements; the only errors are the graded
+  cells' AssertionErrors; formulas typeset; an answer typed in wrong on purpose (the inverse
+  rotation of the student's own variant) gets a red self-check line that says so in words.
 
 A full-page screenshot of each is saved in artifacts/screenshots/ (git-ignored). Every wait
 is bounded and says what it waited for; the server is stopped, kernels included, even on
@@ -174,6 +175,13 @@ def _screenshot(student, pick_path: Path, kind: str) -> Path:
     return path
 
 
+def _type_id(student, path: Path) -> None:
+    """The student types their id into the identity cell (every course notebook has one)."""
+    index = course.identity_cell(course._read(course.ROOT / path))
+    assert index is not None, f"{path}: no identity cell (me(STUDENT_ID)) to type the id into"
+    student.type_student_id(index, course.STUDENT)
+
+
 def _cells_with(student, locator_css: str) -> list[int]:
     return student.page.evaluate(
         """([sel, css]) => Array.from(document.querySelectorAll(sel + ' .jp-Notebook .jp-Cell'))
@@ -188,6 +196,7 @@ def test_solution_notebook_in_the_browser(assignment, lab, student):
     start = time.monotonic()
     try:
         student.open(pick.solution.as_posix())
+        _type_id(student, pick.solution)
         ran_through = student.run_all()
         student.wait_rendered()
 
@@ -238,8 +247,15 @@ def test_released_notebook_answers_a_wrong_answer(assignment, lab, student):
     start = time.monotonic()
     try:
         student.open(pick.release.as_posix())
+        _type_id(student, pick.release)
         student.run_all()  # stops at the first graded cell: the answers are blank
         student.wait_rendered()
+        own = student.page.locator(f"{student.panel_selector()} .jp-RenderedMarkdown")
+        shown = " ".join(own.all_inner_texts())
+        assert f"drawn for {course.STUDENT}" in shown and "Your numbers" in shown, (
+            f"{pick.release}: after typing the id, the notebook does not say whose numbers "
+            "these are, or shows no statement with the student's own numbers"
+        )
 
         failing = _cells_with(student, STDERR)
         texts = student.error_outputs()

@@ -4,7 +4,9 @@ For each assignment (a folder of ``solutions/``): the first solution notebook th
 slider, and a released notebook with a self-check it can answer wrongly on purpose: the
 same notebook if it has one, else the first that does. The wrong answer is the expected
 answer inverted (the transposed matrix, the conjugate quaternion), written out as numbers
-the way a student types them; the self-check must then say so in words.
+the way a student types them; the self-check must then say so in words. The student first
+types their id (:data:`STUDENT`) into the identity cell, so the exercises show their own
+numbers, and the wrong answer is computed from that student's variant.
 """
 
 from __future__ import annotations
@@ -21,6 +23,9 @@ SLIDER = re.compile(r"\w*slider\(|ipywidgets|\binteract(ive)?\(", re.IGNORECASE)
 CHECK = re.compile(r"""\bcheck\(\s*["'](\w+)["']\s*,\s*([A-Za-z_]\w*)\s*\)""")
 # What the inverted answer must be called by the self-check (rotkit.grading's code).
 WRONG_CODE = "inverse"
+#: The id the browser's student types into the identity cell (the course's form: 6 digits).
+STUDENT = "271828"
+IDENTITY = re.compile(r"^me\(STUDENT_ID", re.M)
 
 
 @dataclass(frozen=True)
@@ -79,6 +84,21 @@ def _typed(values) -> str:
     return "[\n" + "".join(f"    {_numbers(row)},\n" for row in values) + "]"
 
 
+def _variant(exercise) -> dict:
+    """The parameters of :data:`STUDENT`'s variant, under the course's salt."""
+    from rotkit.grading.student import course_settings
+
+    return exercise.params_for(STUDENT, course_settings(ROOT).get("salt", "rotkit"))
+
+
+def identity_cell(nb) -> int | None:
+    """The index of the cell where the student types their id (``me(STUDENT_ID…)``)."""
+    return next(
+        (i for i, c in enumerate(nb.cells) if c.cell_type == "code" and IDENTITY.search(c.source)),
+        None,
+    )
+
+
 def wrong_answers(nb) -> list[WrongAnswer]:
     """The self-checks of ``nb`` that can be answered with an inverted matrix/quaternion."""
     import numpy as np
@@ -111,7 +131,7 @@ def wrong_answers(nb) -> list[WrongAnswer]:
         )
         if answer is None:
             continue
-        expected = np.asarray(exercise.expected_for(), dtype=float)
+        expected = np.asarray(exercise.expected_for(_variant(exercise)), dtype=float)
         if exercise.kind == "matrix":
             wrong, what = expected.T, "the transposed matrix"
         else:

@@ -321,6 +321,16 @@ class Student:
 
     # answering --------------------------------------------------------------------------
 
+    def type_student_id(self, index: int, student: str) -> None:
+        """Replace the first line of cell ``index`` (``STUDENT_ID = ""  # …``) by the
+        student's id, as a student does before running the notebook."""
+        editor = self.cell(index).locator(".cm-content")
+        editor.scroll_into_view_if_needed()
+        editor.click()
+        self.page.keyboard.press("Control+Home")
+        self.page.keyboard.press("Shift+End")
+        self.page.keyboard.insert_text(f'STUDENT_ID = "{student}"')
+
     def type_answer(self, index: int, text: str) -> None:
         """Click into the code of cell ``index``, go to its end, type ``text`` on a new line
         (inserted as typed text, without the editor's auto-indent or bracket closing)."""
