@@ -4,12 +4,18 @@ Usage (what :class:`rotkit.classroom.sandbox.SandboxKernelManager` runs)::
 
     python -I _launch.py '<json spec>' -- python -m ipykernel_launcher -f CONNECTION_FILE
 
-The spec gives ``uid``, ``gid``, ``workdir`` and the resource limits. The launcher copies the
+The spec gives ``uid``, ``gid``, ``workdir``, the resource limits and ``bwrap``, bubblewrap's
+command line (see :func:`rotkit.classroom.sandbox.bwrap_args`) or null. The launcher copies the
 connection file (0600, owned by the grader) into the private work directory, owned by the
-student user, sets the resource limits, drops every privilege (supplementary groups, gid,
-uid: irreversibly) and replaces itself by the kernel, keeping its pid so that the grader can
-interrupt and kill it. The kernel gets a minimal environment: nothing of the grader's (no
-database URL, no tokens) reaches it.
+student user. Without bwrap it then sets the resource limits, drops every privilege
+(supplementary groups, gid, uid: irreversibly) and replaces itself by the kernel, keeping its
+pid so that the grader can interrupt and kill it. With bwrap it replaces itself by bwrap, which
+runs this launcher again inside the sandbox (``"inner": true``), still as root but with only
+CAP_SETUID and CAP_SETGID, to set the limits, drop to the student user and exec the kernel
+there. SIGINT is ignored from then on in bwrap's own processes (an interrupt to the process
+group would kill them, and the kernel with them); the kernel sets its own handler while it
+runs a cell. The kernel gets a minimal environment: nothing of the grader's (no database URL,
+no tokens) reaches it.
 
 Standard library only, imported by nothing: it runs before any privilege is dropped.
 """
@@ -17,6 +23,7 @@ Standard library only, imported by nothing: it runs before any privilege is drop
 import json
 import os
 import resource
+import signal
 import sys
 
 KEEP_ENV = ("PATH", "LANG", "LC_ALL", "TZ", "JPY_PARENT_PID", "JPY_SESSION_NAME")
@@ -27,6 +34,29 @@ def main(argv):
     if argv[2] != "--":
         raise SystemExit("usage: _launch.py SPEC -- KERNEL_CMD...")
     cmd = list(argv[3:])
+    if spec.get("inner"):  # in the sandbox: the environment is ready
+        enter(spec, cmd, dict(os.environ))
+    cmd, env = prepare(spec, cmd)
+    if not spec.get("debug"):
+        # the kernel's own console chatter (not cell output, which travels over ZMQ)
+        null = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(null, 1)
+        os.dup2(null, 2)
+    bwrap = spec.get("bwrap")
+    if bwrap:
+        env.pop("JPY_PARENT_PID", None)  # its parent is bwrap's init (pid 1): not a death
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+        # what the inner launcher needs (its argv is visible to ps: no environment in it)
+        inner = {k: spec.get(k) for k in ("uid", "gid", "workdir", "limits")}
+        inner["inner"] = True
+        here = os.path.abspath(__file__)
+        argv = [*bwrap, "--", sys.executable, "-I", here, json.dumps(inner), "--", *cmd]
+        os.execve(bwrap[0], argv, env)
+    enter(spec, cmd, env)
+
+
+def prepare(spec, cmd):
+    """Outside the sandbox: the connection file and the environment of the kernel."""
     workdir = spec["workdir"]
     uid, gid = spec.get("uid"), spec.get("gid")
 
@@ -56,7 +86,12 @@ def main(argv):
     os.makedirs(env["TMPDIR"], exist_ok=True)
     if uid is not None:
         os.chown(env["TMPDIR"], uid, gid)
+    return cmd, env
 
+
+def enter(spec, cmd, env):
+    """Set the limits, drop to the student user, exec the kernel in its private directory."""
+    uid, gid = spec.get("uid"), spec.get("gid")
     limits = spec.get("limits", {})
     for name, value in limits.items():
         which = getattr(resource, name)
@@ -66,14 +101,9 @@ def main(argv):
         os.setgroups([])
         os.setgid(gid)
         os.setuid(uid)
-        if os.getuid() != uid or os.geteuid() != uid:
+        if os.getuid() != uid or os.geteuid() != uid or os.getgid() != gid or os.getgroups():
             raise SystemExit("could not drop privileges")
-    if not spec.get("debug"):
-        # the kernel's own console chatter (not cell output, which travels over ZMQ)
-        null = os.open(os.devnull, os.O_WRONLY)
-        os.dup2(null, 1)
-        os.dup2(null, 2)
-    os.chdir(workdir)
+    os.chdir(spec["workdir"])
     os.umask(0o077)
     os.execve(cmd[0], cmd, env)
 

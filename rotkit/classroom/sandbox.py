@@ -8,8 +8,18 @@ autograded and feedback folders, the gradebook, ``.git``, the config) are closed
 users before grading (:func:`lock_down`), and :func:`probe` checks, as the student user, that
 they are closed.
 
+As root, each kernel also runs under bubblewrap (``bwrap``, Debian's ``bubblewrap``, the sandbox
+Flatpak uses; :func:`bwrap_args`): its own network namespace with nothing but a loopback of its
+own (no address of this machine or any other can be reached; the grader talks to the kernel
+over Unix sockets in the private directory, jupyter_client's ``ipc`` transport), its own PID,
+IPC and UTS namespaces, and a filesystem that holds only ``/usr``, a few files of ``/etc``, the
+Python that runs it, the rotkit package, and its private directory. The course folder is not
+in it at all, so nothing of the instructor's is chmod-ed. As root without ``bwrap`` the grader
+refuses to start (:class:`SandboxUnavailable`) unless ``ROTKIT_WITHOUT_BWRAP=1`` asks for the
+weaker isolation of before (users only, course folders closed to others, network open).
+
 When the grader is not root it cannot change user: the kernels then run with the grader's own
-rights, in a private directory, and :func:`status` says so loudly.
+rights, in a private directory, without bubblewrap, and :func:`status` says so loudly.
 """
 
 from __future__ import annotations
@@ -54,6 +64,101 @@ KERNEL_ENV = {
 }
 
 
+#: Set to 1 to grade as root without bubblewrap (users only, network open, course chmod-ed).
+WITHOUT_BWRAP = "ROTKIT_WITHOUT_BWRAP"
+
+#: The files of /etc a kernel sees (what the dynamic linker, time zones, user names, fonts and
+#: MIME types need); the rest of /etc (configurations, credentials) is not there.
+ETC_FILES = (
+    "ld.so.cache", "ld.so.conf", "ld.so.conf.d", "localtime", "timezone", "passwd", "group",
+    "nsswitch.conf", "hosts", "protocols", "services", "mime.types", "fonts", "os-release",
+)  # fmt: skip
+
+#: Size of the kernel's own /tmp and /dev/shm (memory), in bytes.
+TMPFS_SIZE = 64 * 2**20
+
+
+class SandboxUnavailable(SystemExit):
+    """The grader runs as root but cannot sandbox the kernels (bwrap missing or failing)."""
+
+
+def bwrap_path(required: bool = True) -> str | None:
+    """The bubblewrap to run as root, or None when not root or asked not to. Missing as root:
+    :class:`SandboxUnavailable` (``required``) or None."""
+    if os.geteuid() != 0 or os.environ.get(WITHOUT_BWRAP) == "1":
+        return None
+    found = shutil.which("bwrap")
+    if found is None and required:
+        raise SandboxUnavailable(
+            "make grade runs as root but bubblewrap is not installed: student kernels would "
+            "reach the network and the gradebook. Install it (apt-get install bubblewrap), or "
+            f"set {WITHOUT_BWRAP}=1 to grade with the weaker isolation (sandbox users only)."
+        )
+    return found
+
+
+def visible_paths() -> list[str]:
+    """The directories a kernel sees read-only besides /usr: the prefixes of the Python that
+    runs it (the venv and its base Python) and the rotkit package (an editable install's
+    source folder: the package's own directory, not the repository around it)."""
+    import rotkit
+
+    paths = [sys.prefix, sys.exec_prefix, sys.base_prefix, sys.base_exec_prefix]
+    paths.append(os.path.dirname(os.path.realpath(rotkit.__file__)))
+    out = []
+    for p in paths:
+        out += [os.path.abspath(p), os.path.realpath(p)]
+    return list(dict.fromkeys(out))
+
+
+def _under(path: str, parent: str) -> bool:
+    return path == parent or path.startswith(parent.rstrip("/") + "/")
+
+
+def bwrap_args(bwrap: str, workdir: str) -> list[str]:
+    """bubblewrap's command line for one kernel (without the command to run in it).
+
+    Run by root, without a user namespace: the kernel's uid is the sandbox user's own, on this
+    machine as in the sandbox (``_launch.py`` drops to it inside, the only capabilities left to
+    it for that being CAP_SETUID and CAP_SETGID, lost with the drop; bwrap sets no_new_privs).
+    No ``--new-session``: the grader interrupts a cell by signalling the kernel's process group.
+    """
+    a = [
+        bwrap, "--unshare-net", "--unshare-pid", "--unshare-ipc", "--unshare-uts",
+        "--unshare-cgroup-try", "--hostname", "rotkit-kernel", "--die-with-parent",
+        "--cap-drop", "ALL", "--cap-add", "CAP_SETUID", "--cap-add", "CAP_SETGID",
+        "--ro-bind", "/usr", "/usr",
+    ]  # fmt: skip
+    for name in ("bin", "sbin", "lib", "lib32", "lib64", "libx32"):
+        p = "/" + name
+        if os.path.islink(p):
+            a += ["--symlink", os.readlink(p), p]
+        elif os.path.isdir(p):
+            a += ["--ro-bind", p, p]
+    a += ["--perms", "0755", "--dir", "/etc"]
+    for name in ETC_FILES:
+        if os.path.exists("/etc/" + name):
+            a += ["--ro-bind", "/etc/" + name, "/etc/" + name]
+    a += ["--dev", "/dev", "--proc", "/proc"]
+    for tmp in ("/tmp", "/dev/shm"):
+        a += ["--perms", "1777", "--size", str(TMPFS_SIZE), "--tmpfs", tmp]
+    covered = ["/usr"]  # host directories bound at their own path
+    made = {"/", "/etc", "/dev", "/proc", "/tmp"}
+    binds = [("--ro-bind", os.path.realpath(p), p) for p in visible_paths()]
+    binds.append(("--bind", workdir, workdir))
+    for how, src, dest in binds:
+        if how == "--ro-bind" and any(_under(dest, c) for c in covered):
+            continue  # visible already (a Python in /usr, a package inside the venv)
+        for parent in reversed(Path(dest).parents):
+            d = str(parent)
+            if d not in made and not any(_under(d, c) for c in covered):
+                a += ["--perms", "0755", "--dir", d]  # else made 0700, closed to the kernel
+                made.add(d)
+        a += [how, src, dest]
+        covered.append(dest)
+    return a
+
+
 @dataclass
 class Sandbox:
     """One worker slot's identity: who the kernel runs as and with which limits."""
@@ -62,6 +167,7 @@ class Sandbox:
     gid: int | None = None
     user: str | None = None
     limits: dict = field(default_factory=lambda: dict(DEFAULT_LIMITS))
+    bwrap: str | None = None  # the bubblewrap each kernel runs under (root only)
 
     @property
     def isolated(self) -> bool:
@@ -95,6 +201,7 @@ class Sandbox:
             "limits": self.limits if self.isolated else {},
             "env": KERNEL_ENV,
             "debug": bool(os.environ.get("ROTKIT_KERNEL_DEBUG")),
+            "bwrap": bwrap_args(self.bwrap, workdir) if self.isolated and self.bwrap else None,
         }
 
     def cleanup(self, workdir: str | None) -> None:
@@ -112,6 +219,11 @@ class SandboxKernelManager(AsyncKernelManager):
     extra_env = Dict({}, help="variables added to the kernel's environment (whose variant)")
 
     async def _async_pre_start_kernel(self, **kw):
+        spec = self.sandbox_spec
+        if spec and spec.get("bwrap"):
+            # no network in the sandbox: the channels are Unix sockets in its private directory
+            self.transport = "ipc"
+            self.ip = os.path.join(spec["workdir"], "kernel")
         if self.extra_env:
             kw["env"] = {**kw.get("env", os.environ), **self.extra_env}
         return await super()._async_pre_start_kernel(**kw)
@@ -224,7 +336,15 @@ def status() -> tuple[bool, str]:
             "the grader is not root: student kernels run with YOUR rights and can read the "
             "solutions and the gradebook. Grade as root (or in CI) for isolation."
         )
-    return True, "student kernels run as unprivileged users " + USER_PREFIX + "<k>"
+    if bwrap_path() is None:
+        return True, (
+            "student kernels run as unprivileged users " + USER_PREFIX + "<k>, WITHOUT "
+            f"bubblewrap ({WITHOUT_BWRAP}=1): they can reach the network"
+        )
+    return True, (
+        "student kernels run as unprivileged users " + USER_PREFIX + "<k>, each in a "
+        "bubblewrap sandbox without network"
+    )
 
 
 def sandboxes(n: int, isolate: bool = True) -> list[Sandbox]:
@@ -234,7 +354,10 @@ def sandboxes(n: int, isolate: bool = True) -> list[Sandbox]:
         if isolate:
             print(f"WARNING: {why}", file=sys.stderr)
         return [Sandbox() for _ in range(n)]
-    changed = make_reachable()
+    bwrap = bwrap_path()
+    if bwrap is None:
+        print(f"WARNING: {why}", file=sys.stderr)
+    changed = [] if bwrap else make_reachable()  # bwrap binds the Python in, as root
     if changed:
         print(
             "note: made traversable (o+x, not listable) for the sandbox users, so that they "
@@ -257,7 +380,7 @@ def sandboxes(n: int, isolate: bool = True) -> list[Sandbox]:
                 file=sys.stderr,
             )
             return [Sandbox() for _ in range(n)]
-        boxes.append(Sandbox(uid=uid, gid=gid, user=f"{USER_PREFIX}{k}"))
+        boxes.append(Sandbox(uid=uid, gid=gid, user=f"{USER_PREFIX}{k}", bwrap=bwrap))
     return boxes
 
 
@@ -280,33 +403,43 @@ def private_paths(coursedir) -> list[Path]:
 
 
 def lock_down(coursedir) -> list[Path]:
-    """Remove the "other" permission bits from the private paths (group bits are kept, for a
-    course shared by several instructors). Returns the paths that exist."""
+    """The private paths that exist, for :func:`probe` to check. Without bubblewrap (as root
+    with ``ROTKIT_WITHOUT_BWRAP=1``), also remove their "other" permission bits (group bits are
+    kept, for a course shared by several instructors); under bubblewrap the kernel does not see
+    the course at all, and nothing is changed."""
     done = []
+    chmod = bwrap_path(required=False) is None
     for p in private_paths(coursedir):
         if p.exists() or p.is_symlink():
             mode = stat.S_IMODE(p.lstat().st_mode)
-            if mode & 0o007:
+            if chmod and mode & 0o007:
                 os.chmod(p, mode & ~0o007)
             done.append(p)
     return done
 
 
+PROBE_OK = "rotkit-probe-ok"
+
+
 def probe(box: Sandbox, paths: list[Path]) -> list[str]:
-    """As the sandbox user, try to read each path; return the ones it could read."""
-    if not box.isolated or not paths:
+    """As the sandbox user, in the kernels' sandbox, try to read each path; return the ones it
+    could read. Raises :class:`SandboxUnavailable` if the sandbox does not start, or if it has a
+    network interface other than its loopback."""
+    if not box.isolated:
         return []
     code = (
-        "import os,sys\n"
+        "import os,socket,sys\n"
         "for p in sys.argv[1:]:\n"
         "    try:\n"
         "        os.listdir(p) if os.path.isdir(p) else open(p,'rb').read(1)\n"
         "        print(p)\n"
         "    except OSError:\n"
         "        pass\n"
+        "print('net', *sorted(n for _, n in socket.if_nameindex()))\n"
+        f"print({PROBE_OK!r}, os.getuid())\n"
     )
     workdir = box.make_workdir()
-    spec = box.spec(workdir)
+    spec = dict(box.spec(workdir), debug=True)  # keep its output
     try:
         out = subprocess.run(
             [sys.executable, "-I", LAUNCHER, json.dumps(spec), "--", sys.executable, "-I", "-c",
@@ -315,4 +448,13 @@ def probe(box: Sandbox, paths: list[Path]) -> list[str]:
         )  # fmt: skip
     finally:
         box.cleanup(workdir)
-    return [line for line in out.stdout.splitlines() if line]
+    lines = out.stdout.splitlines()
+    if f"{PROBE_OK} {box.uid}" not in lines:
+        raise SandboxUnavailable(
+            f"the student kernels' sandbox does not start ({' '.join(spec['bwrap'] or [])[:60]}"
+            f"...): {out.stderr.strip()[-800:]}"
+            + (f"\nSet {WITHOUT_BWRAP}=1 to grade without bubblewrap." if box.bwrap else "")
+        )
+    if box.bwrap and "net lo" not in lines:
+        raise SandboxUnavailable(f"the kernels' sandbox has a network: {lines}")
+    return [line for line in lines if line and not line.startswith(("net ", PROBE_OK))]
