@@ -24,6 +24,7 @@ rights, in a private directory, without bubblewrap, and :func:`status` says so l
 
 from __future__ import annotations
 
+import asyncio
 import json
 import os
 import pwd
@@ -115,13 +116,14 @@ def _under(path: str, parent: str) -> bool:
     return path == parent or path.startswith(parent.rstrip("/") + "/")
 
 
-def bwrap_args(bwrap: str, workdir: str) -> list[str]:
+def bwrap_args(bwrap: str, workdir: str, channels: str | None = None) -> list[str]:
     """bubblewrap's command line for one kernel (without the command to run in it).
 
     Run by root, without a user namespace: the kernel's uid is the sandbox user's own, on this
     machine as in the sandbox (``_launch.py`` drops to it inside, the only capabilities left to
     it for that being CAP_SETUID and CAP_SETGID, lost with the drop; bwrap sets no_new_privs).
     No ``--new-session``: the grader interrupts a cell by signalling the kernel's process group.
+    ``channels``: the directory of the kernel's Unix sockets (see :meth:`Sandbox.make_workdir`).
     """
     a = [
         bwrap, "--unshare-net", "--unshare-pid", "--unshare-ipc", "--unshare-uts",
@@ -145,7 +147,7 @@ def bwrap_args(bwrap: str, workdir: str) -> list[str]:
     covered = ["/usr"]  # host directories bound at their own path
     made = {"/", "/etc", "/dev", "/proc", "/tmp"}
     binds = [("--ro-bind", os.path.realpath(p), p) for p in visible_paths()]
-    binds.append(("--bind", workdir, workdir))
+    binds += [("--bind", d, d) for d in (workdir, channels) if d]
     for how, src, dest in binds:
         if how == "--ro-bind" and any(_under(dest, c) for c in covered):
             continue  # visible already (a Python in /usr, a package inside the venv)
@@ -168,6 +170,7 @@ class Sandbox:
     user: str | None = None
     limits: dict = field(default_factory=lambda: dict(DEFAULT_LIMITS))
     bwrap: str | None = None  # the bubblewrap each kernel runs under (root only)
+    channels: dict = field(default_factory=dict, repr=False)  # workdir -> its sockets' folder
 
     @property
     def isolated(self) -> bool:
@@ -191,6 +194,16 @@ class Sandbox:
                     os.chown(os.path.join(root, n), self.uid, self.gid)
             os.chown(workdir, self.uid, self.gid)
         os.chmod(workdir, 0o700)
+        if self.isolated and self.bwrap:
+            # the kernel's Unix sockets: a folder of root's, writable by the student's group
+            # until the kernel has bound them (SandboxKernelManager then seals it), so that the
+            # kernel cannot swap a socket for a symlink to another socket of this machine, which
+            # the grader, as root, would then connect to (the workdir cannot hold them: the
+            # kernel owns it and could rename anything in it)
+            channels = tempfile.mkdtemp(prefix="rotkit-channels-")
+            os.chown(channels, 0, self.gid)
+            os.chmod(channels, 0o770)
+            self.channels[workdir] = channels
         return workdir
 
     def spec(self, workdir: str) -> dict:
@@ -201,7 +214,10 @@ class Sandbox:
             "limits": self.limits if self.isolated else {},
             "env": KERNEL_ENV,
             "debug": bool(os.environ.get("ROTKIT_KERNEL_DEBUG")),
-            "bwrap": bwrap_args(self.bwrap, workdir) if self.isolated and self.bwrap else None,
+            "bwrap": bwrap_args(self.bwrap, workdir, self.channels.get(workdir))
+            if self.isolated and self.bwrap
+            else None,
+            "channels": self.channels.get(workdir),
         }
 
     def cleanup(self, workdir: str | None) -> None:
@@ -210,6 +226,9 @@ class Sandbox:
             kill_user_processes(self.uid)
         if workdir:
             shutil.rmtree(workdir, ignore_errors=True)
+            channels = self.channels.pop(workdir, None)
+            if channels:
+                shutil.rmtree(channels, ignore_errors=True)
 
 
 class SandboxKernelManager(AsyncKernelManager):
@@ -221,12 +240,30 @@ class SandboxKernelManager(AsyncKernelManager):
     async def _async_pre_start_kernel(self, **kw):
         spec = self.sandbox_spec
         if spec and spec.get("bwrap"):
-            # no network in the sandbox: the channels are Unix sockets in its private directory
+            # no network in the sandbox: the channels are Unix sockets, in a folder of root's
             self.transport = "ipc"
-            self.ip = os.path.join(spec["workdir"], "kernel")
+            self.ip = os.path.join(spec["channels"], "kernel")
         if self.extra_env:
             kw["env"] = {**kw.get("env", os.environ), **self.extra_env}
         return await super()._async_pre_start_kernel(**kw)
+
+    async def _async_post_start_kernel(self, **kw):
+        await super()._async_post_start_kernel(**kw)
+        spec = self.sandbox_spec
+        if spec and spec.get("bwrap"):
+            await self._seal(spec["channels"])
+
+    async def _seal(self, channels, timeout=120.0):
+        """Once the kernel has bound its sockets, close their folder to it (root's, 0750)."""
+        ports = (self.shell_port, self.iopub_port, self.stdin_port, self.control_port,
+                 self.hb_port)  # fmt: skip
+        paths = [f"{self.ip}-{port}" for port in ports]
+        deadline = time.monotonic() + timeout
+        while not all(os.path.exists(p) for p in paths):
+            if time.monotonic() > deadline or not await self._async_is_alive():
+                break  # the kernel will not come up: nbclient says so
+            await asyncio.sleep(0.02)
+        os.chmod(channels, 0o750)
 
     def format_kernel_cmd(self, extra_arguments=None):
         cmd = super().format_kernel_cmd(extra_arguments)
