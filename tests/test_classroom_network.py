@@ -24,7 +24,8 @@ import pytest
 sys.path.insert(0, str(Path(__file__).parent / "fixtures" / "classroom"))
 import classroom_helpers as h  # noqa: E402
 
-from rotkit.classroom import pipeline  # noqa: E402
+import rotkit  # noqa: E402
+from rotkit.classroom import pipeline, sandbox  # noqa: E402
 
 pytestmark = pytest.mark.filterwarnings("ignore::sqlalchemy.exc.SAWarning")
 
@@ -223,3 +224,26 @@ def test_honest_submissions_grade_as_before(graded):
     root, *_ = graded
     scores = h.read_grades(root / "grades.csv")
     assert scores == {"probe": 3, "right": 3, "half": 1, "wrong": 0}
+
+
+def test_root_without_bwrap_refuses_unless_asked(monkeypatch):
+    monkeypatch.setattr(sandbox.os, "geteuid", lambda: 0)
+    monkeypatch.setattr(sandbox.shutil, "which", lambda name: None)
+    monkeypatch.delenv(sandbox.WITHOUT_BWRAP, raising=False)
+    with pytest.raises(sandbox.SandboxUnavailable, match="apt-get install bubblewrap"):
+        sandbox.bwrap_path()
+    assert sandbox.bwrap_path(required=False) is None
+    monkeypatch.setenv(sandbox.WITHOUT_BWRAP, "1")
+    assert sandbox.bwrap_path() is None
+    assert "WITHOUT bubblewrap" in sandbox.status()[1]
+
+
+def test_sandbox_binds_rotkit_not_the_repository(tmp_path):
+    args = sandbox.bwrap_args("/usr/bin/bwrap", str(tmp_path / "work"), str(tmp_path / "ch"))
+    dests = [args[i + 2] for i, a in enumerate(args) if a in ("--bind", "--ro-bind")]
+    repo = Path(rotkit.__file__).resolve().parents[1]
+    assert str(repo) not in dests and "/" not in dests and "/root" not in dests
+    assert str(repo / "rotkit") in dests
+    assert "--unshare-net" in args and "--unshare-user" not in args  # the uid stays the user's
+    rw = [args[i + 2] for i, a in enumerate(args) if a == "--bind"]
+    assert rw == [str(tmp_path / "work"), str(tmp_path / "ch")]
