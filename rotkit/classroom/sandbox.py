@@ -1,22 +1,22 @@
-"""Where a student's code runs: an unprivileged user, a private directory, resource limits.
+"""Where a student's code runs: an unprivileged user, a sandbox without network, limits.
 
 When the grader runs as root (CI, a grading server), each worker slot ``k`` runs its kernels as
 its own system user ``rotkit-student-k`` (created on first use, no home, no login shell), so a
 student's code cannot read the instructor's files, signal the grader, or look at another
-student's kernel running beside it. The course's private paths (source notebooks, submissions,
-autograded and feedback folders, the gradebook, ``.git``, the config) are closed to "other"
-users before grading (:func:`lock_down`), and :func:`probe` checks, as the student user, that
-they are closed.
+student's kernel running beside it. Each kernel also runs under bubblewrap (``bwrap``, Debian's
+``bubblewrap``, the sandbox Flatpak uses; :func:`bwrap_args`): its own network namespace with
+nothing but a loopback of its own (no address of this machine or any other can be reached; the
+grader talks to the kernel over Unix sockets, jupyter_client's ``ipc`` transport, in a folder of
+root's sealed once the kernel has bound them), its own PID, IPC and UTS namespaces, and a
+filesystem that holds only ``/usr``, a few files of ``/etc``, the Python that runs it, the
+rotkit package, and its private directory. The course folder is not in it at all, so nothing
+of the instructor's is chmod-ed; :func:`probe` checks, as the student user in the sandbox, that
+the sandbox starts, has no network and reads none of the course's private paths.
 
-As root, each kernel also runs under bubblewrap (``bwrap``, Debian's ``bubblewrap``, the sandbox
-Flatpak uses; :func:`bwrap_args`): its own network namespace with nothing but a loopback of its
-own (no address of this machine or any other can be reached; the grader talks to the kernel
-over Unix sockets in the private directory, jupyter_client's ``ipc`` transport), its own PID,
-IPC and UTS namespaces, and a filesystem that holds only ``/usr``, a few files of ``/etc``, the
-Python that runs it, the rotkit package, and its private directory. The course folder is not
-in it at all, so nothing of the instructor's is chmod-ed. As root without ``bwrap`` the grader
-refuses to start (:class:`SandboxUnavailable`) unless ``ROTKIT_WITHOUT_BWRAP=1`` asks for the
-weaker isolation of before (users only, course folders closed to others, network open).
+As root without ``bwrap`` the grader refuses to start (:class:`SandboxUnavailable`) unless
+``ROTKIT_WITHOUT_BWRAP=1`` asks for the weaker isolation of before: users only, the network
+open, the course's private paths closed to "other" users (:func:`lock_down`) and the
+directories above the Python made traversable (:func:`make_reachable`).
 
 When the grader is not root it cannot change user: the kernels then run with the grader's own
 rights, in a private directory, without bubblewrap, and :func:`status` says so loudly.
