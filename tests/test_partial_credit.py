@@ -125,3 +125,20 @@ def test_a_cell_of_independent_parts_earns_the_parts_that_are_right():
         lambda e, p, **k: Feedback(False, "wrong", "No.").with_points(1),
     )
     assert utils.determine_grade(all_wrong) == (0, 3.0)
+
+
+def test_the_slides_formula_11_earns_three_quarters_of_ex_axis_angle():
+    """Equation (11) as printed works everywhere but near 180° (Limitations): its share."""
+    from rotkit.grading import catalog
+
+    def slide_11(R):
+        R = np.asarray(R)
+        theta = math.acos(max(-1.0, min(1.0, (np.trace(R) - 1) / 2)))
+        if theta < 1e-9:
+            return np.array([1.0, 0.0, 0.0]), 0.0
+        v = np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]])
+        return v / (2 * math.sin(theta)), theta
+
+    spec = catalog.get("ex_axis_angle").function
+    fb = check_function_data(spec, run_function(spec, slide_11)).with_points(2)
+    assert fb.points == pytest.approx(1.5) and "near 180°" in fb.message

@@ -955,6 +955,25 @@ def compare_axis_angle(output, args, diagnose: bool = True) -> Feedback:
     return check_axis_angle_data(output, axis, angle)
 
 
+def _angle_category(angle: float) -> str:
+    """Which kind of input a rotation by ``angle`` is, for partial credit."""
+    reduced = abs(math.remainder(float(angle), 2 * math.pi))
+    if reduced < 1e-6:
+        return "near 0"
+    if abs(reduced - math.pi) < 1e-6:
+        return "near π"
+    return "generic"
+
+
+#: Partial credit of the write-your-own (10) and (11): half for the generic inputs, a quarter
+#: for the angles near 0 and near 180° each, where the textbook formulas break.
+EDGE_WEIGHTS = {
+    "generic": (0.5, "generic inputs"),
+    "near 0": (0.25, "angles near 0"),
+    "near π": (0.25, "angles near 180° (see Limitations)"),
+}
+
+
 # --- The student's own Rodrigues formula (10) and matrix → axis/angle (11), robust at 0 and π --
 register(
     Exercise(
@@ -968,6 +987,8 @@ register(
             fresh=rodrigues_fresh,
             forbidden=("quat_to_matrix", "screw_to_transform"),
             signature="def rodrigues(axis, angle)",
+            category=lambda label, args: _angle_category(args[1]),
+            weights=EDGE_WEIGHTS,
         ),
         tools=numpy_only("the Rodrigues formula (10)"),
         points=2,
@@ -1048,6 +1069,8 @@ register(
             fresh=axis_angle_fresh,
             forbidden=("quat_from_matrix", "quat_to_axis_angle", "screw_from_transform"),
             signature="def axis_angle(R)",
+            category=lambda label, args: _angle_category(rk.axis_angle(np.array(args[0]))[1]),
+            weights=EDGE_WEIGHTS,
         ),
         tools=numpy_only("the conversion matrix → axis/angle (11)"),
         points=2,
