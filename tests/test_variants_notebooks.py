@@ -133,3 +133,19 @@ def test_no_output_above_an_answer_cell_shows_its_answer(path):
             if any(contains_run(numbers, form) for form in forms):
                 found.append(f"{exercise_id}: its answer is shown by cell {nb.cells[k].id!r}")
     assert not found, "; ".join(found)
+
+
+@pytest.mark.parametrize("path", SOLUTION_NOTEBOOKS, ids=ids(SOLUTION_NOTEBOOKS))
+def test_solutions_use_only_the_tools_their_exercises_allow(path):
+    """What the grader reads on a submission (the cells that made each answer) passes every
+    exercise's tools rule in the solutions, and the grader's own rule."""
+    import nbformat
+
+    nb = nbformat.read(path, as_version=4)
+    sources = [c.source if c.cell_type == "code" else "" for c in nb.cells]
+    refused = [
+        f"{exercise_id}: {feedback.message}"
+        for k, exercise_id in graded_exercises(nb)
+        if (feedback := catalog.get(exercise_id).forbidden(sources, k)) is not None
+    ]
+    assert not refused, "; ".join(refused)

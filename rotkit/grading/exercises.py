@@ -243,8 +243,11 @@ class Exercise:
     def forbidden(self, cells: list[str], current: int) -> Feedback | None:
         """The ``forbidden`` Feedback if the cells that made the answer checked in
         ``cells[current]`` use a tool this exercise does not allow, or the grader itself
-        (every exercise refuses that: :data:`rotkit.grading.tools.GRADER`); None otherwise."""
-        rules = [(GRADER, NOTEBOOK_API, _(GRADER_WHY))]
+        (every exercise refuses that: :data:`rotkit.grading.tools.GRADER`, beyond the
+        notebook's API and what ``tools.allow`` names, e.g. the question's own data); None
+        otherwise."""
+        given = self.tools.allow if self.tools is not None else NOTEBOOK_API
+        rules = [(GRADER, given, _(GRADER_WHY))]
         if self.tools is not None:
             rules.insert(0, (self.tools.forbid, self.tools.allow, self.tools.reason()))
         for forbid, allow, why in rules:

@@ -43,7 +43,7 @@ from rotkit.grading.functions import (
     edge_axes,
     random_axis,
 )
-from rotkit.grading.tools import ROTATION_LIBRARIES, Tools, numpy_only
+from rotkit.grading.tools import NOTEBOOK_API, ROTATION_LIBRARIES, Tools, numpy_only
 
 register = registry.registrar("rotations")
 
@@ -149,6 +149,12 @@ BY_REASONING = Tools(
     + ("rotkit.grading.catalog.get", "rotkit.grading.catalog.rotations.registry"),
     "Answer from the drawing and your own products of rk.rot_x / rk.rot_y / rk.rot_z, not "
     "from the grader's catalog.",
+    # the question's own data (the candidate frames, the four options), not its answer
+    allow=NOTEBOOK_API
+    + (
+        "rotkit.grading.catalog.rotations.predict_candidates",
+        "rotkit.grading.catalog.rotations.order_options",
+    ),
 )
 
 
