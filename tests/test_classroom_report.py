@@ -30,7 +30,7 @@ from rotkit.classroom import course, pipeline, report, submissions  # noqa: E402
 pytestmark = pytest.mark.filterwarnings("ignore::sqlalchemy.exc.SAWarning")
 
 TRANSPOSED_A = h.WRONG_A
-DEGREES_A = "R_a = rk.rot_y(90) @ rk.rot_z(90)"
+DEGREES_A = h.DEGREES_A
 CRASH = "import os, signal\nos.kill(os.getpid(), signal.SIGKILL)"
 
 

@@ -67,7 +67,7 @@ def bad_everywhere(axis, angle):
 def test_a_function_right_but_near_pi_earns_three_quarters_and_is_told_where():
     fb = check_function_data(SPEC, run_function(SPEC, bad_near_pi)).with_points(4)
     assert not fb.passed and fb.fraction == pytest.approx(0.75) and fb.points == pytest.approx(3)
-    assert fb.message.startswith("Correct everywhere except near 180°")
+    assert "Correct everywhere except near 180°" in fb.message
 
 
 def test_right_everywhere_earns_all_and_wrong_everywhere_nothing():

@@ -310,4 +310,4 @@ def test_tools_rule_refuses_the_shortcut_and_accepts_the_honest_answer(exercise_
     for shortcut in shortcuts:
         verdict = ex.forbidden([SETUP, shortcut, call], 2)
         assert verdict is not None and verdict.code == "forbidden", shortcut
-        assert not verdict.passed and ex.tools.why in verdict.message
+        assert not verdict.passed and ex.tools.reason() in verdict.message

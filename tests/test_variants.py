@@ -315,3 +315,27 @@ def test_every_released_notebook_carries_the_courses_salt():
         sources = ["".join(c["source"]) for c in json.loads(path.read_text())["cells"]]
         stamped = [s for s in sources if f"me(STUDENT_ID, salt={salt!r}" in s]
         assert len(stamped) == 1, f"{path.name}: no identity cell stamped with the course's salt"
+
+
+def test_only_the_statements_that_made_the_answer_count():
+    """A course cell that defines the units and also demonstrates rk.compose does not taint
+    an answer that uses the units; a function's own locals are not the cell's names."""
+    demo = "i, j = np.eye(3)[0], np.eye(3)[1]\nm = rk.compose\nprint(m(rk.rot_x(1)))"
+    answer = (
+        "def f(n):\n    x, y, z = n\n    return np.outer(n, n) * x\n"
+        "R_a = f(i + j)\nR_a = [v for v in R_a]"
+    )
+    assert TURNS.forbidden([SETUP, demo, answer, "check('test_variant_turns', R_a)"], 3) is None
+    tainted = "i = rk.compose(rk.rot_x(1))[0]"
+    cells = [SETUP, tainted, answer, "check('test_variant_turns', R_a)"]
+    assert TURNS.forbidden(cells, 3) is not None
+
+
+def test_a_change_in_place_is_traced_too():
+    cells = [
+        SETUP,
+        "R_a = np.eye(3)",
+        "R_a[:] = rk.compose(a, b)",
+        "check('test_variant_turns', R_a)",
+    ]
+    assert answer_cells(cells, 3, "test_variant_turns") == [1, 2]

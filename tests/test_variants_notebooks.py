@@ -20,6 +20,7 @@ RELEASED_NOTEBOOKS = notebooks(ROOT / "notebooks")
 SALT = course_settings(ROOT).get("salt", "rotkit")
 #: Students other than the notebook tests' default one (any ids of the course's form).
 STUDENTS = ("314159", "271828")
+MORE = ("141421", "173205", "223606", "244948")
 NUMBER = re.compile(r"[-+]?(?:\d+\.\d*|\.\d+|\d+)(?:[eE][-+]?\d+)?")
 
 
@@ -113,9 +114,13 @@ def test_solutions_hold_no_hard_coded_answer(path):
         ex = catalog.get(exercise_id)
         if ex.draw is None:
             continue
-        a, b = (ex.expected_for(ex.params_for(s, SALT)) for s in STUDENTS)
-        if ex.kind in ("matrix", "quaternion", "vector", "transform", "number"):
-            assert not np.allclose(flat(a), flat(b)), f"{exercise_id}: same answer for two ids"
+        if ex.kind not in ("matrix", "quaternion", "vector", "transform", "number"):
+            continue
+        # a few students: an exercise with a small space of variants may give two the same
+        answers = [flat(ex.expected_for(ex.params_for(s, SALT))) for s in (*STUDENTS, *MORE)]
+        assert any(not np.allclose(answers[0], other) for other in answers[1:]), (
+            f"{exercise_id}: the same answer for every student"
+        )
 
 
 @pytest.mark.parametrize("path", RELEASED_NOTEBOOKS, ids=ids(RELEASED_NOTEBOOKS))

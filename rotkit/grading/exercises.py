@@ -64,7 +64,8 @@ class Exercise:
     ``same_numbers_as``: the id of an exercise whose variant this one shares (3.2 b is 3.2 a's
     turns in the other order): the seed is drawn from that id, so with the same ``draw``
     the student's numbers are the same. For kind ``choice``, ``mistakes`` lists wrong sets
-    of names: ``(names, code, message)``.
+    of names: ``(names, code, message)``, and ``options["shuffled"]`` says the labels are
+    shuffled per student (then no answer is told ``other_variant``).
     """
 
     id: str
@@ -264,9 +265,9 @@ class Exercise:
         ``others``, ``(label, params)`` pairs of other variants (the lecture's numbers, other
         students'): then the code is ``other_variant``, and the answer still scores zero."""
         feedback = self.check_data(data, params)
-        # a choice's labels are shuffled per student: a wrong letter may be another
-        # variant's right one by chance, so it says nothing
-        if feedback.passed or self.kind in ("function", "choice"):
+        # a choice whose labels are shuffled per student (options["shuffled"]): a wrong letter
+        # may be another variant's right one by chance, so it says nothing
+        if feedback.passed or self.kind == "function" or self.options.get("shuffled"):
             return feedback
         for label, other in others:
             if other != params and self.check_data(data, other).passed:

@@ -252,7 +252,7 @@ def check_function_data(spec: FunctionSpec, data) -> Feedback:
     )
     fraction, summary = _partial(spec, expected_cases, {lbl for lbl, _f in failures})
     if summary:
-        text = f"{summary} {text}"
+        text = f"{text} {summary}"
     return Feedback(False, first.code, text, fraction=fraction)
 
 

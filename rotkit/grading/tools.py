@@ -212,6 +212,16 @@ def _matches(use: str, forbidden: str) -> bool:
     return callable(target) and _resolve(use) is target
 
 
+def _forbidden(tree, forbid, names, allow) -> set[str]:
+    found = set()
+    for use in _uses(tree, names):
+        if use.startswith("<"):
+            found.add(use)
+        elif any(_matches(use, f) for f in forbid) and not any(_matches(use, a) for a in allow):
+            found.add(use)
+    return found
+
+
 def forbidden_uses(source: str, forbid, context: str = "", allow=NOTEBOOK_API) -> list[str]:
     """The forbidden names ``source`` uses (sorted), resolving names with the imports of
     ``source`` and ``context``. Code built at run time counts as forbidden ("<exec>").
@@ -224,29 +234,68 @@ def forbidden_uses(source: str, forbid, context: str = "", allow=NOTEBOOK_API) -
         context_tree = ast.parse(context)
     except SyntaxError:
         context_tree = ast.Module(body=[], type_ignores=[])
-    names = _aliases([context_tree, tree])
-    found = set()
-    for use in _uses(tree, names):
-        if use.startswith("<"):
-            found.add(use)
-        elif any(_matches(use, f) for f in forbid) and not any(_matches(use, a) for a in allow):
-            found.add(use)
-    return sorted(found)
+    return sorted(_forbidden(tree, forbid, _aliases([context_tree, tree]), allow))
 
 
 def _bound(tree) -> set[str]:
-    """Names a cell binds other than by import (assignments, defs, loop targets…)."""
+    """Names a statement binds or changes other than by import (assignments, defs, loop
+    targets, ``x[i] = …`` and ``x.a = …`` change ``x``)."""
     out = set()
     for node in ast.walk(tree):
         if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef)):
             out.add(node.name)
         elif isinstance(node, ast.Name) and isinstance(node.ctx, ast.Store):
             out.add(node.id)
+        elif isinstance(node, (ast.Subscript, ast.Attribute)) and isinstance(node.ctx, ast.Store):
+            base = node.value
+            while isinstance(base, (ast.Subscript, ast.Attribute)):
+                base = base.value
+            if isinstance(base, ast.Name):
+                out.add(base.id)
     return out
 
 
-def _read(tree) -> set[str]:
-    return {n.id for n in ast.walk(tree) if isinstance(n, ast.Name) and isinstance(n.ctx, ast.Load)}
+def _stored(nodes) -> set[str]:
+    return {
+        n.id
+        for node in nodes
+        for n in ast.walk(node)
+        if isinstance(n, ast.Name) and isinstance(n.ctx, ast.Store)
+    }
+
+
+def _read(node) -> set[str]:
+    """The names ``node`` reads from outside itself: a function's (or lambda's, or
+    comprehension's) own arguments and locals are not reads of the cell's names."""
+    if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef, ast.Lambda)):
+        args = node.args
+        params = {a.arg for a in [*args.posonlyargs, *args.args, *args.kwonlyargs]}
+        params |= {a.arg for a in (args.vararg, args.kwarg) if a is not None}
+        body = node.body if isinstance(node.body, list) else [node.body]
+        declared = {
+            name
+            for stmt in body
+            for n in ast.walk(stmt)
+            if isinstance(n, (ast.Global, ast.Nonlocal))
+            for name in n.names
+        }
+        inner = set().union(*(_read(stmt) for stmt in body)) if body else set()
+        local = (params | _stored(body)) - declared
+        outer = [*args.defaults, *[d for d in args.kw_defaults if d is not None]]
+        outer += getattr(node, "decorator_list", [])
+        return (inner - local) | set().union(set(), *(_read(n) for n in outer))
+    if isinstance(node, (ast.ListComp, ast.SetComp, ast.DictComp, ast.GeneratorExp)):
+        targets = _stored([g.target for g in node.generators])
+        parts = [
+            getattr(node, "elt", None),
+            getattr(node, "key", None),
+            getattr(node, "value", None),
+        ]
+        parts += [x for g in node.generators for x in (g.iter, *g.ifs)]
+        return set().union(*(_read(x) for x in parts if x is not None)) - targets
+    if isinstance(node, ast.Name):
+        return {node.id} if isinstance(node.ctx, ast.Load) else set()
+    return set().union(set(), *(_read(child) for child in ast.iter_child_nodes(node)))
 
 
 def answer_names(call_source: str, functions=("check", "grade")) -> dict[str, set[str]]:
@@ -269,19 +318,27 @@ def answer_names(call_source: str, functions=("check", "grade")) -> dict[str, se
     return found
 
 
-def answer_cells(cells: list[str], current: int, exercise_id: str) -> list[int]:
-    """The indices of the cells that made the answer ``cells[current]`` checks: the latest
-    cell before it that binds each name of the answer, then, for every name such a cell
-    reads, the latest cell before it that binds that name, and so on (so ``R_a = R_a + 0``
-    after ``R_a = rk.compose(…)`` brings both in). Names bound only by imports end the chain."""
-    trees = []
-    for source in cells[:current]:
+def _statements(cells: list[str]) -> list[tuple[int, ast.stmt]]:
+    """Every top-level statement of the cells, in order, with its cell's index."""
+    out = []
+    for k, source in enumerate(cells):
         try:
-            trees.append(ast.parse(source))
+            out.extend((k, stmt) for stmt in ast.parse(source).body)
         except SyntaxError:
-            trees.append(None)
-    bound = [_bound(t) if t is not None else set() for t in trees]
-    wanted = [(n, current) for n in answer_names(cells[current]).get(exercise_id, set())]
+            continue
+    return out
+
+
+def answer_statements(cells: list[str], current: int, exercise_id: str):
+    """The statements that made the answer ``cells[current]`` checks: the latest statement
+    before it that binds each name of the answer, then, for every name such a statement
+    reads, the latest statement before it that binds that name, and so on (so ``R_a = R_a +
+    0`` after ``R_a = rk.compose(…)`` brings both in, while a statement of the same cell that
+    binds nothing the answer reads does not). Names bound only by imports end the chain.
+    A list of ``(cell index, statement)``."""
+    stmts = _statements(cells[:current])
+    bound = [_bound(stmt) for _, stmt in stmts]
+    wanted = [(n, len(stmts)) for n in answer_names(cells[current]).get(exercise_id, set())]
     found: set[int] = set()
     seen: set[tuple[str, int]] = set()
     while wanted:
@@ -289,22 +346,35 @@ def answer_cells(cells: list[str], current: int, exercise_id: str) -> list[int]:
         if (name, before) in seen:
             continue
         seen.add((name, before))
-        for k in range(before - 1, -1, -1):
-            if name in bound[k]:
-                if k not in found:
-                    found.add(k)
-                    wanted.extend((n, k + 1) for n in _read(trees[k]))
+        for position in range(before - 1, -1, -1):
+            if name in bound[position]:
+                if position not in found:
+                    found.add(position)
+                    wanted.extend((n, position) for n in _read(stmts[position][1]))
                 break
-    return sorted(found)
+    return [stmts[position] for position in sorted(found)]
+
+
+def answer_cells(cells: list[str], current: int, exercise_id: str) -> list[int]:
+    """The indices of the cells holding :func:`answer_statements`."""
+    return sorted({k for k, _ in answer_statements(cells, current, exercise_id)})
 
 
 def forbidden_in_answer(
     cells: list[str], current: int, exercise_id: str, forbid, allow=NOTEBOOK_API
 ) -> list[str]:
-    """The forbidden names used by the cells that made the answer checked in
-    ``cells[current]`` (:func:`answer_cells`), names resolved with every cell before it."""
-    context = "\n".join(c for c in cells[:current])
+    """The forbidden names used by the statements that made the answer checked in
+    ``cells[current]`` (:func:`answer_statements`), names resolved with the imports of
+    every cell before it."""
+    trees = []
+    for source in cells[:current]:
+        try:
+            trees.append(ast.parse(source))
+        except SyntaxError:
+            continue
+    names = _aliases(trees)
     found = set()
-    for k in answer_cells(cells, current, exercise_id):
-        found.update(forbidden_uses(cells[k], forbid, context, allow))
+    for _cell, stmt in answer_statements(cells, current, exercise_id):
+        module = ast.Module(body=[stmt], type_ignores=[])
+        found.update(_forbidden(module, forbid, names, allow))
     return sorted(found)

@@ -580,7 +580,7 @@ register(
         title="Exercice 3.3: predict the end frame of three turns about fixed axes",
         params=THREE_TURNS,
         expected=lambda **p: {_letter(p["labels"], "right")},
-        options={"choices": LETTERS},
+        options={"choices": LETTERS, "shuffled": True},
         draw=_draw_predict,
         mistakes=_predict_mistakes,
         statement=lambda **p: (
@@ -741,7 +741,7 @@ register(
         title="Rotation autour d'axes liés au corps: which orders give this matrix?",
         params={**ORDER_PARAMS, "M": _plain_matrix(order_matrix(**ORDER_PARAMS))},
         expected=lambda **p: _order_right(p),
-        options={"choices": LETTERS},
+        options={"choices": LETTERS, "shuffled": True},
         draw=lambda rng: (lambda d: {**d, "M": _plain_matrix(order_matrix(**d))})(_draw_order(rng)),
         mistakes=_order_mistakes,
         statement=_order_statement,
