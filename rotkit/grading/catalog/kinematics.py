@@ -410,6 +410,23 @@ def euler_fresh(rng: random.Random) -> list:
     return [rk.euler_to_matrix([psi, theta, phi], "ZYX").tolist()]
 
 
+def _lock_category(label, args) -> str:
+    """Partial credit of ``matrix_to_euler``: how close the pitch of R is to ±90° (for ZYX,
+    sin θ = −r31)."""
+    gap = 1.0 - abs(float(args[0][2][0]))
+    if gap < 1e-12:
+        return "at the lock"
+    return "near the lock" if gap < 1e-3 else "generic"
+
+
+#: Half for general matrices, a quarter each at gimbal lock exactly and near it.
+LOCK_WEIGHTS = {
+    "generic": (0.5, "general matrices"),
+    "at the lock": (0.25, "pitch exactly ±90° (gimbal lock)"),
+    "near the lock": (0.25, "pitch near ±90°"),
+}
+
+
 def compare_matrix_to_euler(output, args, diagnose: bool = True) -> Feedback:
     """Right if R_z(ψ) R_y(θ) R_x(φ) of the returned angles is R (within ATOL) and the pitch
     is in [−90°, 90°]; any split of the outer angles at the lock is right."""
@@ -468,6 +485,8 @@ register(
             fresh=euler_fresh,
             forbidden=("quat_from_matrix", "axis_angle", "so3_log"),
             signature="def matrix_to_euler(R)",
+            category=_lock_category,
+            weights=LOCK_WEIGHTS,
         ),
         tools=numpy_only("matrix → Euler angles"),
         points=3,
