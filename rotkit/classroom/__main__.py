@@ -164,9 +164,14 @@ def _export_lms(args) -> int:
         r = lms.moodle_worksheet(roster, a, lms.read_grades(cfg, a), to)
         graded = len(r["written"])
     else:
-        names = args.assignments or course.source_assignments(cd)
+        # by default the assignments graded so far: one not yet submitted gets no column
+        # (Canvas would offer to create it as a new assignment)
+        grades = {
+            a: lms.read_grades(cfg, a) for a in args.assignments or course.source_assignments(cd)
+        }
+        names = args.assignments or [a for a, g in grades.items() if g]
         to = args.to or str(Path(cd.root) / "canvas-grades.csv")
-        r = lms.canvas_csv(roster, {a: lms.read_grades(cfg, a) for a in names}, to)
+        r = lms.canvas_csv(roster, {a: grades[a] for a in names}, to)
         for a, col in r["columns"].items():
             print(f"{a} → Canvas column {col!r}")
         graded = len(roster.students) * len(names) - len(r["ungraded"])

@@ -309,9 +309,15 @@ def read_grades(cfg, assignment: str) -> dict[str, Grade]:
     """Per student, the assignment's score in the gradebook (nbgrader's ``Gradebook`` API)."""
     from . import course
 
+    from nbgrader.api import MissingEntry
+
     out = {}
     with course.gradebook(course.coursedir(cfg)) as gb:
-        for sub in gb.assignment_submissions(assignment):
+        try:
+            submissions = gb.assignment_submissions(assignment)
+        except MissingEntry:  # never graded in this gradebook: no grades yet
+            return out
+        for sub in submissions:
             out[sub.student_id] = Grade(
                 float(sub.score),
                 float(sub.max_score),
