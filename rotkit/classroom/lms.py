@@ -307,9 +307,9 @@ class Grade:
 
 def read_grades(cfg, assignment: str) -> dict[str, Grade]:
     """Per student, the assignment's score in the gradebook (nbgrader's ``Gradebook`` API)."""
-    from . import course
-
     from nbgrader.api import MissingEntry
+
+    from . import course
 
     out = {}
     with course.gradebook(course.coursedir(cfg)) as gb:
