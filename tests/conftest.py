@@ -1,5 +1,6 @@
 import os
 
+import pytest
 from hypothesis import settings
 
 os.environ.setdefault("MPLBACKEND", "Agg")
@@ -11,3 +12,15 @@ os.environ["ROTKIT_LANGUAGE"] = "en"
 # A failing example is printed with its reproduction blob.
 settings.register_profile("course", deadline=None, print_blob=True)
 settings.load_profile("course")
+
+
+@pytest.fixture
+def lecture_numbers():
+    """Run with the lecture's numbers, the worked example of the text (a preview, as an
+    instructor reading the course would): for the tests of the checks themselves;
+    tests/test_variants.py checks the students' own numbers."""
+    from rotkit.grading import student
+
+    student.preview()
+    yield
+    student.forget()

@@ -9,20 +9,13 @@ import pytest
 import sympy as sp
 
 import rotkit as rk
-from rotkit.grading import MIME, check, exercise, get, grade, ids, student, verdict
+from rotkit.grading import MIME, check, exercise, get, grade, ids, verdict
 from rotkit.grading.exercises import Exercise
 from rotkit.grading.payload import make_payload
 from rotkit.grading.registry import register
 
-
-@pytest.fixture(autouse=True)
-def lecture_numbers():
-    """These tests check the lecture's numbers, the worked example of the text: a preview,
-    as an instructor reading the course would run it (tests/test_variants.py checks the
-    students' own numbers)."""
-    student.preview()
-    yield
-    student.forget()
+# These tests check the lecture's numbers, the worked example of the text (tests/conftest.py).
+pytestmark = pytest.mark.usefixtures("lecture_numbers")
 
 
 R_32A = rk.rot_y(pi / 2) @ rk.rot_z(pi / 2)

@@ -14,21 +14,13 @@ from rotkit.grading import (
     deserialize_answer,
     get,
     serialize_answer,
-    student,
     verdict,
 )
 from rotkit.grading.functions import FRESH_COUNT, FRESH_LABEL
 from rotkit.grading.payload import make_payload
 
-
-@pytest.fixture(autouse=True)
-def lecture_numbers():
-    """These tests check the lecture's numbers, the worked example of the text: a preview,
-    as an instructor reading the course would run it (tests/test_variants.py checks the
-    students' own numbers)."""
-    student.preview()
-    yield
-    student.forget()
+# These tests check the lecture's numbers, the worked example of the text (tests/conftest.py).
+pytestmark = pytest.mark.usefixtures("lecture_numbers")
 
 
 R_32A = rk.rot_y(pi / 2) @ rk.rot_z(pi / 2)
