@@ -32,6 +32,7 @@ import numpy as np
 import sympy
 
 import rotkit as rk
+from rotkit._validate import TOL
 from rotkit.grading import registry, variants
 from rotkit.grading.checks import check_axis_angle_data, check_matrix_data
 from rotkit.grading.diagnose import ambiguous_mistakes, compose_factors, normalize_factors
@@ -964,9 +965,9 @@ def compare_axis_angle(output, args, diagnose: bool = True) -> Feedback:
 def _angle_category(angle: float) -> str:
     """Which kind of input a rotation by ``angle`` is, for partial credit."""
     reduced = abs(math.remainder(float(angle), 2 * math.pi))
-    if reduced < 1e-6:
+    if reduced < TOL:
         return "near 0"
-    if abs(reduced - math.pi) < 1e-6:
+    if abs(reduced - math.pi) < TOL:
         return "near π"
     return "generic"
 
