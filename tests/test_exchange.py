@@ -191,11 +191,14 @@ class Server:
 
 def _can_run_python(user: str) -> bool:
     entry = pwd.getpwnam(user)
-    result = subprocess.run(
-        [sys.executable, "-c", "import rotkit, nbgrader"],
-        user=entry.pw_uid, group=entry.pw_gid, extra_groups=[], capture_output=True,
-        cwd="/", env={"PATH": "/usr/bin:/bin", "HOME": "/"},
-    )  # fmt: skip
+    try:
+        result = subprocess.run(
+            [sys.executable, "-c", "import rotkit, nbgrader"],
+            user=entry.pw_uid, group=entry.pw_gid, extra_groups=[], capture_output=True,
+            cwd="/", env={"PATH": "/usr/bin:/bin", "HOME": "/"},
+        )  # fmt: skip
+    except PermissionError:  # a closed directory above the Python: exec itself is refused
+        return False
     return result.returncode == 0
 
 
