@@ -142,3 +142,30 @@ def test_the_slides_formula_11_earns_three_quarters_of_ex_axis_angle():
     spec = catalog.get("ex_axis_angle").function
     fb = check_function_data(spec, run_function(spec, slide_11)).with_points(2)
     assert fb.points == pytest.approx(1.5) and "near 180°" in fb.message
+
+
+def test_a_hamilton_product_that_normalises_earns_three_quarters():
+    from rotkit.grading import catalog
+
+    def normalising(m, l):
+        q = good_product(m, l)
+        return q / np.linalg.norm(q)
+
+    spec = catalog.get("ex_quat_multiply").function
+    assert check_function_data(spec, run_function(spec, good_product)).passed
+    fb = check_function_data(spec, run_function(spec, normalising)).with_points(2)
+    assert fb.points == pytest.approx(1.5) and "not of norm 1" in fb.message
+
+
+def good_product(m, l):
+    """(11g) written out with NumPy."""
+    m0, m1, m2, m3 = m
+    l0, l1, l2, l3 = l
+    return np.array(
+        [
+            m0 * l0 - m1 * l1 - m2 * l2 - m3 * l3,
+            m0 * l1 + m1 * l0 + m2 * l3 - m3 * l2,
+            m0 * l2 + m2 * l0 + m3 * l1 - m1 * l3,
+            m0 * l3 + m3 * l0 + m1 * l2 - m2 * l1,
+        ]
+    )

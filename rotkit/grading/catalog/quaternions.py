@@ -460,6 +460,24 @@ def quat_multiply_fresh(rng: random.Random) -> list:
     return [unit([rng.gauss(0.0, 1.0) for _ in range(4)]) for _ in range(2)]
 
 
+def _product_category(label, args) -> str:
+    """Partial credit of the Hamilton product: the units' table (11e), quaternions of norm
+    1, and quaternions of any norm (the product is bilinear: no normalising)."""
+    if all(np.count_nonzero(np.asarray(a)) == 1 for a in args):
+        return "units"
+    if all(abs(np.linalg.norm(a) - 1.0) <= 1e-9 for a in args):
+        return "unit quaternions"
+    return "any norm"
+
+
+#: Half for unit quaternions, a quarter for the units' table, a quarter for any norm.
+PRODUCT_WEIGHTS = {
+    "unit quaternions": (0.5, "unit quaternions"),
+    "units": (0.25, "the products of 1, i, j, k (11e)"),
+    "any norm": (0.25, "quaternions that are not of norm 1 (do not normalise)"),
+}
+
+
 def compare_quat_multiply(output, args, diagnose: bool = True) -> Feedback:
     q_m, q_l = args
     try:
@@ -493,6 +511,8 @@ register(
             compare=compare_quat_multiply,
             fresh=quat_multiply_fresh,
             signature="def quat_multiply(q_m, q_l)",
+            category=_product_category,
+            weights=PRODUCT_WEIGHTS,
         ),
         tools=numpy_only("the Hamilton product (11g)"),
         points=2,
