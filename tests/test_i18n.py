@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import ast
 import io
+import re
 import string
 import warnings
 from pathlib import Path
@@ -18,8 +19,11 @@ from babel.messages.pofile import read_po
 
 import rotkit as rk
 import rotkit.grading as grading
-from rotkit.grading import CODES, check_matrix, check_quaternion, i18n, student
+from rotkit.grading import CODES, check_matrix, check_quaternion, functions, i18n, student
+from rotkit.grading import catalog as catalog_modules
 from rotkit.grading.catalog import get
+from rotkit.grading.exercises import to_numbers
+from rotkit.grading.i18n import _
 from rotkit.grading.payload import make_payload
 from rotkit.grading.verdict import verdict
 
@@ -147,15 +151,16 @@ def test_the_pot_holds_every_message_of_the_code(tmp_path):
 
 
 def test_no_message_is_left_unwrapped():
-    """The message of every fail(), Invalid() and ok() of rotkit.grading (its catalog aside,
-    for now) goes through _(), and no _() is given an f-string (its id would not be constant)."""
+    """The message of every fail(), Invalid() and ok() of rotkit.grading (its catalog
+    included) goes through _(), and no _() or N_() is given an f-string (its id would not be
+    constant)."""
     found = []
-    for path in sorted(GRADING.glob("*.py")):
+    for path in sorted(GRADING.glob("*.py")) + sorted(GRADING.glob("catalog/*.py")):
         for node in ast.walk(ast.parse(path.read_text())):
             if not isinstance(node, ast.Call):
                 continue
             name = getattr(node.func, "id", getattr(node.func, "attr", ""))
-            if name == "_" and node.args and isinstance(node.args[0], ast.JoinedStr):
+            if name in ("_", "N_") and node.args and isinstance(node.args[0], ast.JoinedStr):
                 found.append(f"{path.name}:{node.lineno} _(f-string)")
             position = {"fail": 1, "Invalid": 1, "ok": 0}.get(name)
             if position is None or len(node.args) <= position:
@@ -305,3 +310,240 @@ def test_the_release_stamps_the_language_when_it_is_not_english():
     assert RotkitCourse().language == "en"
     with pytest.raises(TraitError):
         RotkitCourse(config=Config({"RotkitCourse": {"language": "de"}}))
+
+
+# --- the catalog's texts: statements, known mistakes, tools, case labels, partial credit ---------
+
+#: Students whose variants are rendered, beside the lecture's numbers (None).
+VARIANT_STUDENTS = (None, "s1", "123456", "zz-9", "alice")
+#: Case labels that are pure math, the same in every language (handled explicitly).
+MATH_LABELS = {"1·q", "i·j", "j·i", "k·k", "j·k", "q·q*"}
+
+
+def _placeholder_names() -> set[str]:
+    """Every replacement field name of the messages of the .pot ({angle}, {turns}, …)."""
+    names = set()
+    for m in _catalog(POT):
+        for text in m.id if isinstance(m.id, tuple) else (m.id,):
+            names.update(f for f in _fields(text) if f.isidentifier())
+    return names
+
+
+PLACEHOLDERS = re.compile(
+    r"\{(" + "|".join(sorted(_placeholder_names(), key=len, reverse=True)) + r")\}"
+)
+
+
+#: English words that no French text has: one left outside code (`…`) and math ($…$) in a
+#: French rendering is a fragment that was not translated (a text made of translated and
+#: untranslated parts differs from its English rendering, so comparing is not enough).
+ENGLISH_WORDS = re.compile(
+    r"\b(the|about|then|with|of|is|are|from|give|which|this|that|not|turned|frame|frames|"
+    r"near|random|beyond|past|by|for|in|to|each|your|and|it|its|turn|turns|fixed|body|new|"
+    r"axes of|exercise|matrix|answer|where|yaw|pitch|roll|generic|general|unit|inputs)\b",
+    re.IGNORECASE,
+)
+CODE_OR_MATH = re.compile(r"`[^`]*`|\$[^$]*\$|\w+(?:\.\w+)+")  # and dotted names: sp.Matrix
+
+
+def _english_left(text: str) -> list[str]:
+    return ENGLISH_WORDS.findall(CODE_OR_MATH.sub(" ", text))
+
+
+def _every_exercise():
+    catalog_modules.load()
+    for assignment in catalog_modules.MODULES:
+        for exercise_id in catalog_modules.assignment_ids(assignment):
+            yield get(exercise_id)
+
+
+def _answer_data(exercise, wrong):
+    if exercise.kind == "choice":
+        return sorted(wrong)
+    return to_numbers(wrong)
+
+
+def _rendered(exercise, params) -> dict[str, str]:
+    """What the student reads of this variant, in the current language: title, statement,
+    the tools rule, each known mistake (its message, and the feedback it gets when answered),
+    a wrong row of a vector's, the labels of a function exercise's inputs and its categories."""
+    out = {"title": exercise.shown_title(), "statement": exercise.statement_for(params)}
+    if exercise.tools is not None:
+        out["tools"] = exercise.tools.reason()
+    if exercise.mistakes is not None:
+        for k, (wrong, code, message) in enumerate(exercise.mistakes(**params)):
+            out[f"mistake {k} ({code})"] = _(message)
+            feedback = exercise.check_data(_answer_data(exercise, wrong), params)
+            if not feedback.passed:  # (the lecture's numbers may make a mistake right)
+                out[f"feedback {k} ({code})"] = feedback.message
+    rows = exercise.options.get("rows")
+    if rows:
+        wrong = np.array(to_numbers(exercise.expected_for(params)), dtype=float)
+        wrong[0] += 0.5
+        out["wrong row"] = exercise.check_data(wrong.tolist(), params).message
+    spec = exercise.function
+    if spec is not None:
+        for label, _args in spec.cases():
+            out[f"label {label}"] = functions._shown(spec, label)
+        for name, (_share, shown) in (spec.weights or {}).items():
+            out[f"category {name}"] = _(shown)
+    return out
+
+
+def test_every_text_of_the_catalog_is_rendered_in_french():
+    """For every exercise of every assignment and several students' variants, every text the
+    student reads exists in French: it differs from its English rendering (a string left
+    unwrapped, or unmarked, renders the same) and has all its placeholders filled in."""
+    checked, same, partly, unfilled = 0, [], [], []
+    for exercise in _every_exercise():
+        for who in VARIANT_STUDENTS:
+            params = exercise.params_for(who)
+            with i18n.using("en"):
+                english = _rendered(exercise, params)
+            with i18n.using("fr"):
+                french = _rendered(exercise, params)
+            assert english.keys() == french.keys()
+            for what, text in english.items():
+                checked += 1
+                where = f"{exercise.id} [{who}] {what}"
+                if what.startswith("label ") and text in MATH_LABELS:
+                    assert french[what] == text, where  # pure math: the same in French
+                elif french[what] == text:
+                    same.append(f"{where}: {text[:80]!r}")
+                elif _english_left(french[what]):
+                    partly.append(f"{where}: {_english_left(french[what])} in {french[what]!r}")
+                for shown in (text, french[what]):
+                    if PLACEHOLDERS.search(shown):
+                        unfilled.append(f"{where}: {shown[:80]!r}")
+    assert not same, f"{len(same)} texts are not translated: {same[:20]}"
+    assert not partly, f"{len(partly)} texts are partly English: {partly[:20]}"
+    assert not unfilled, f"placeholders left in {unfilled[:20]}"
+    assert checked > 2500
+
+
+def test_the_english_rendering_of_the_catalog_is_the_default():
+    """Without a choice the catalog's texts are English (conftest pins ROTKIT_LANGUAGE=en)."""
+    exercise = get("ex3_2a")
+    assert exercise.statement_for().startswith("a) a rotation by 90° about $z$, then by 90°")
+    assert exercise.shown_title() == exercise.title == "Exercice 3.2 a): two turns about fixed axes"
+
+
+def test_a_constant_marked_at_import_is_translated_when_it_is_shown():
+    """The catalog's messages are made at import time (N_): the language chosen afterwards,
+    in the same process, is the one the student reads."""
+    import sys
+
+    from rotkit.grading.catalog import quaternions
+
+    assert "rotkit.grading.catalog.quaternions" in sys.modules  # imported before the switch
+    assert quaternions._ROTATE_MISTAKES["wrong"].startswith("The second factor is Q again")
+    exercise = get("ex_quat_rotate_vector")
+    q, v = exercise.params["q"], exercise.params["v"]
+    wrong = quaternions._sandwich(np.array(q), np.array(v), np.array(q))  # Q {0, v} Q
+    assert exercise.check_data(wrong.tolist()).message.startswith("The second factor is Q again")
+    grading.language("fr")
+    feedback = exercise.check_data(wrong.tolist())
+    assert feedback.code == "wrong"
+    assert feedback.message == (
+        "Le second facteur est encore Q\u00a0: ce doit être le conjugué Q* = {λ0, −λ}."
+    )
+    assert exercise.statement_for().startswith("$Q = (0.5,\\ 0.5,\\ 0.5,\\ 0.5)$ (scalaire en")
+    title = "**Le vecteur Q {0, v} Q* (deux produits (11g))**"
+    assert grading.statement("ex_quat_rotate_vector").text.startswith(title)
+    assert "scalar" not in exercise.tools.reason() and "produits" in exercise.tools.reason()
+    grading.language("en")
+    assert exercise.check_data(wrong.tolist()).message.startswith("The second factor is Q again")
+
+
+def test_the_cached_diagnosis_of_a_catalog_follows_the_language():
+    """kinematics caches its factor mistakes: the cache is per language."""
+    exercise = get("ex_euler_zyx")
+    wrong, code, _message = exercise.mistakes(**exercise.params)[0]
+    data = to_numbers(wrong)
+    with i18n.using("en"):
+        english = exercise.check_data(data).message
+    with i18n.using("fr"):
+        french = exercise.check_data(data).message
+    assert code == "wrong_order" and "wrong order" in english
+    assert "mauvais ordre" in french
+
+
+def _rodrigues_wrong_near_pi(axis, angle):
+    n = axis / np.linalg.norm(axis)
+    K = np.array([[0.0, -n[2], n[1]], [n[2], 0.0, -n[0]], [-n[1], n[0], 0.0]])
+    R = np.eye(3) + np.sin(angle) * K + (1 - np.cos(angle)) * K @ K
+    near_pi = abs(abs(np.remainder(angle + np.pi, 2 * np.pi) - np.pi) - np.pi) < 1e-6
+    return R + 1.0 if near_pi else R
+
+
+def _product_normalised(q_m, q_l):
+    a, b = q_m[0], q_l[0]
+    u, v = np.asarray(q_m[1:]), np.asarray(q_l[1:])
+    q = np.concatenate([[a * b - u @ v], a * v + b * u + np.cross(u, v)])
+    return q / np.linalg.norm(q)
+
+
+@pytest.mark.parametrize(
+    ("exercise_id", "function", "english", "french"),
+    [
+        (
+            "ex_rodrigues",
+            _rodrigues_wrong_near_pi,
+            "Correct everywhere except angles near 180° (see Limitations) (75% of the points).",
+            "Juste partout sauf les angles proches de 180° (voir Limitations) (75% des points).",
+        ),
+        (
+            "ex_quat_multiply",
+            _product_normalised,
+            "Correct everywhere except quaternions that are not of norm 1 (do not normalise)",
+            "Juste partout sauf les quaternions qui ne sont pas de norme 1 (ne normez pas)",
+        ),
+    ],
+)
+def test_partial_credit_feedback_reads_in_french(exercise_id, function, english, french):
+    exercise = get(exercise_id)
+    data = exercise.serialize(function)
+    with i18n.using("en"):
+        in_english = exercise.check_data(data)
+    with i18n.using("fr"):
+        in_french = exercise.check_data(data)
+    assert in_english.fraction == in_french.fraction == 0.75
+    assert english in in_english.message and french in in_french.message
+    assert in_french.message.startswith("Faux sur ") and "For " not in in_french.message
+
+
+def test_the_comparisons_of_the_function_exercises_read_in_french():
+    """The messages made by the catalog's own comparisons (ok/fail in compare_…)."""
+    from rotkit.grading.catalog import kinematics, quaternions
+
+    q_m, q_l = rk.quat_from_axis_angle([1, 2, 3], 0.7), rk.quat_from_axis_angle([0, 1, 1], 2.0)
+    product = rk.quat_multiply(q_m, q_l)
+    R = rk.euler_to_matrix([0.5, 0.3, 0.2])
+    at_lock = kinematics._locked_matrix(0.7, np.pi / 2, 0.0)
+    outputs = [
+        (quaternions.compare_quat_multiply, product, [q_m, q_l]),
+        (quaternions.compare_quat_multiply, rk.quat_multiply(q_l, q_m), [q_m, q_l]),
+        (quaternions.compare_quat_multiply, rk.quat_conjugate(product), [q_m, q_l]),
+        (quaternions.compare_quat_multiply, -product, [q_m, q_l]),
+        (quaternions.compare_quat_multiply, [1.0, 0.0, 0.0, 0.0], [q_m, q_l]),
+        (kinematics.compare_matrix_to_euler, [0.5, 0.3, 0.2], [R]),
+        (kinematics.compare_matrix_to_euler, [0.5 + np.pi, np.pi - 0.3, 0.2 + np.pi], [R]),
+        (kinematics.compare_matrix_to_euler, np.degrees([0.5, 0.3, 0.2]), [R]),
+        (kinematics.compare_matrix_to_euler, [0.2, 0.3, 0.5], [R]),
+        (kinematics.compare_matrix_to_euler, rk.matrix_to_euler(R, "zyx"), [R]),
+        (kinematics.compare_matrix_to_euler, [0.1, 0.2, 0.3], [at_lock]),
+        (kinematics.compare_matrix_to_euler, [0.1, 0.2, 0.3], [R]),
+    ]
+    codes = []
+    for compare, output, args in outputs:
+        output = np.asarray(output, dtype=float).tolist()
+        with i18n.using("en"):
+            english = compare(output, args)
+        with i18n.using("fr"):
+            french = compare(output, args)
+        assert english.code == french.code
+        assert english.message != french.message, english.message
+        codes.append(english.code)
+        with i18n.using("fr"):
+            assert not compare(output, args, diagnose=False).message.startswith("Not ")
+    assert codes.count("ok") == 2 and "degrees" in codes and "wrong_order" in codes

@@ -54,11 +54,16 @@ class Exercise:
     ``function``: for kind ``function``, a :class:`rotkit.grading.functions.FunctionSpec`;
     ``mistakes(**params)``: known wrong answers specific to this exercise, a list of
     ``(wrong_answer, code, message)``: an answer that fails the generic check and equals one
-    of them (entries within ``atol``; ±q for a quaternion) gets that code and message. For
+    of them (entries within ``atol``; ±q for a quaternion) gets that code and message (the
+    message is translated when it is shown, ``_(message)``: a constant is marked with ``N_``,
+    one with numbers is made with ``_("… {x} …").format(x=…)`` when ``mistakes`` is called). For
     kind ``vector``, ``options["rows"]`` names the rows of the expected array, and an answer
     of the right shape matching no known mistake is told which rows are wrong.
     ``statement(**params)``: the exercise as the student reads it, with their numbers
-    (Markdown with ``$…$`` LaTeX), e.g. "a rotation by 35° about z, then by −70° about y".
+    (Markdown with ``$…$`` LaTeX), e.g. "a rotation by 35° about z, then by −70° about y",
+    made in the current language when it is called (``_("… {angle} …").format(…)``).
+    ``title``: marked with ``N_``, shown translated (:meth:`shown_title`); the data (reports)
+    keep the English.
     ``tools``: a :class:`rotkit.grading.tools.Tools`, what the answer may not use (checked
     on the answer's source by the self-check and by the grader: :meth:`forbidden`).
     ``same_numbers_as``: the id of an exercise whose variant this one shares (3.2 b is 3.2 a's
@@ -138,8 +143,12 @@ class Exercise:
     def statement_for(self, params=None) -> str:
         """The student's statement (Markdown), or the title when there is no template."""
         if self.statement is None:
-            return self.title
+            return _(self.title)
         return self.statement(**self._resolve(params))
+
+    def shown_title(self) -> str:
+        """The title in the current language."""
+        return _(self.title)
 
     def _resolve(self, params) -> dict[str, Any]:
         merged = dict(self.params)
@@ -213,7 +222,7 @@ class Exercise:
             if wrong.shape == answer.shape and any(
                 np.all(np.abs(answer - s * wrong) <= atol) for s in signs
             ):
-                return fail(code, message)
+                return fail(code, _(message))
         if rows and self.kind == "vector" and expected.ndim == 2:
             bad = [
                 name
@@ -234,7 +243,7 @@ class Exercise:
         got = {normalize_choice(x) for x in data}
         for names, code, message in self.mistakes(**self._resolve(params)):
             if got == {normalize_choice(n) for n in names}:
-                return fail(code, message)
+                return fail(code, _(message))
         return None
 
     def check(self, answer, params=None) -> Feedback:

@@ -38,7 +38,7 @@ import numpy as np
 import rotkit as rk
 from rotkit.grading.coerce import Invalid, is_invalid, raise_if_invalid
 from rotkit.grading.feedback import Feedback, fail, ok
-from rotkit.grading.i18n import _, join_and, translations
+from rotkit.grading.i18n import N_, _, join_and, translations
 from rotkit.grading.reading import NO_ANSWER, to_plain
 
 #: Most characters of an exception message kept in the record.
@@ -65,7 +65,10 @@ class FunctionSpec:
     ``category(label, args)``: the kind of input a case is (a key of ``weights``), for
     partial credit: a category earns its share of the points when every case in it is
     right; ``weights``: category → ``(share, "near 180°")``, the shares summing to 1
-    (no ``category``: all or nothing).
+    (no ``category``: all or nothing), the name marked with ``N_`` (shown translated);
+    ``shown(label)``: a case's label as the student reads it, in the current language, or
+    None for :func:`shown_label`'s (the labels themselves are data, compared by the trusted
+    side, and stay English).
     """
 
     reference: str
@@ -76,6 +79,7 @@ class FunctionSpec:
     fresh: Callable[[random.Random], list] | None = None
     category: Callable[[str, list], str] | None = None
     weights: dict | None = None
+    shown: Callable[[str], str | None] | None = None
 
     def __post_init__(self):
         if (self.category is None) != (self.weights is None):
@@ -244,11 +248,11 @@ def check_function_data(spec: FunctionSpec, data) -> Feedback:
     if not failures:
         return ok(_("Correct on all {total} inputs, edge cases included.").format(total=total))
     label, first = failures[0]
-    where = "; ".join(shown_label(lbl) for lbl, _f in failures[:4])
+    where = "; ".join(_shown(spec, lbl) for lbl, _f in failures[:4])
     where += "; ..." if len(failures) > 4 else ""
     message = first.message[0].lower() + first.message[1:]
     text = _("Wrong on {count} of {total} inputs ({where}). For {label}: {message}").format(
-        count=len(failures), total=total, where=where, label=shown_label(label), message=message
+        count=len(failures), total=total, where=where, label=_shown(spec, label), message=message
     )
     fraction, summary = _partial(spec, expected_cases, {lbl for lbl, _f in failures})
     if summary:
@@ -315,6 +319,21 @@ def shown_label(label: str) -> str:
     return _(label) if isinstance(label, str) else str(label)
 
 
+def _shown(spec: FunctionSpec, label) -> str:
+    """A case's label as the student reads it: the exercise's own rendering, else
+    :func:`shown_label`'s."""
+    text = spec.shown(label) if spec.shown is not None and isinstance(label, str) else None
+    return shown_label(label) if text is None else text
+
+
+def shown_part(label: str) -> str:
+    """An angle's or an axis's label of :data:`EDGE_ANGLES` and :func:`edge_axes` in the
+    current language (their labels are data: the cases' labels are made of them)."""
+    if label.startswith("random axis ") and label[len("random axis ") :].isdigit():
+        return _("random axis {k}").format(k=label[len("random axis ") :])
+    return _(label)
+
+
 def _returned_none(record) -> bool:
     """The function returned None (the record's message is the placeholder's, in whatever
     language the kernel spoke)."""
@@ -343,7 +362,7 @@ EDGE_ANGLES = [
     ("π − 1e-12", math.pi - 1e-12),
     ("π", math.pi),
     ("−π/4", -math.pi / 4),
-    ("4 (beyond π)", 4.0),
+    (N_("4 (beyond π)"), 4.0),
 ]
 
 
@@ -355,8 +374,9 @@ def edge_axes() -> list[tuple[str, list[float]]]:
         ("y", [0.0, 1.0, 0.0]),
         ("z", [0.0, 0.0, 1.0]),
         ("(1, 1, 1)/√3", unit([1, 1, 1])),
-        ("an axis 1e-9 from z", unit([1e-9, -1e-9, 1.0])),
+        (N_("an axis 1e-9 from z"), unit([1e-9, -1e-9, 1.0])),
     ]
+    # "random axis 1", "random axis 2": shown translated by shown_part
     axes += [(f"random axis {k + 1}", unit(rng.normal(size=3))) for k in range(2)]
     return axes
 

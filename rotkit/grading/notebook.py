@@ -100,16 +100,16 @@ def statement(exercise_id: str) -> Statement:
     ex = get(exercise_id)
     values, problem = _params_or_problem(ex)
     if problem is not None:
-        return Statement(f"**{ex.title}**: *{problem.message}*")
+        return Statement(f"**{ex.shown_title()}**: *{problem.message}*")
     if ex.draw is not None and _student.current().lecture:
         return Statement(
             _("**The lecture's numbers** ({title}): {statement}").format(
-                title=ex.title, statement=ex.statement_for(values)
+                title=ex.shown_title(), statement=ex.statement_for(values)
             )
         )
     return Statement(
         _("**Your numbers** ({title}): {statement}").format(
-            title=ex.title, statement=ex.statement_for(values)
+            title=ex.shown_title(), statement=ex.statement_for(values)
         )
     )
 
@@ -235,7 +235,7 @@ class Practice:
 
     def _repr_markdown_(self) -> str:
         return _("**Practice variant** ({title}, not graded): {statement}").format(
-            title=self.exercise.title, statement=self.exercise.statement_for(self.params)
+            title=self.exercise.shown_title(), statement=self.exercise.statement_for(self.params)
         )
 
 

@@ -28,6 +28,7 @@ from rotkit.grading.diagnose import compose_factors, factor_candidates, normaliz
 from rotkit.grading.exercises import Exercise
 from rotkit.grading.feedback import Feedback, fail, ok
 from rotkit.grading.functions import FunctionSpec
+from rotkit.grading.i18n import N_, _, current
 from rotkit.grading.tools import Tools, numpy_only
 
 register = registry.registrar("kinematics")
@@ -70,11 +71,11 @@ def _omega(rng: random.Random, low: float = 0.3, high: float = 2.0) -> tuple:
             return w
 
 
-_FRAME_BODY = (
+_FRAME_BODY = N_(
     "This is ω in the body frame (axes liés au corps), [ω]× = Rᵀ Ṙ; the question asks for ω "
     "in the fixed frame (repère fixe), [ω]× = Ṙ Rᵀ. The two are related by ω_fixed = R ω_body."
 )
-_FRAME_FIXED = (
+_FRAME_FIXED = N_(
     "This is ω in the fixed frame (repère fixe), [ω]× = Ṙ Rᵀ; the question asks for ω in the "
     "body frame (axes liés au corps), [ω]× = Rᵀ Ṙ. The two are related by ω_body = Rᵀ ω_fixed."
 )
@@ -93,8 +94,10 @@ SEPARATION = 1e-3
 
 def factor_mistakes(factors, frame: str) -> list:
     """The candidates of :func:`rotkit.grading.diagnose.factor_candidates` as
-    ``(matrix, code, message)``, each distinct matrix once (first explanation kept)."""
+    ``(matrix, code, message)``, each distinct matrix once (first explanation kept); the
+    messages are made in the current language, so it is part of the cache's key."""
     key = (
+        current(),
         frame,
         tuple(
             (a if isinstance(a, str) else tuple(np.asarray(a, float)), float(t)) for a, t in factors
@@ -105,7 +108,7 @@ def factor_mistakes(factors, frame: str) -> list:
 
 @functools.lru_cache(maxsize=512)
 def _factor_mistakes(key) -> tuple:
-    frame, factors = key
+    _language, frame, factors = key
     found = [
         (M, code, message)
         for code, message, M in factor_candidates(
@@ -131,7 +134,7 @@ def _redrawn(draw, factors, frame):
     """``draw`` repeated until its factors' mistakes are well separated."""
 
     def well_posed_draw(rng: random.Random) -> dict:
-        for _ in range(variants.MAX_REDRAWS):
+        for _attempt in range(variants.MAX_REDRAWS):
             drawn = draw(rng)
             if well_separated(factors(**drawn), frame):
                 return drawn
@@ -146,7 +149,7 @@ def _apart(draw, expected, mistakes):
     named as itself (Exercise.ambiguities checks them against the right answer only)."""
 
     def well_posed_draw(rng: random.Random) -> dict:
-        for _ in range(variants.MAX_REDRAWS):
+        for _attempt in range(variants.MAX_REDRAWS):
             drawn = draw(rng)
             values = [np.atleast_1d(np.asarray(expected(**drawn), dtype=np.float64))]
             values += [
@@ -174,9 +177,11 @@ EULER_TOOLS = Tools(
         "rotkit.sym.euler_to_matrix",
         "scipy",
     ),
-    "Euler angles → matrix is asked as a product of rk.rot_x, rk.rot_y, rk.rot_z written by "
-    "you, in the order you work out: euler_to_matrix (and compose, rotation_from_factors, "
-    "SciPy's Rotation) do the ordering for you.",
+    N_(
+        "Euler angles → matrix is asked as a product of rk.rot_x, rk.rot_y, rk.rot_z written "
+        "by you, in the order you work out: euler_to_matrix (and compose, rotation_from_factors, "
+        "SciPy's Rotation) do the ordering for you."
+    ),
 )
 
 #: The worked example of the notebook: yaw, pitch, roll (ZYX) and α, β, γ (ZYZ).
@@ -201,16 +206,16 @@ register(
     Exercise(
         id="ex_euler_zyx",
         kind="matrix",
-        title="Roll–pitch–yaw (ZYX, intrinsic): R from yaw ψ, pitch θ, roll φ",
+        title=N_("Roll–pitch–yaw (ZYX, intrinsic): R from yaw ψ, pitch θ, roll φ"),
         params=ZYX_EXAMPLE,
         draw=_redrawn(_draw_zyx, _zyx_factors, "body"),
         expected=lambda psi, theta, phi: compose_factors(_zyx_factors(psi, theta, phi), "body"),
         mistakes=lambda psi, theta, phi: factor_mistakes(_zyx_factors(psi, theta, phi), "body"),
-        statement=lambda psi, theta, phi: (
-            f"yaw $\\psi = {_deg(psi)}$, pitch $\\theta = {_deg(theta)}$, roll "
-            f"$\\varphi = {_deg(phi)}$ (ZYX, intrinsic: yaw about z, then pitch about the new "
+        statement=lambda psi, theta, phi: _(
+            "yaw $\\psi = {psi}$, pitch $\\theta = {theta}$, roll "
+            "$\\varphi = {phi}$ (ZYX, intrinsic: yaw about z, then pitch about the new "
             "y′, then roll about the newest x″). Give `R_zyx`, the 3×3 matrix."
-        ),
+        ).format(psi=_deg(psi), theta=_deg(theta), phi=_deg(phi)),
         tools=EULER_TOOLS,
         points=2,
     )
@@ -233,7 +238,7 @@ register(
     Exercise(
         id="ex_euler_zyz",
         kind="matrix",
-        title="Proper Euler angles (ZYZ, intrinsic): R from α, β, γ",
+        title=N_("Proper Euler angles (ZYZ, intrinsic): R from α, β, γ"),
         params=ZYZ_EXAMPLE,
         draw=_redrawn(_draw_zyz, _zyz_factors, "body"),
         expected=lambda alpha, beta, gamma: compose_factors(
@@ -242,11 +247,11 @@ register(
         mistakes=lambda alpha, beta, gamma: factor_mistakes(
             _zyz_factors(alpha, beta, gamma), "body"
         ),
-        statement=lambda alpha, beta, gamma: (
-            f"$\\alpha = {_deg(alpha)}$, $\\beta = {_deg(beta)}$, $\\gamma = {_deg(gamma)}$ "
+        statement=lambda alpha, beta, gamma: _(
+            "$\\alpha = {alpha}$, $\\beta = {beta}$, $\\gamma = {gamma}$ "
             "(ZYZ, intrinsic: α about z, then β about the new y′, then γ about the new z″). "
             "Give `R_zyz`, the 3×3 matrix."
-        ),
+        ).format(alpha=_deg(alpha), beta=_deg(beta), gamma=_deg(gamma)),
         tools=EULER_TOOLS,
         points=1,
     )
@@ -277,17 +282,23 @@ register(
     Exercise(
         id="ex_gimbal_lock",
         kind="choice",
-        title="Gimbal lock: at which middle angles, and which axes align",
+        title=N_("Gimbal lock: at which middle angles, and which axes align"),
         params={"convention": "ZYX"},
         draw=lambda rng: {"convention": rng.choice(TAIT_BRYAN[:-1] + PROPER_EULER[:-1])},
         expected=_lock_expected,
         options={"choices": LOCK_CHOICES},
-        statement=lambda convention: (
-            f"the convention **{convention}** (intrinsic: about {convention[0].lower()}, then "
-            f"the new {convention[1].lower()}′, then the newest {convention[2].lower()}″), "
+        # the options' names (LOCK_CHOICES) are the answer's data: not translated
+        statement=lambda convention: _(
+            "the convention **{convention}** (intrinsic: about {first}, then "
+            "the new {second}′, then the newest {third}″), "
             "middle angles taken in (−180°, 180°]. Give `lock`, the set of the options that "
             "are true at gimbal lock: the middle angles where the Jacobian from angle rates to "
             "ω loses rank, and the pair of turn axes that are then aligned."
+        ).format(
+            convention=convention,
+            first=convention[0].lower(),
+            second=convention[1].lower(),
+            third=convention[2].lower(),
         ),
         points=1,
     )
@@ -321,21 +332,27 @@ def _rates_mistakes(psi, theta, phi, omega):
         (
             J @ np.asarray(omega),
             "inverse",
-            "This is J ω. The Jacobian goes the other way, ω = J · (ψ̇, θ̇, φ̇): the rates "
-            "are the solution of that linear system (np.linalg.solve).",
+            N_(
+                "This is J ω. The Jacobian goes the other way, ω = J · (ψ̇, θ̇, φ̇): the rates "
+                "are the solution of that linear system (np.linalg.solve)."
+            ),
         ),
         (_rates(psi, theta, phi, omega, "body"), "wrong_order", _FRAME_BODY),
         (
             right[::-1],
             "wrong_order",
-            "These are the rates in the order (φ̇, θ̇, ψ̇): give them in the order of the "
-            "angles, (ψ̇, θ̇, φ̇).",
+            N_(
+                "These are the rates in the order (φ̇, θ̇, ψ̇): give them in the order of the "
+                "angles, (ψ̇, θ̇, φ̇)."
+            ),
         ),
         (
             _rates(psi, theta, phi, omega, scale=180 / math.pi),
             "degrees",
-            "The angles of J look like degrees used as radians: np.cos and np.sin take "
-            "radians (np.radians converts).",
+            N_(
+                "The angles of J look like degrees used as radians: np.cos and np.sin take "
+                "radians (np.radians converts)."
+            ),
         ),
     ]
 
@@ -344,21 +361,24 @@ register(
     Exercise(
         id="ex_gimbal_rates",
         kind="vector",
-        title="Near gimbal lock: the angle rates (ψ̇, θ̇, φ̇) that give a wanted ω (ZYX)",
+        title=N_("Near gimbal lock: the angle rates (ψ̇, θ̇, φ̇) that give a wanted ω (ZYX)"),
         params=RATES_EXAMPLE,
         draw=_apart(_draw_rates, _rates, _rates_mistakes),
         expected=_rates,
         mistakes=_rates_mistakes,
-        statement=lambda psi, theta, phi, omega: (
-            f"yaw $\\psi = {_deg(psi)}$, pitch $\\theta = {_deg(theta)}$, roll "
-            f"$\\varphi = {_deg(phi)}$ (ZYX); the wanted angular velocity, in the fixed frame "
-            f"(repère fixe), $\\omega = {_vec(omega, 1)}$ rad/s. Give `rates`, the angle rates "
+        statement=lambda psi, theta, phi, omega: _(
+            "yaw $\\psi = {psi}$, pitch $\\theta = {theta}$, roll "
+            "$\\varphi = {phi}$ (ZYX); the wanted angular velocity, in the fixed frame "
+            "(repère fixe), $\\omega = {omega}$ rad/s. Give `rates`, the angle rates "
             "$(\\dot\\psi, \\dot\\theta, \\dot\\varphi)$ in rad/s that produce it."
-        ),
+        ).format(psi=_deg(psi), theta=_deg(theta), phi=_deg(phi), omega=_vec(omega, 1)),
         tools=Tools(
             ("rotkit.euler_rates_matrix", "rotkit.sym.euler_rates_jacobian", "scipy"),
-            "J is asked from its columns (the axes of the three turns, as the derivation shows): "
-            "build it with rk.rot_z, rk.rot_y and the unit vectors, not euler_rates_matrix.",
+            N_(
+                "J is asked from its columns (the axes of the three turns, as the derivation "
+                "shows): build it with rk.rot_z, rk.rot_y and the unit vectors, not "
+                "euler_rates_matrix."
+            ),
         ),
         points=2,
     )
@@ -378,18 +398,33 @@ def _locked_matrix(psi: float, theta: float, phi: float) -> np.ndarray:
 @functools.cache
 def _euler_cases() -> tuple:
     out = [
-        ("the identity", np.eye(3)),
-        ("yaw 30°, pitch 20°, roll 10°", rk.euler_to_matrix([rad(30), rad(20), rad(10)])),
-        ("yaw −150°, pitch −70°, roll 120°", rk.euler_to_matrix([rad(-150), rad(-70), rad(120)])),
-        ("yaw 180°, pitch 0°, roll 0°", _locked_matrix(math.pi, 0.0, 0.0)),
-        ("roll 180° only", _locked_matrix(0.0, 0.0, math.pi)),
-        ("pitch exactly +90°, yaw 40°, roll 0°", _locked_matrix(rad(40), math.pi / 2, 0.0)),
-        ("pitch exactly +90°, yaw 70°, roll 25°", _locked_matrix(rad(70), math.pi / 2, rad(25))),
-        ("pitch exactly −90°, yaw −30°, roll 60°", _locked_matrix(rad(-30), -math.pi / 2, rad(60))),
-        ("pitch 1e-9 below +90°", rk.euler_to_matrix([rad(50), math.pi / 2 - 1e-9, rad(-20)])),
-        ("pitch 1e-9 above −90°", rk.euler_to_matrix([rad(-110), -math.pi / 2 + 1e-9, rad(35)])),
-        ("pitch 1e-7 below +90°", rk.euler_to_matrix([rad(-80), math.pi / 2 - 1e-7, rad(15)])),
-        ("pitch 1e-4 above −90°", rk.euler_to_matrix([rad(130), -math.pi / 2 + 1e-4, rad(-75)])),
+        (N_("the identity"), np.eye(3)),
+        (N_("yaw 30°, pitch 20°, roll 10°"), rk.euler_to_matrix([rad(30), rad(20), rad(10)])),
+        (
+            N_("yaw −150°, pitch −70°, roll 120°"),
+            rk.euler_to_matrix([rad(-150), rad(-70), rad(120)]),
+        ),
+        (N_("yaw 180°, pitch 0°, roll 0°"), _locked_matrix(math.pi, 0.0, 0.0)),
+        (N_("roll 180° only"), _locked_matrix(0.0, 0.0, math.pi)),
+        (N_("pitch exactly +90°, yaw 40°, roll 0°"), _locked_matrix(rad(40), math.pi / 2, 0.0)),
+        (
+            N_("pitch exactly +90°, yaw 70°, roll 25°"),
+            _locked_matrix(rad(70), math.pi / 2, rad(25)),
+        ),
+        (
+            N_("pitch exactly −90°, yaw −30°, roll 60°"),
+            _locked_matrix(rad(-30), -math.pi / 2, rad(60)),
+        ),
+        (N_("pitch 1e-9 below +90°"), rk.euler_to_matrix([rad(50), math.pi / 2 - 1e-9, rad(-20)])),
+        (
+            N_("pitch 1e-9 above −90°"),
+            rk.euler_to_matrix([rad(-110), -math.pi / 2 + 1e-9, rad(35)]),
+        ),
+        (N_("pitch 1e-7 below +90°"), rk.euler_to_matrix([rad(-80), math.pi / 2 - 1e-7, rad(15)])),
+        (
+            N_("pitch 1e-4 above −90°"),
+            rk.euler_to_matrix([rad(130), -math.pi / 2 + 1e-4, rad(-75)]),
+        ),
     ]
     return tuple((label, _frozen(R)) for label, R in out)
 
@@ -421,9 +456,9 @@ def _lock_category(label, args) -> str:
 
 #: Half for general matrices, a quarter each at gimbal lock exactly and near it.
 LOCK_WEIGHTS = {
-    "generic": (0.5, "general matrices"),
-    "at the lock": (0.25, "pitch exactly ±90° (gimbal lock)"),
-    "near the lock": (0.25, "pitch near ±90°"),
+    "generic": (0.5, N_("general matrices")),
+    "at the lock": (0.25, N_("pitch exactly ±90° (gimbal lock)")),
+    "near the lock": (0.25, N_("pitch near ±90°")),
 }
 
 
@@ -433,7 +468,7 @@ def compare_matrix_to_euler(output, args, diagnose: bool = True) -> Feedback:
     (R,) = args
     R = np.array(R, dtype=np.float64)
     try:
-        angles = as_array(output, (3,), "the angles")
+        angles = as_array(output, (3,), _("the angles"))
     except Invalid as invalid:
         return fail(invalid.code, invalid.message[0].upper() + invalid.message[1:] + ".")
 
@@ -444,40 +479,46 @@ def compare_matrix_to_euler(output, args, diagnose: bool = True) -> Feedback:
         if abs(angles[1]) > math.pi / 2 + ATOL:
             return fail(
                 "wrong",
-                "These angles give R, but the pitch is outside [−90°, 90°]: take "
-                "θ = −asin(r31) (or its atan2 form), which lies in that range.",
+                _(
+                    "These angles give R, but the pitch is outside [−90°, 90°]: take "
+                    "θ = −asin(r31) (or its atan2 form), which lies in that range."
+                ),
             )
-        return ok("Correct.")
+        return ok(_("Correct."))
     if not diagnose:
-        return fail("wrong", "Not the angles of R.")
+        return fail("wrong", _("Not the angles of R."))
     if gives(np.radians(angles)):
-        return fail("degrees", "These angles are in degrees; return radians.")
+        return fail("degrees", _("These angles are in degrees; return radians."))
     if gives(angles[::-1]):
         return fail(
             "wrong_order",
-            "The angles are returned in the order (φ, θ, ψ): return (ψ, θ, φ), yaw first.",
+            _("The angles are returned in the order (φ, θ, ψ): return (ψ, θ, φ), yaw first."),
         )
     if gives(angles, "zyx"):
         return fail(
             "wrong_order",
-            "These are the angles of R = R_x(φ) R_y(θ) R_z(ψ), turns about the fixed axes "
-            "(extrinsic); ZYX is intrinsic, R = R_z(ψ) R_y(θ) R_x(φ).",
+            _(
+                "These are the angles of R = R_x(φ) R_y(θ) R_z(ψ), turns about the fixed axes "
+                "(extrinsic); ZYX is intrinsic, R = R_z(ψ) R_y(θ) R_x(φ)."
+            ),
         )
     if abs(abs(R[2, 0]) - 1.0) < ATOL:
         return fail(
             "wrong",
-            "At or near gimbal lock (|r31| ≈ 1) only ψ − φ (or ψ + φ) is defined, and r11, "
-            "r21, r32, r33 are ≈ 0: atan2 of them is noise. Take the combination from r12, "
-            "r22 (or r13, r23) there, and set φ = 0.",
+            _(
+                "At or near gimbal lock (|r31| ≈ 1) only ψ − φ (or ψ + φ) is defined, and r11, "
+                "r21, r32, r33 are ≈ 0: atan2 of them is noise. Take the combination from r12, "
+                "r22 (or r13, r23) there, and set φ = 0."
+            ),
         )
-    return fail("wrong", "R_z(ψ) R_y(θ) R_x(φ) of these angles is not R.")
+    return fail("wrong", _("R_z(ψ) R_y(θ) R_x(φ) of these angles is not R."))
 
 
 register(
     Exercise(
         id="ex_matrix_to_euler",
         kind="function",
-        title="Your matrix → ZYX angles, robust at gimbal lock: matrix_to_euler(R) → (ψ, θ, φ)",
+        title=N_("Your matrix → ZYX angles, robust at gimbal lock: matrix_to_euler(R) → (ψ, θ, φ)"),
         function=FunctionSpec(
             reference="matrix_to_euler",
             cases=euler_cases,
@@ -488,7 +529,7 @@ register(
             category=_lock_category,
             weights=LOCK_WEIGHTS,
         ),
-        tools=numpy_only("matrix → Euler angles"),
+        tools=numpy_only(N_("matrix → Euler angles")),
         points=3,
     )
 )
@@ -513,7 +554,9 @@ OMEGA_EXAMPLE = {
 
 
 def _omega_statement(R, R_dot) -> str:
-    return f"$R = {_bmatrix(R)}$, $\\dot R = {_bmatrix(R_dot)}$ (in 1/s; exact values in `p`)."
+    return _("$R = {R}$, $\\dot R = {R_dot}$ (in 1/s; exact values in `p`).").format(
+        R=_bmatrix(R), R_dot=_bmatrix(R_dot)
+    )
 
 
 def _omega_of(R, R_dot, frame):
@@ -524,37 +567,40 @@ def _omega_mistakes(R, R_dot, frame):
     other = "body" if frame == "fixed" else "fixed"
     right, wrong_frame = _omega_of(R, R_dot, frame), _omega_of(R, R_dot, other)
     product = "Ṙ Rᵀ" if frame == "fixed" else "Rᵀ Ṙ"
+    frame_message = _FRAME_BODY if frame == "fixed" else _FRAME_FIXED
+    # called when the answer is checked: the messages with parts are made in the current
+    # language here (the constant ones are translated when shown)
     return [
         (
             -right,
             "inverse",
-            f"The sign is reversed: this is the vector of the transpose of {product} (or of "
-            f"{'R Ṙᵀ' if frame == 'fixed' else 'Ṙᵀ R'}), which is −[ω]×. Read ω = (W32, W13, "
-            f"W21) from W = {product}.",
+            _(
+                "The sign is reversed: this is the vector of the transpose of {product} (or of "
+                "{transposed}), which is −[ω]×. Read ω = (W32, W13, W21) from W = {product}."
+            ).format(product=product, transposed="R Ṙᵀ" if frame == "fixed" else "Ṙᵀ R"),
         ),
-        (wrong_frame, "wrong_order", _FRAME_BODY if frame == "fixed" else _FRAME_FIXED),
+        (wrong_frame, "wrong_order", frame_message),
         (
             -wrong_frame,
             "wrong_order",
-            (
-                "The frame is wrong and so is the sign. "
-                + (_FRAME_BODY if frame == "fixed" else _FRAME_FIXED)
-            ),
+            _("The frame is wrong and so is the sign. {why}").format(why=_(frame_message)),
         ),
     ]
 
 
 OMEGA_TOOLS = Tools(
     ("rotkit.angular_velocity", "rotkit.sym.angular_velocity", "scipy"),
-    "ω is asked from the skew matrix you form and read yourself: not rk.angular_velocity, "
-    "the converter being practised.",
+    N_(
+        "ω is asked from the skew matrix you form and read yourself: not rk.angular_velocity, "
+        "the converter being practised."
+    ),
 )
 
 register(
     Exercise(
         id="ex_omega_fixed",
         kind="vector",
-        title="ω in the fixed frame from R and Ṙ: [ω]× = Ṙ Rᵀ",
+        title=N_("ω in the fixed frame from R and Ṙ: [ω]× = Ṙ Rᵀ"),
         params=OMEGA_EXAMPLE,
         draw=_apart(
             _motion,
@@ -563,10 +609,10 @@ register(
         ),
         expected=lambda R, R_dot: _omega_of(R, R_dot, "fixed"),
         mistakes=lambda R, R_dot: _omega_mistakes(R, R_dot, "fixed"),
-        statement=lambda R, R_dot: (
-            _omega_statement(R, R_dot)
-            + " Give `omega_fixed`, the angular velocity in the fixed frame (repère fixe), rad/s."
-        ),
+        statement=lambda R, R_dot: _(
+            "{given} Give `omega_fixed`, the angular velocity in the fixed frame (repère fixe), "
+            "rad/s."
+        ).format(given=_omega_statement(R, R_dot)),
         tools=OMEGA_TOOLS,
         points=2,
     )
@@ -575,7 +621,7 @@ register(
     Exercise(
         id="ex_omega_body",
         kind="vector",
-        title="ω in the body frame from R and Ṙ: [ω]× = Rᵀ Ṙ",
+        title=N_("ω in the body frame from R and Ṙ: [ω]× = Rᵀ Ṙ"),
         params=OMEGA_EXAMPLE,
         draw=_apart(
             _motion,
@@ -584,11 +630,10 @@ register(
         ),
         expected=lambda R, R_dot: _omega_of(R, R_dot, "body"),
         mistakes=lambda R, R_dot: _omega_mistakes(R, R_dot, "body"),
-        statement=lambda R, R_dot: (
-            _omega_statement(R, R_dot)
-            + " Give `omega_body`, the angular velocity in the body frame (axes liés au "
+        statement=lambda R, R_dot: _(
+            "{given} Give `omega_body`, the angular velocity in the body frame (axes liés au "
             "corps), rad/s."
-        ),
+        ).format(given=_omega_statement(R, R_dot)),
         tools=OMEGA_TOOLS,
         points=1,
     )
@@ -614,19 +659,23 @@ def _quat_rate_mistakes(q, omega):
         (
             rk.quat_derivative(q, omega, "body"),
             "wrong_order",
-            "This is ½ q ⊗ {0, ω}, the body form (ω in the axes liés au corps). With ω in the "
-            "fixed frame the pure quaternion stands on the left: q̇ = ½ {0, ω} ⊗ q.",
+            N_(
+                "This is ½ q ⊗ {0, ω}, the body form (ω in the axes liés au corps). With ω in "
+                "the fixed frame the pure quaternion stands on the left: q̇ = ½ {0, ω} ⊗ q."
+            ),
         ),
         (
             2 * right,
             "half_angle",
-            "The factor ½ is missing: q̇ = ½ {0, ω} ⊗ q (a small turn ω dt is the quaternion "
-            "{1, ½ ω dt}: the half angle).",
+            N_(
+                "The factor ½ is missing: q̇ = ½ {0, ω} ⊗ q (a small turn ω dt is the "
+                "quaternion {1, ½ ω dt}: the half angle)."
+            ),
         ),
         (
             rk.quat_derivative(q, -np.asarray(omega), "fixed"),
             "inverse",
-            "This is the rate for −ω: the pure quaternion is {0, ω}, not its conjugate.",
+            N_("This is the rate for −ω: the pure quaternion is {0, ω}, not its conjugate."),
         ),
     ]
 
@@ -635,7 +684,7 @@ register(
     Exercise(
         id="ex_quat_rate",
         kind="vector",
-        title="The quaternion rate q̇ = ½ {0, ω} ⊗ q (ω in the fixed frame)",
+        title=N_("The quaternion rate q̇ = ½ {0, ω} ⊗ q (ω in the fixed frame)"),
         params=QUAT_RATE_EXAMPLE,
         draw=_apart(
             _draw_quat_rate,
@@ -644,11 +693,11 @@ register(
         ),
         expected=lambda q, omega: rk.quat_derivative(q, omega, "fixed"),
         mistakes=_quat_rate_mistakes,
-        statement=lambda q, omega: (
-            f"$q = {_vec(q)}$ (scalar first; exact values in `p`), $\\omega = {_vec(omega, 1)}$ "
+        statement=lambda q, omega: _(
+            "$q = {q}$ (scalar first; exact values in `p`), $\\omega = {omega}$ "
             "rad/s in the fixed frame (repère fixe). Give `q_dot`, the four components of "
             "$\\dot q$ (scalar first), in 1/s."
-        ),
+        ).format(q=_vec(q), omega=_vec(omega, 1)),
         tools=Tools(
             (
                 "rotkit.quat_derivative",
@@ -656,8 +705,10 @@ register(
                 "rotkit.integrate_step",
                 "scipy",
             ),
-            "q̇ is asked from the Hamilton product you write (rk.quat_multiply is allowed): not "
-            "rk.quat_derivative, the formula being practised.",
+            N_(
+                "q̇ is asked from the Hamilton product you write (rk.quat_multiply is allowed): "
+                "not rk.quat_derivative, the formula being practised."
+            ),
         ),
         points=2,
     )
@@ -680,20 +731,24 @@ def _log_mistakes(R):
         (
             axis * math.degrees(float(angle)),
             "degrees",
-            "θ is in degrees: v = θ n with θ in radians.",
+            N_("θ is in degrees: v = θ n with θ in radians."),
         ),
         (
             -axis * angle,
             "inverse",
-            "This is the rotation vector of Rᵀ, the inverse rotation: "
-            "the axis comes from R − Rᵀ = 2 sin θ [n]×, in that order.",
+            N_(
+                "This is the rotation vector of Rᵀ, the inverse rotation: "
+                "the axis comes from R − Rᵀ = 2 sin θ [n]×, in that order."
+            ),
         ),
-        (axis, "wrong", "This is the unit axis n alone; the rotation vector is v = θ n."),
+        (axis, "wrong", N_("This is the unit axis n alone; the rotation vector is v = θ n.")),
         (
             axis * np.sin(angle),
             "wrong",
-            "This is sin θ n, the vector of ½(R − Rᵀ): log R = θ/(2 sin θ) (R − Rᵀ), so scale "
-            "by θ / sin θ.",
+            N_(
+                "This is sin θ n, the vector of ½(R − Rᵀ): log R = θ/(2 sin θ) (R − Rᵀ), so "
+                "scale by θ / sin θ."
+            ),
         ),
     ]
 
@@ -702,15 +757,15 @@ register(
     Exercise(
         id="ex_so3_log",
         kind="vector",
-        title="Rodrigues (11) as the logarithm: the rotation vector v = θ n of R",
+        title=N_("Rodrigues (11) as the logarithm: the rotation vector v = θ n of R"),
         params=LOG_EXAMPLE,
         draw=_apart(_draw_log, lambda R: rk.so3_log(np.array(R)), _log_mistakes),
         expected=lambda R: rk.so3_log(np.array(R)),
         mistakes=_log_mistakes,
-        statement=lambda R: (
-            f"$R = {_bmatrix(R)}$ (exact values in `p`). Give `v`, its rotation vector "
+        statement=lambda R: _(
+            "$R = {R}$ (exact values in `p`). Give `v`, its rotation vector "
             "$v = \\theta\\,n$ with $\\theta \\in [0, \\pi]$: $[v]_\\times = \\log R$."
-        ),
+        ).format(R=_bmatrix(R)),
         tools=Tools(
             (
                 "rotkit.so3_log",
@@ -720,8 +775,10 @@ register(
                 "rotkit.sym.so3_log",
                 "scipy",
             ),
-            "log R is asked from (11) written by you (trace and R − Rᵀ, with NumPy): not "
-            "so3_log, axis_angle, the quaternion conversions or scipy.linalg.logm.",
+            N_(
+                "log R is asked from (11) written by you (trace and R − Rᵀ, with NumPy): not "
+                "so3_log, axis_angle, the quaternion conversions or scipy.linalg.logm."
+            ),
         ),
         points=1,
     )
@@ -746,10 +803,10 @@ def _h2(omega, dt) -> float:
 
 
 def _drift_statement(omega, dt, steps, what) -> str:
-    return (
-        f"$\\omega = {_vec(omega, 1)}$ rad/s (constant, fixed frame), $\\Delta t = {dt:g}$ s, "
-        f"$n = {steps}$ explicit Euler steps from {what}. "
-    )
+    return _(
+        "$\\omega = {omega}$ rad/s (constant, fixed frame), $\\Delta t = {dt}$ s, "
+        "$n = {steps}$ explicit Euler steps from {start}. "
+    ).format(omega=_vec(omega, 1), dt=f"{dt:g}", steps=steps, start=what)
 
 
 def _drift_det_expected(omega, dt, steps):
@@ -761,24 +818,30 @@ def _drift_det_mistakes(omega, dt, steps):
         (
             (1 + _h2(omega, dt)) ** (1.5 * steps),
             "wrong",
-            "This assumes all three directions stretch by √(1 + Δt²‖ω‖²) per step; the "
-            "direction of ω is not stretched at all (it is an eigenvector of [ω]× with "
-            "eigenvalue 0). det(I + Δt[ω]×) is the product of its eigenvalues.",
+            N_(
+                "This assumes all three directions stretch by √(1 + Δt²‖ω‖²) per step; the "
+                "direction of ω is not stretched at all (it is an eigenvector of [ω]× with "
+                "eigenvalue 0). det(I + Δt[ω]×) is the product of its eigenvalues."
+            ),
         ),
         (
             (1 + _h2(omega, dt)) ** (0.5 * steps),
             "wrong",
-            "This is the growth of one column's length (√(1 + Δt²‖ω‖²) per step for a "
-            "column perpendicular to ω); the determinant is the product of the three "
-            "eigenvalues of I + Δt[ω]×.",
+            N_(
+                "This is the growth of one column's length (√(1 + Δt²‖ω‖²) per step for a "
+                "column perpendicular to ω); the determinant is the product of the three "
+                "eigenvalues of I + Δt[ω]×."
+            ),
         ),
         (
             1 + steps * _h2(omega, dt),
             "wrong",
-            "This is the first-order estimate n Δt²‖ω‖²: the factor multiplies at every "
-            "step, so it compounds.",
+            N_(
+                "This is the first-order estimate n Δt²‖ω‖²: the factor multiplies at every "
+                "step, so it compounds."
+            ),
         ),
-        (1.0, "wrong", "Explicit Euler does not keep det R = 1: compute det(I + Δt[ω]×)."),
+        (1.0, "wrong", N_("Explicit Euler does not keep det R = 1: compute det(I + Δt[ω]×).")),
     ]
 
 
@@ -786,15 +849,14 @@ register(
     Exercise(
         id="ex_drift_det",
         kind="number",
-        title="Predict the drift: det R after n explicit Euler steps R ← (I + Δt[ω]×) R",
+        title=N_("Predict the drift: det R after n explicit Euler steps R ← (I + Δt[ω]×) R"),
         params=DRIFT_EXAMPLE,
         draw=_apart(_draw_drift, _drift_det_expected, _drift_det_mistakes),
         expected=_drift_det_expected,
         mistakes=_drift_det_mistakes,
-        statement=lambda omega, dt, steps: (
-            _drift_statement(omega, dt, steps, "$R_0 = I$")
-            + "Give `det_n`, the determinant of $R_n$, from a formula you derive."
-        ),
+        statement=lambda omega, dt, steps: _(
+            "{given}Give `det_n`, the determinant of $R_n$, from a formula you derive."
+        ).format(given=_drift_statement(omega, dt, steps, "$R_0 = I$")),
         tools=Tools(
             (
                 "rotkit.integrate_step",
@@ -804,8 +866,10 @@ register(
                 "numpy.linalg.matrix_power",
                 "scipy",
             ),
-            "The drift is asked as a prediction from a formula, not measured: no integrate_step, "
-            "no matrices (skew, np.linalg.det) in the answer.",
+            N_(
+                "The drift is asked as a prediction from a formula, not measured: no "
+                "integrate_step, no matrices (skew, np.linalg.det) in the answer."
+            ),
         ),
         points=2,
     )
@@ -823,17 +887,17 @@ def _quat_drift_mistakes(omega, dt, steps):
         (
             (1 + _h2(omega, dt)) ** (steps / 2),
             "half_angle",
-            "The ½ of q̇ = ½ {0, ω} ⊗ q is missing: one step multiplies q by {1, ½ Δt ω}.",
+            N_("The ½ of q̇ = ½ {0, ω} ⊗ q is missing: one step multiplies q by {1, ½ Δt ω}."),
         ),
         (
             (1 + _h2(omega, dt) / 4) ** steps,
             "wrong",
-            "This is ‖q‖², not ‖q‖: one step multiplies the norm by √(1 + Δt²‖ω‖²/4).",
+            N_("This is ‖q‖², not ‖q‖: one step multiplies the norm by √(1 + Δt²‖ω‖²/4)."),
         ),
         (
             1.0,
             "wrong",
-            "Explicit Euler does not keep ‖q‖ = 1: compute the norm of {1, ½ Δt ω} ⊗ q.",
+            N_("Explicit Euler does not keep ‖q‖ = 1: compute the norm of {1, ½ Δt ω} ⊗ q."),
         ),
     ]
 
@@ -842,19 +906,20 @@ register(
     Exercise(
         id="ex_quat_drift",
         kind="number",
-        title="Predict the drift: ‖q‖ after n explicit Euler steps q ← q + Δt q̇",
+        title=N_("Predict the drift: ‖q‖ after n explicit Euler steps q ← q + Δt q̇"),
         params=QUAT_DRIFT_EXAMPLE,
         draw=_apart(_draw_drift, _quat_drift_expected, _quat_drift_mistakes),
         expected=_quat_drift_expected,
         mistakes=_quat_drift_mistakes,
-        statement=lambda omega, dt, steps: (
-            _drift_statement(omega, dt, steps, "$q_0 = \\{1, 0, 0, 0\\}$")
-            + "Give `norm_n`, the norm of $q_n$, from a formula you derive."
-        ),
+        statement=lambda omega, dt, steps: _(
+            "{given}Give `norm_n`, the norm of $q_n$, from a formula you derive."
+        ).format(given=_drift_statement(omega, dt, steps, "$q_0 = \\{1, 0, 0, 0\\}$")),
         tools=Tools(
             ("rotkit.integrate_step", "rotkit.quat_multiply", "rotkit.quat_derivative", "scipy"),
-            "The drift is asked as a prediction from a formula, not measured: no integrate_step "
-            "or quaternion products in the answer.",
+            N_(
+                "The drift is asked as a prediction from a formula, not measured: no "
+                "integrate_step or quaternion products in the answer."
+            ),
         ),
         points=1,
     )
@@ -894,7 +959,7 @@ register(
     Exercise(
         id="ex_exact_step",
         kind="matrix",
-        title="The exact update over Δt at constant ω: R₁ = exp(Δt[ω]×) R₀",
+        title=N_("The exact update over Δt at constant ω: R₁ = exp(Δt[ω]×) R₀"),
         params=STEP_EXAMPLE,
         draw=_redrawn(_draw_step, _step_factors, "fixed"),
         expected=lambda axis0, theta0, omega, dt: (
@@ -904,20 +969,24 @@ register(
             (
                 (np.eye(3) + dt * rk.skew(omega)) @ rk.rodrigues(axis0, theta0),
                 "not_orthogonal",
-                "This is one explicit Euler step, (I + Δt[ω]×) R₀: not a rotation. The exact "
-                "update is exp(Δt[ω]×) R₀ (Rodrigues with θ = Δt‖ω‖ about ω/‖ω‖).",
+                N_(
+                    "This is one explicit Euler step, (I + Δt[ω]×) R₀: not a rotation. The "
+                    "exact update is exp(Δt[ω]×) R₀ (Rodrigues with θ = Δt‖ω‖ about ω/‖ω‖)."
+                ),
             ),
             *factor_mistakes(_step_factors(axis0, theta0, omega, dt), "fixed"),
         ],
-        statement=lambda axis0, theta0, omega, dt: (
-            f"$R_0$ = the rotation by ${_deg(theta0)}$ about $n_0 = {_vec(axis0, 3)}$; "
-            f"$\\omega = {_vec(omega, 1)}$ rad/s in the fixed frame (repère fixe), constant over "
-            f"$\\Delta t = {dt:g}$ s. Give `R_1`, the orientation after $\\Delta t$."
-        ),
+        statement=lambda axis0, theta0, omega, dt: _(
+            "$R_0$ = the rotation by ${theta0}$ about $n_0 = {axis0}$; "
+            "$\\omega = {omega}$ rad/s in the fixed frame (repère fixe), constant over "
+            "$\\Delta t = {dt}$ s. Give `R_1`, the orientation after $\\Delta t$."
+        ).format(theta0=_deg(theta0), axis0=_vec(axis0, 3), omega=_vec(omega, 1), dt=f"{dt:g}"),
         tools=Tools(
             ("rotkit.integrate_step", "scipy"),
-            "The exact update is asked from exp(Δt[ω]×) you build (rk.rodrigues or rk.so3_exp), "
-            "not from integrate_step.",
+            N_(
+                "The exact update is asked from exp(Δt[ω]×) you build (rk.rodrigues or "
+                "rk.so3_exp), not from integrate_step."
+            ),
         ),
         points=1,
     )
@@ -929,7 +998,7 @@ register(
 
 def _drifted(axis0, theta0, omega, dt, steps) -> np.ndarray:
     R = rk.rodrigues(axis0, theta0)
-    for _ in range(steps):
+    for _step in range(steps):
         R = rk.integrate_step(R, omega, dt, method="euler")
     return R
 
@@ -973,20 +1042,26 @@ def _project_mistakes(M):
         (
             gram_schmidt(M),
             "wrong",
-            "This is Gram–Schmidt on the columns (x first): a rotation, but not the nearest "
-            "to M, it favours x. The nearest is the polar factor, from the SVD.",
+            N_(
+                "This is Gram–Schmidt on the columns (x first): a rotation, but not the nearest "
+                "to M, it favours x. The nearest is the polar factor, from the SVD."
+            ),
         ),
         (
             gram_schmidt(np.asarray(M).T).T,
             "wrong",
-            "This is Gram–Schmidt on the rows: a rotation, but not the nearest to M. The "
-            "nearest is the polar factor, from the SVD.",
+            N_(
+                "This is Gram–Schmidt on the rows: a rotation, but not the nearest to M. The "
+                "nearest is the polar factor, from the SVD."
+            ),
         ),
         (
             _columns_normalised(M),
             "not_orthogonal",
-            "Normalising the columns is not enough: they are not perpendicular. Use the "
-            "SVD M = U S Vᵀ.",
+            N_(
+                "Normalising the columns is not enough: they are not perpendicular. Use the "
+                "SVD M = U S Vᵀ."
+            ),
         ),
     ]
 
@@ -995,19 +1070,21 @@ register(
     Exercise(
         id="ex_project",
         kind="matrix",
-        title="Back onto SO(3): the rotation nearest to a drifted matrix M",
+        title=N_("Back onto SO(3): the rotation nearest to a drifted matrix M"),
         params=PROJECT_EXAMPLE,
         draw=_apart(_draw_project, _project_expected, _project_mistakes),
         expected=_project_expected,
         mistakes=_project_mistakes,
-        statement=lambda M: (
-            f"$M = {_bmatrix(M)}$ (exact values in `p`), a rotation matrix after explicit "
+        statement=lambda M: _(
+            "$M = {M}$ (exact values in `p`), a rotation matrix after explicit "
             "Euler steps. Give `R_near`, the rotation nearest to M (Frobenius norm)."
-        ),
+        ).format(M=_bmatrix(M)),
         tools=Tools(
             ("rotkit.project_to_so3", "rotkit.integrate_step", "scipy"),
-            "The nearest rotation is asked from the SVD you take (np.linalg.svd): not "
-            "project_to_so3 or SciPy.",
+            N_(
+                "The nearest rotation is asked from the SVD you take (np.linalg.svd): not "
+                "project_to_so3 or SciPy."
+            ),
         ),
         points=1,
     )

@@ -33,6 +33,7 @@ from rotkit.grading.coerce import Invalid, as_array
 from rotkit.grading.exercises import Exercise
 from rotkit.grading.feedback import Feedback, fail, ok
 from rotkit.grading.functions import FunctionSpec, unit
+from rotkit.grading.i18n import N_, _
 from rotkit.grading.tools import Tools, numpy_only
 
 register = registry.registrar("quaternions")
@@ -103,7 +104,7 @@ def _drawn(exercise_id: str, make, *, quaternion: bool = False, key=None, tries:
     _SEPARATION[exercise_id] = (key, quaternion)
 
     def draw(rng: random.Random) -> dict:
-        for _ in range(tries):
+        for _attempt in range(tries):
             params = make(rng)
             if distinguishable(exercise_id, params):
                 return params
@@ -187,15 +188,20 @@ _CONVERTERS = _rk(
 )
 
 
-def _not(*forbid: str, why: str) -> Tools:
-    return Tools(tuple(dict.fromkeys(forbid + _LIBRARIES)), why)
+def _not(*forbid: str, why: str, what: str = "") -> Tools:
+    """The rule: ``why`` marked with ``N_`` (translated when it is shown)."""
+    return Tools(tuple(dict.fromkeys(forbid + _LIBRARIES)), why, what=what)
 
 
 def _not_converter(name: str, *forbid: str) -> Tools:
     return _not(
         *forbid,
-        why=f"This conversion is the exercise: do it with the formula, not with {name} (or "
-        "another converter, SciPy's Rotation, transforms3d, pytransform3d, SymPy's Quaternion).",
+        why=N_(
+            "This conversion is the exercise: do it with the formula, not with {what} (or "
+            "another converter, SciPy's Rotation, transforms3d, pytransform3d, SymPy's "
+            "Quaternion)."
+        ),
+        what=name,
     )
 
 
@@ -213,7 +219,12 @@ def _unit(name: str) -> np.ndarray:
 #: "Parties imaginaires" (11e): the lecture's products (the worked example), scalar first.
 UNIT_PRODUCTS = ("j·i", "i·k", "k·j·i", "(i + j)·(i − j)")
 #: How the rows of a products answer are named in a diagnosis (the products are drawn).
-PRODUCT_ROWS = ("the 1st product", "the 2nd product", "the 3rd product", "the 4th product")
+PRODUCT_ROWS = (
+    N_("the 1st product"),
+    N_("the 2nd product"),
+    N_("the 3rd product"),
+    N_("the 4th product"),
+)
 
 _TERM = re.compile(r"([+−-]?)\s*([1ijk])")
 
@@ -259,7 +270,7 @@ def _products(products, multiply=rk.quat_multiply) -> np.ndarray:
     return np.array([_fold(multiply, unit_product_factors(label)) for label in products])
 
 
-_COMMUTE = (
+_COMMUTE = N_(
     "These are the products as if the units commuted: they do not, ij = k but ji = −k "
     "(11e, non-commutativity). Keep every factor in its place."
 )
@@ -269,7 +280,7 @@ def _unit_product_mistakes(products):
     return [
         (_products(products, _commuting_multiply), "wrong", _COMMUTE),
         (_products(products, lambda a, b: rk.quat_multiply(b, a)), "wrong_order", _COMMUTE),
-        (-_products(products), "wrong", "Every sign is wrong."),
+        (-_products(products), "wrong", N_("Every sign is wrong.")),
     ]
 
 
@@ -298,14 +309,16 @@ def _draw_unit_products(rng: random.Random) -> dict:
 def _unit_products_statement(products) -> str:
     latex = [p.replace("·", r" \cdot ").replace("−", "-") for p in products]
     items = "; ".join(f"{n + 1}. ${p}$" for n, p in enumerate(latex))
-    return f"the products {items}, in this order, one row (λ0, λ1, λ2, λ3) each."
+    return _("the products {items}, in this order, one row (λ0, λ1, λ2, λ3) each.").format(
+        items=items
+    )
 
 
 _registered(
     Exercise(
         id="ex_unit_products",
         kind="vector",
-        title="Products of imaginary units (11e)",
+        title=N_("Products of imaginary units (11e)"),
         params={"products": UNIT_PRODUCTS},
         expected=lambda products: _products(products),
         mistakes=_unit_product_mistakes,
@@ -314,9 +327,11 @@ _registered(
         statement=_unit_products_statement,
         tools=_not(
             *_rk("quat_multiply", "quat_conjugate", "quat_rotate"),
-            why="These products are to be worked out from Hamilton's rules (11e), "
-            "associativity and distributivity, by hand or with your own NumPy code: not with "
-            "rk.quat_multiply, rotkit.sym's unit table or SymPy's Quaternion.",
+            why=N_(
+                "These products are to be worked out from Hamilton's rules (11e), "
+                "associativity and distributivity, by hand or with your own NumPy code: not "
+                "with rk.quat_multiply, rotkit.sym's unit table or SymPy's Quaternion."
+            ),
         ),
         points=1,
     ),
@@ -354,15 +369,15 @@ _registered(
     Exercise(
         id="ex_quat_axis_angle",
         kind="quaternion",
-        title="Quaternion of the rotation by θ about w (11b')",
+        title=N_("Quaternion of the rotation by θ about w (11b')"),
         params={"w": (1.0, 1.0, 1.0), "theta": 2 * pi / 3},
         factors=lambda w, theta: [(np.array(w, dtype=float), theta)],
         expected=lambda w, theta: _q(w, theta),
         draw=_drawn("ex_quat_axis_angle", _draw_axis_angle, quaternion=True),
-        statement=lambda w, theta: (
-            f"the rotation by $\\vartheta = {_deg(theta)}$ about the axis along "
-            f"$w = {_vec(w, 1)}$ (not of unit length). Give its quaternion, scalar first."
-        ),
+        statement=lambda w, theta: _(
+            "the rotation by $\\vartheta = {theta}$ about the axis along $w = {w}$ (not of unit "
+            "length). Give its quaternion, scalar first."
+        ).format(theta=_deg(theta), w=_vec(w, 1)),
         tools=_not_converter("rk.quat_from_axis_angle", *_CONVERTERS),
         points=1,
     ),
@@ -402,14 +417,14 @@ _registered(
     Exercise(
         id="ex_quat_to_axis_angle",
         kind="axis_angle",
-        title="Axis and angle of the quaternion Q (11b)",
+        title=N_("Axis and angle of the quaternion Q (11b)"),
         params={"q": (-(3**0.5) / 2, 0.0, 0.3, 0.4)},
         expected=_to_axis_angle_expected,
         draw=_drawn("ex_quat_to_axis_angle", _draw_to_axis_angle, key=_axis_angle_key),
-        statement=lambda q: (
-            f"the quaternion $Q = {_vec(q)}$ (scalar first; to 4 decimals here, all its "
-            "digits in `params`). Give its unit axis and its angle in radians."
-        ),
+        statement=lambda q: _(
+            "the quaternion $Q = {q}$ (scalar first; to 4 decimals here, all its digits in "
+            "`params`). Give its unit axis and its angle in radians."
+        ).format(q=_vec(q)),
         tools=_not_converter("rk.quat_to_axis_angle", *_CONVERTERS),
         points=1,
     ),
@@ -438,16 +453,28 @@ def _quat_cases() -> tuple:
         q_m, q_l = rng.normal(size=(2, 4))
         out.append(
             (
-                f"random unit quaternions {n + 1}",
+                f"random unit quaternions {n + 1}",  # shown translated: shown_product_case
                 [q_m / np.linalg.norm(q_m), q_l / np.linalg.norm(q_l)],
             )
         )
     q = rk.quat_from_axis_angle([0, 1, 1], 2.0)
     out.append(("q·q*", [q, rk.quat_conjugate(q)]))
     out.append(
-        ("non-unit quaternions", [np.array([1.0, 2.0, -1.0, 0.5]), np.array([0.3, 0.0, 4.0, -2.0])])
+        (
+            N_("non-unit quaternions"),
+            [np.array([1.0, 2.0, -1.0, 0.5]), np.array([0.3, 0.0, 4.0, -2.0])],
+        )
     )
     return tuple((label, tuple(tuple(float(x) for x in a) for a in args)) for label, args in out)
+
+
+def shown_product_case(label: str) -> str | None:
+    """A case's label of the Hamilton product in the current language (None: the label is
+    shown as it is or as the catalog translates it, ``1·q``, ``i·j``, "non-unit quaternions")."""
+    head = "random unit quaternions "
+    if label.startswith(head) and label[len(head) :].isdigit():
+        return _("random unit quaternions {k}").format(k=label[len(head) :])
+    return None
 
 
 def quat_multiply_cases() -> list:
@@ -472,31 +499,31 @@ def _product_category(label, args) -> str:
 
 #: Half for unit quaternions, a quarter for the units' table, a quarter for any norm.
 PRODUCT_WEIGHTS = {
-    "unit quaternions": (0.5, "unit quaternions"),
-    "units": (0.25, "the products of 1, i, j, k (11e)"),
-    "any norm": (0.25, "quaternions that are not of norm 1 (do not normalise)"),
+    "unit quaternions": (0.5, N_("unit quaternions")),
+    "units": (0.25, N_("the products of 1, i, j, k (11e)")),
+    "any norm": (0.25, N_("quaternions that are not of norm 1 (do not normalise)")),
 }
 
 
 def compare_quat_multiply(output, args, diagnose: bool = True) -> Feedback:
     q_m, q_l = args
     try:
-        q = as_array(output, (4,), "the product")
+        q = as_array(output, (4,), _("the product"))
     except Invalid as invalid:
         return fail(invalid.code, invalid.message[0].upper() + invalid.message[1:] + ".")
     e = rk.quat_multiply(q_m, q_l)
     if np.all(np.abs(q - e) <= ATOL):
-        return ok("Correct.")
+        return ok(_("Correct."))
     if np.all(np.abs(q - rk.quat_multiply(q_l, q_m)) <= ATOL):
         return fail(
             "wrong_order",
-            "This is Q_L Q_M, not Q_M Q_L: the cross product μ × λ has the wrong sign (11g).",
+            _("This is Q_L Q_M, not Q_M Q_L: the cross product μ × λ has the wrong sign (11g)."),
         )
     if np.all(np.abs(q - rk.quat_conjugate(e)) <= ATOL):
-        return fail("inverse", "This is the conjugate of the product.")
+        return fail("inverse", _("This is the conjugate of the product."))
     if np.all(np.abs(q + e) <= ATOL):
-        return fail("wrong", "This is −(Q_M Q_L): as a rotation the same, as a product wrong.")
-    return fail("wrong", "This is not the Hamilton product Q_M Q_L (11g).")
+        return fail("wrong", _("This is −(Q_M Q_L): as a rotation the same, as a product wrong."))
+    return fail("wrong", _("This is not the Hamilton product Q_M Q_L (11g)."))
 
 
 # The student's own Hamilton product.
@@ -504,7 +531,7 @@ register(
     Exercise(
         id="ex_quat_multiply",
         kind="function",
-        title="Your Hamilton product (11g): quat_multiply(q_m, q_l) → Q_M Q_L",
+        title=N_("Your Hamilton product (11g): quat_multiply(q_m, q_l) → Q_M Q_L"),
         function=FunctionSpec(
             reference="quat_multiply",
             cases=quat_multiply_cases,
@@ -513,8 +540,9 @@ register(
             signature="def quat_multiply(q_m, q_l)",
             category=_product_category,
             weights=PRODUCT_WEIGHTS,
+            shown=shown_product_case,
         ),
-        tools=numpy_only("the Hamilton product (11g)"),
+        tools=numpy_only(N_("the Hamilton product (11g)")),
         points=2,
     )
 )
@@ -548,10 +576,14 @@ def _ex3_5_answers(phi, theta):
 
 
 _EX3_5_MISTAKES = {
-    "wrong_order": "This is Q_z(−φ) Q_x(θ) Q_z(φ), the factors in the other order: it turns "
-    "about (cos φ, −sin φ, 0), not about w (erratum 3). The rightmost factor acts first.",
-    "half_angle": "Each elementary quaternion has the full angle: (11b') takes the half angle, "
-    "{cos(θ/2), sin(θ/2) n}.",
+    "wrong_order": N_(
+        "This is Q_z(−φ) Q_x(θ) Q_z(φ), the factors in the other order: it turns about "
+        "(cos φ, −sin φ, 0), not about w (erratum 3). The rightmost factor acts first."
+    ),
+    "half_angle": N_(
+        "Each elementary quaternion has the full angle: (11b') takes the half angle, "
+        "{cos(θ/2), sin(θ/2) n}."
+    ),
 }
 
 
@@ -562,7 +594,7 @@ _registered(
     Exercise(
         id="ex3_5",
         kind="quaternion",
-        title="Exercice 3.5: Exercice 3.4 with quaternions",
+        title=N_("Exercice 3.5: Exercice 3.4 with quaternions"),
         params=EX3_5_PARAMS,
         expected=lambda phi, theta: _q(ex3_5_axis(phi), theta),
         mistakes=lambda phi, theta: [
@@ -575,11 +607,11 @@ _registered(
             lambda rng: {"phi": _angle(rng, 20, 160), "theta": _angle(rng, 20, 160)},
             quaternion=True,
         ),
-        statement=lambda phi, theta: (
-            f"$\\varphi = {_deg(phi)}$, $\\vartheta = {_deg(theta)}$: the rotation by "
-            f"$\\vartheta$ about $w = (\\cos\\varphi, \\sin\\varphi, 0)$, as the product "
+        statement=lambda phi, theta: _(
+            "$\\varphi = {phi}$, $\\vartheta = {theta}$: the rotation by "
+            "$\\vartheta$ about $w = (\\cos\\varphi, \\sin\\varphi, 0)$, as the product "
             "$Q_z(\\varphi)\\,Q_x(\\vartheta)\\,Q_z(-\\varphi)$ of three elementary quaternions."
-        ),
+        ).format(phi=_deg(phi), theta=_deg(theta)),
         tools=_not(
             *_rk(
                 "quat_from_axis_angle",
@@ -594,9 +626,11 @@ _registered(
                 "rot_z",
                 "quat_to_matrix",
             ),
-            why="Exercice 3.5 asks for a product of elementary quaternions, each written from "
-            "(11b') by you: not rk.quat_from_axis_angle or a matrix converted (rk.quat_multiply "
-            "or your own product may multiply them).",
+            why=N_(
+                "Exercice 3.5 asks for a product of elementary quaternions, each written from "
+                "(11b') by you: not rk.quat_from_axis_angle or a matrix converted "
+                "(rk.quat_multiply or your own product may multiply them)."
+            ),
         ),
         points=2,
     ),
@@ -628,27 +662,29 @@ def _rotate_answers(q, v):
 
 
 _ROTATE_MISTAKES = {
-    "inverse": "This is Q* {0, v} Q, the rotation by −θ: the conjugate goes on the right, "
-    "v' = Q {0, v} Q*.",
-    "wrong": "The second factor is Q again: it must be the conjugate Q* = {λ0, −λ}.",
-    "scalar_last": "This reads the given Q scalar last: its first number is λ0 (scalar first).",
+    "inverse": N_(
+        "This is Q* {0, v} Q, the rotation by −θ: the conjugate goes on the right, "
+        "v' = Q {0, v} Q*."
+    ),
+    "wrong": N_("The second factor is Q again: it must be the conjugate Q* = {λ0, −λ}."),
+    "scalar_last": N_("This reads the given Q scalar last: its first number is λ0 (scalar first)."),
 }
 
 _registered(
     Exercise(
         id="ex_quat_rotate_vector",
         kind="vector",
-        title="The vector Q {0, v} Q* (two products (11g))",
+        title=N_("The vector Q {0, v} Q* (two products (11g))"),
         params={"q": _tuple(_q([1, 1, 1], 2 * pi / 3)), "v": (1.0, 2.0, 3.0)},
         expected=lambda q, v: _rotate_answers(q, v)[0][0],
         mistakes=lambda q, v: [
             (a, code, _ROTATE_MISTAKES[code]) for a, code in _rotate_answers(q, v)[1:]
         ],
         draw=_drawn("ex_quat_rotate_vector", _draw_rotate),
-        statement=lambda q, v: (
-            f"$Q = {_vec(q)}$ (scalar first; all digits in `params`) and $v = {_vec(v, 1)}$. "
-            "Give the rotated vector $v'$ of $\\{0, v'\\} = Q\\,\\{0, v\\}\\,Q^*$ (3 numbers)."
-        ),
+        statement=lambda q, v: _(
+            "$Q = {q}$ (scalar first; all digits in `params`) and $v = {v}$. Give the rotated "
+            "vector $v'$ of $\\{{0, v'\\}} = Q\\,\\{{0, v\\}}\\,Q^*$ (3 numbers)."
+        ).format(q=_vec(q), v=_vec(v, 1)),
         tools=_not(
             *_rk(
                 "quat_rotate",
@@ -658,8 +694,10 @@ _registered(
                 "axis_angle",
                 "so3_exp",
             ),
-            why="This exercise is the two products Q {0, v} Q* (11g): rk.quat_multiply, "
-            "rk.quat_conjugate or your own product, not rk.quat_rotate or a matrix.",
+            why=N_(
+                "This exercise is the two products Q {0, v} Q* (11g): rk.quat_multiply, "
+                "rk.quat_conjugate or your own product, not rk.quat_rotate or a matrix."
+            ),
         ),
         points=1,
     ),
@@ -675,14 +713,14 @@ def _q2m_quaternion(alpha, beta) -> tuple:
     return _tuple(rk.quat_from_matrix(rk.rot_y(beta) @ rk.rot_z(alpha)))
 
 
-_DIAGONAL = "The diagonal is off by one: it is 2(λ0² + λ1²) − 1, not 2(λ0² + λ1²)."
-_Q_SCALAR_LAST = (
+_DIAGONAL = N_("The diagonal is off by one: it is 2(λ0² + λ1²) − 1, not 2(λ0² + λ1²).")
+_Q_SCALAR_LAST = N_(
     "This is the matrix of the given numbers read scalar last (λ1, λ2, λ3, λ0): the course "
     "writes Q scalar first, λ0 = cos(θ/2) is the first number."
 )
 
 
-_OTHER_ORDER = (
+_OTHER_ORDER = N_(
     "This is the matrix of the two rotations in the other order (the rightmost factor acts "
     "first): convert the given numbers instead."
 )
@@ -716,16 +754,16 @@ _registered(
     Exercise(
         id="ex_quat_to_matrix_3_2a",
         kind="matrix",
-        title="Quaternion → matrix on Exercice 3.2 a)",
+        title=N_("Quaternion → matrix on Exercice 3.2 a)"),
         params={**EX3_2_PARAMS, "q": _q2m_quaternion(pi / 2, pi / 2)},
         expected=lambda alpha, beta, q: rk.quat_to_matrix(q),
         mistakes=_q2m_mistakes,
         draw=_drawn("ex_quat_to_matrix_3_2a", _draw_q2m),
-        statement=lambda alpha, beta, q: (
-            f"$Q_a = {_vec(q)}$ (scalar first; all digits in `params`), the quaternion of "
-            f"Exercice 3.2 a) with your angles ({_deg(alpha)} about $z$, then {_deg(beta)} "
+        statement=lambda alpha, beta, q: _(
+            "$Q_a = {q}$ (scalar first; all digits in `params`), the quaternion of "
+            "Exercice 3.2 a) with your angles ({alpha} about $z$, then {beta} "
             "about $y$, fixed axes). Give its rotation matrix from the slide's formula."
-        ),
+        ).format(q=_vec(q), alpha=_deg(alpha), beta=_deg(beta)),
         tools=_not_converter("rk.quat_to_matrix", *_CONVERTERS),
         points=1,
     ),
@@ -758,18 +796,18 @@ _registered(
     Exercise(
         id="ex_matrix_to_quat_3_2b",
         kind="quaternion",
-        title="Matrix → quaternion on Exercice 3.2 b)",
+        title=N_("Matrix → quaternion on Exercice 3.2 b)"),
         params={**EX3_2_PARAMS, "R": _m2q_matrix(pi / 2, pi / 2)},
         expected=lambda alpha, beta, R: rk.quat_from_matrix(np.asarray(R)),
         mistakes=lambda alpha, beta, R: [
             (rk.quat_from_matrix(rk.rot_y(alpha) @ rk.rot_z(beta)), "wrong_order", _OTHER_ORDER)
         ],
         draw=_drawn("ex_matrix_to_quat_3_2b", _draw_m2q, quaternion=True),
-        statement=lambda alpha, beta, R: (
-            f"the matrix of Exercice 3.2 b) with your angles ({_deg(alpha)} about $y$, then "
-            f"{_deg(beta)} about $z$, fixed axes), $R_b = {_bmatrix(R)}$ (all digits in "
+        statement=lambda alpha, beta, R: _(
+            "the matrix of Exercice 3.2 b) with your angles ({alpha} about $y$, then "
+            "{beta} about $z$, fixed axes), $R_b = {R}$ (all digits in "
             "`params`). Give its quaternion, scalar first."
-        ),
+        ).format(alpha=_deg(alpha), beta=_deg(beta), R=_bmatrix(R)),
         tools=_not_converter("rk.quat_from_matrix", *_CONVERTERS),
         points=1,
     ),
@@ -789,7 +827,7 @@ def half_turn_matrix(axis) -> np.ndarray:
 HALF_TURN_AXIS = (2**-0.5, -(2**-0.5), 0.0)
 
 
-_SGN = (
+_SGN = N_(
     "This is what the slide's sgn formula gives at θ = 180°: λ0 = 0 and the differences "
     "r32 − r23, r13 − r31, r21 − r12 are all 0, so their signs carry no information (erratum "
     "6). Take the largest of λ0², λ1², λ2², λ3² from the diagonal first, then the others "
@@ -823,15 +861,15 @@ _registered(
     Exercise(
         id="ex_matrix_to_quat_half_turn",
         kind="quaternion",
-        title="Matrix → quaternion of a half turn (θ = 180°)",
+        title=N_("Matrix → quaternion of a half turn (θ = 180°)"),
         params={"axis": HALF_TURN_AXIS, "R": _tuple(half_turn_matrix(HALF_TURN_AXIS))},
         expected=lambda axis, R: rk.quat_from_matrix(np.asarray(R, dtype=float)),
         mistakes=_sgn_candidates,
         draw=_drawn("ex_matrix_to_quat_half_turn", _draw_half_turn, quaternion=True),
-        statement=lambda axis, R: (
-            f"$R_h = {_bmatrix(R)}$ (all digits in `params`), a half turn ($\\vartheta = 180°$). "
+        statement=lambda axis, R: _(
+            "$R_h = {R}$ (all digits in `params`), a half turn ($\\vartheta = 180°$). "
             "Give its quaternion, scalar first."
-        ),
+        ).format(R=_bmatrix(R)),
         tools=_not_converter("rk.quat_from_matrix", *_CONVERTERS),
         points=1,
     ),
@@ -862,11 +900,13 @@ def _slerp_answers(q0, q1, t):
 
 
 _SLERP_MISTAKES = [
-    "This is the longer arc: Q0·Q1 < 0, so go to −Q1 (the same rotation as Q1) instead.",
-    "This is t and 1 − t swapped: at t = 0 the path starts at Q0.",
-    "This is the normalised linear interpolation (nlerp): it follows the same arc but not "
-    "at constant speed; slerp weighs with sin((1 − t)Ω)/sin Ω and sin(tΩ)/sin Ω.",
-    "This is the linear interpolation (1 − t)Q0 + tQ1, not normalised and not slerp.",
+    N_("This is the longer arc: Q0·Q1 < 0, so go to −Q1 (the same rotation as Q1) instead."),
+    N_("This is t and 1 − t swapped: at t = 0 the path starts at Q0."),
+    N_(
+        "This is the normalised linear interpolation (nlerp): it follows the same arc but not "
+        "at constant speed; slerp weighs with sin((1 − t)Ω)/sin Ω and sin(tΩ)/sin Ω."
+    ),
+    N_("This is the linear interpolation (1 − t)Q0 + tQ1, not normalised and not slerp."),
 ]
 
 
@@ -886,7 +926,7 @@ _registered(
     Exercise(
         id="ex_slerp",
         kind="quaternion",
-        title="slerp(Q0, Q1, t) along the shorter arc",
+        title=N_("slerp(Q0, Q1, t) along the shorter arc"),
         params={
             "q0": (1.0, 0.0, 0.0, 0.0),
             "q1": _tuple(-_q([1, 1, 1], 2 * pi / 3)),
@@ -900,15 +940,17 @@ _registered(
             )
         ],
         draw=_drawn("ex_slerp", _draw_slerp, quaternion=True),
-        statement=lambda q0, q1, t: (
-            f"$Q_0 = {_vec(q0)}$, $Q_1 = {_vec(q1)}$ (scalar first; all digits in `params`), "
-            f"$t = {_num(t, 2)}$. Give the orientation slerp$(Q_0, Q_1, t)$ on the **shorter** "
+        statement=lambda q0, q1, t: _(
+            "$Q_0 = {q0}$, $Q_1 = {q1}$ (scalar first; all digits in `params`), "
+            "$t = {t}$. Give the orientation slerp$(Q_0, Q_1, t)$ on the **shorter** "
             "arc, as a unit quaternion."
-        ),
+        ).format(q0=_vec(q0), q1=_vec(q1), t=_num(t, 2)),
         tools=_not(
             *_rk("slerp"),
-            why="This exercise is the slerp formula, written by you with NumPy: not rk.slerp, "
-            "SciPy's Slerp or another library's interpolation.",
+            why=N_(
+                "This exercise is the slerp formula, written by you with NumPy: not rk.slerp, "
+                "SciPy's Slerp or another library's interpolation."
+            ),
         ),
         points=1,
     ),
@@ -929,8 +971,10 @@ def _counted(name: str) -> tuple[int, int]:
 
 
 _COUNT_RULE = _not(
-    why="Count the operations yourself: rotkit.sym's counts (rs.count_ops, rs.cost_…) do it "
-    "for you.",
+    why=N_(
+        "Count the operations yourself: rotkit.sym's counts (rs.count_ops, rs.cost_…) do it "
+        "for you."
+    ),
 )
 
 
@@ -939,17 +983,34 @@ def _chain_counts(name: str, k: int):
     return ((k - 1) * mul, (k - 1) * add)
 
 
+#: The messages of the counts of a chain of k products, by what is composed.
+_CHAIN_MESSAGES = {
+    "matrices": (
+        N_("That is k products; composing k matrices takes k − 1."),
+        N_("That is one product of two matrices; there are k − 1."),
+    ),
+    "quaternions": (
+        N_("That is k products; composing k quaternions takes k − 1."),
+        N_("That is one product of two quaternions; there are k − 1."),
+    ),
+}
+
+
 def _chain_mistakes(name: str, what: str):
+    k_products, one_product = _CHAIN_MESSAGES[what]
+
     def mistakes(k):
         mul, add = _counted(name)
         out = [
-            ((k * mul, k * add), "wrong", f"That is k products; composing k {what} takes k − 1."),
-            (((k - 1) * add, (k - 1) * mul), "wrong", "Multiplications and additions are swapped."),
+            ((k * mul, k * add), "wrong", k_products),
+            (
+                ((k - 1) * add, (k - 1) * mul),
+                "wrong",
+                N_("Multiplications and additions are swapped."),
+            ),
         ]
         if k > 2:
-            out.append(
-                ((mul, add), "wrong", f"That is one product of two {what}; there are k − 1.")
-            )
+            out.append(((mul, add), "wrong", one_product))
         return out
 
     return mistakes
@@ -957,41 +1018,50 @@ def _chain_mistakes(name: str, what: str):
 
 def _chain_answers(name: str, what: str):
     mistakes = _chain_mistakes(name, what)
+    one_product = _CHAIN_MESSAGES[what][1]
     # one product of two is the slide's table, the lecture's answer: told ``other_variant``
     return lambda k: (
         [(_chain_counts(name, k), "ok")]
-        + [(w, "other_variant" if "one product" in m else c) for w, c, m in mistakes(k)]
+        + [(w, "other_variant" if m == one_product else c) for w, c, m in mistakes(k)]
     )
 
 
-def _chain_statement(what: str, written: str):
-    return lambda k: (
-        f"composing $k = {k}$ rotations given as {written}, multiplied two at a time "
+def _chain_statement(written: str):
+    """The statement; ``written`` (how the rotations are given) marked with ``N_``."""
+    return lambda k: _(
+        "composing $k = {k}$ rotations given as {written}, multiplied two at a time "
         "with general entries (no zeros, no symmetry used): (multiplications, additions); a "
         "subtraction counts as an addition."
-    )
+    ).format(k=k, written=_(written))
 
 
 # "Effort de calcul": composing k rotations, as matrices and as quaternions (k drawn).
-for _id, _name, _what, _written in (
-    ("ex_ops_matrix", "cost_matrix_composition", "matrices", "3×3 matrices, $R_k \\cdots R_2 R_1$"),
+for _id, _name, _what, _written, _title in (
+    (
+        "ex_ops_matrix",
+        "cost_matrix_composition",
+        "matrices",
+        N_("3×3 matrices, $R_k \\cdots R_2 R_1$"),
+        N_("Composing k rotations as matrices: (multiplications, additions)"),
+    ),
     (
         "ex_ops_quaternion",
         "cost_quaternion_composition",
         "quaternions",
-        "quaternions, $Q_k \\cdots Q_2 Q_1$ written out from (11g)",
+        N_("quaternions, $Q_k \\cdots Q_2 Q_1$ written out from (11g)"),
+        N_("Composing k rotations as quaternions: (multiplications, additions)"),
     ),
 ):
     _registered(
         Exercise(
             id=_id,
             kind="vector",
-            title=f"Composing k rotations as {_what}: (multiplications, additions)",
+            title=_title,
             params={"k": 2},
             expected=functools.partial(lambda name, k: _chain_counts(name, k), _name),
             mistakes=_chain_mistakes(_name, _what),
             draw=_drawn(_id, lambda rng: {"k": rng.randint(3, 9)}),
-            statement=_chain_statement(_what, _written),
+            statement=_chain_statement(_written),
             tools=_COUNT_RULE,
             points=1,
         ),
@@ -1006,17 +1076,21 @@ def _rotate_counts(m):
 
 def _rotate_count_mistakes(m):
     out = [
-        ((9 * m, 9 * m), "wrong", "Each entry of R v sums 3 products: that is 2 additions, not 3."),
-        ((6 * m, 9 * m), "wrong", "Multiplications and additions are swapped."),
+        (
+            (9 * m, 9 * m),
+            "wrong",
+            N_("Each entry of R v sums 3 products: that is 2 additions, not 3."),
+        ),
+        ((6 * m, 9 * m), "wrong", N_("Multiplications and additions are swapped.")),
         (
             (27 * m, 18 * m),
             "wrong",
-            "That is a matrix times a matrix, not a matrix times a vector.",
+            N_("That is a matrix times a matrix, not a matrix times a vector."),
         ),
-        ((3 * m, 2 * m), "wrong", "That is one entry of R v per vector; there are three."),
+        ((3 * m, 2 * m), "wrong", N_("That is one entry of R v per vector; there are three.")),
     ]
     if m > 1:
-        out.append(((9, 6), "wrong", "That is one vector; there are m."))
+        out.append(((9, 6), "wrong", N_("That is one vector; there are m.")))
     return out
 
 
@@ -1025,15 +1099,15 @@ _registered(
     Exercise(
         id="ex_ops_rotate_vector",
         kind="vector",
-        title="Rotating m vectors with a matrix, R v: (multiplications, additions)",
+        title=N_("Rotating m vectors with a matrix, R v: (multiplications, additions)"),
         params={"m": 1},
         expected=_rotate_counts,
         mistakes=_rotate_count_mistakes,
         draw=_drawn("ex_ops_rotate_vector", lambda rng: {"m": rng.randint(2, 12)}),
-        statement=lambda m: (
-            f"rotating $m = {m}$ vectors with one 3×3 matrix, $v' = R\\,v$ for each (general "
+        statement=lambda m: _(
+            "rotating $m = {m}$ vectors with one 3×3 matrix, $v' = R\\,v$ for each (general "
             "entries): (multiplications, additions) in all."
-        ),
+        ).format(m=m),
         tools=_COUNT_RULE,
         points=1,
     ),
@@ -1056,9 +1130,9 @@ def _random_transform(rng: random.Random) -> np.ndarray:
 _DEFAULT_T = _tuple(rk.homogeneous(rk.rodrigues([1, 1, 1], 2 * pi / 3), [1.0, 0.0, 0.5]))
 
 _INVERSE_MISTAKES = {
-    "t": "The translation of T⁻¹ is −Rᵀt, not −t: undo the rotation of t as well.",
-    "plus": "The translation of T⁻¹ is −Rᵀt: the sign is wrong.",
-    "R": "The rotation part of T⁻¹ is Rᵀ (R⁻¹ = Rᵀ), not R.",
+    "t": N_("The translation of T⁻¹ is −Rᵀt, not −t: undo the rotation of t as well."),
+    "plus": N_("The translation of T⁻¹ is −Rᵀt: the sign is wrong."),
+    "R": N_("The rotation part of T⁻¹ is Rᵀ (R⁻¹ = Rᵀ), not R."),
 }
 
 
@@ -1074,17 +1148,16 @@ _registered(
     Exercise(
         id="ex_transform_inverse",
         kind="transform",
-        title="The inverse T⁻¹ of a homogeneous transform (12)",
+        title=N_("The inverse T⁻¹ of a homogeneous transform (12)"),
         params={"T": _DEFAULT_T},
         expected=lambda T: _inverse_parts(T)["ok"],
         mistakes=lambda T: [
             (_inverse_parts(T)[key], "wrong", message) for key, message in _INVERSE_MISTAKES.items()
         ],
         draw=_drawn("ex_transform_inverse", lambda rng: {"T": _tuple(_random_transform(rng))}),
-        statement=lambda T: (
-            f"$T = {_bmatrix(T)}$ (all digits in `params`). Give $T^{{-1}}$ by blocks, "
-            "from $R$ and $t$."
-        ),
+        statement=lambda T: _(
+            "$T = {T}$ (all digits in `params`). Give $T^{{-1}}$ by blocks, from $R$ and $t$."
+        ).format(T=_bmatrix(T)),
         tools=_not(
             "numpy.linalg.inv",
             "numpy.linalg.pinv",
@@ -1092,8 +1165,10 @@ _registered(
             "numpy.linalg.lstsq",
             "numpy.linalg.tensorinv",
             "scipy.linalg",
-            why="T⁻¹ is to be written by blocks from R and t (R⁻¹ = Rᵀ): not with np.linalg.inv "
-            "or another solver.",
+            why=N_(
+                "T⁻¹ is to be written by blocks from R and t (R⁻¹ = Rᵀ): not with "
+                "np.linalg.inv or another solver."
+            ),
         ),
         points=1,
     ),
@@ -1104,7 +1179,7 @@ _registered(
 )
 
 
-_CHAIN_COMPOSED = (
+_CHAIN_COMPOSED = N_(
     "This is ⁰T₁ ⁰T₂, the two poses composed; ¹T₂ relates them: ⁰T₂ = ⁰T₁ ¹T₂, so "
     "¹T₂ = (⁰T₁)⁻¹ ⁰T₂."
 )
@@ -1127,7 +1202,7 @@ _registered(
     Exercise(
         id="ex_transform_chain",
         kind="transform",
-        title="A chain of three frames: ¹T₂ from ⁰T₁ and ⁰T₂",
+        title=N_("A chain of three frames: ¹T₂ from ⁰T₁ and ⁰T₂"),
         params={
             "T01": _tuple(rk.homogeneous(rk.rot_z(pi / 2), [1.0, 0.0, 0.0])),
             "T02": _tuple(rk.homogeneous(rk.rot_x(pi / 2), [1.0, 2.0, 0.0])),
@@ -1140,7 +1215,10 @@ _registered(
             (
                 _chain_parts(T01, T02)["no_inverse"],
                 "wrong",
-                "This is ⁰T₂ itself, the pose of {2} in {0}; ¹T₂ = (⁰T₁)⁻¹ ⁰T₂ is its pose in {1}.",
+                N_(
+                    "This is ⁰T₂ itself, the pose of {2} in {0}; ¹T₂ = (⁰T₁)⁻¹ ⁰T₂ is its pose "
+                    "in {1}."
+                ),
             ),
         ],
         draw=_drawn(
@@ -1150,15 +1228,17 @@ _registered(
                 "T02": _tuple(_random_transform(rng)),
             },
         ),
-        statement=lambda T01, T02: (
-            f"the pose of frame {{1}} in {{0}}, ${{}}^0T_1 = {_bmatrix(T01)}$, and of frame {{2}} "
-            f"in {{0}}, ${{}}^0T_2 = {_bmatrix(T02)}$ (all digits in `params`). Give "
-            "${}^1T_2$, the pose of {2} in {1}."
-        ),
+        statement=lambda T01, T02: _(
+            "the pose of frame {{1}} in {{0}}, ${{}}^0T_1 = {T01}$, and of frame {{2}} "
+            "in {{0}}, ${{}}^0T_2 = {T02}$ (all digits in `params`). Give "
+            "${{}}^1T_2$, the pose of {{2}} in {{1}}."
+        ).format(T01=_bmatrix(T01), T02=_bmatrix(T02)),
         tools=_not(
             *_rk("screw_from_transform", "screw_to_transform"),
-            why="Chain the transforms yourself (NumPy, np.linalg.inv allowed): not a transform "
-            "manager of pytransform3d or transforms3d.",
+            why=N_(
+                "Chain the transforms yourself (NumPy, np.linalg.inv allowed): not a transform "
+                "manager of pytransform3d or transforms3d."
+            ),
         ),
         points=1,
     ),
@@ -1198,7 +1278,7 @@ _registered(
     Exercise(
         id="ex_rotation_about_point",
         kind="transform",
-        title="Rotation by θ about the axis along n through p (eq. 13)",
+        title=N_("Rotation by θ about the axis along n through p (eq. 13)"),
         params={"axis": (0.0, 0.0, 1.0), "theta": pi / 2, "p": (1.0, 2.0, 0.0)},
         expected=_about_point,
         # performed in order: move p to the origin, rotate, move back
@@ -1215,15 +1295,18 @@ _registered(
                 "p": tuple(_offset(rng) for _ in range(3)),
             },
         ),
-        statement=lambda axis, theta, p: (
-            f"the rotation by $\\vartheta = {_deg(theta)}$ about the axis along "
-            f"$n = {_vec(axis, 3)}$ (all digits in `params`) through the point "
-            f"$p = {_vec(p, 1)}$. Give its 4×4 homogeneous matrix."
-        ),
+        statement=lambda axis, theta, p: _(
+            "the rotation by $\\vartheta = {theta}$ about the axis along "
+            "$n = {axis}$ (all digits in `params`) through the point "
+            "$p = {p}$. Give its 4×4 homogeneous matrix."
+        ).format(theta=_deg(theta), axis=_vec(axis, 3), p=_vec(p, 1)),
         tools=_not(
             *_rk("rotation_about_point", "screw_to_transform"),
-            why="(13) is the exercise: build T from R and p yourself (rk.rodrigues and "
-            "rk.homogeneous are fine), not with rk.rotation_about_point or rk.screw_to_transform.",
+            why=N_(
+                "(13) is the exercise: build T from R and p yourself (rk.rodrigues and "
+                "rk.homogeneous are fine), not with rk.rotation_about_point or "
+                "rk.screw_to_transform."
+            ),
         ),
         points=1,
     ),
@@ -1275,18 +1358,20 @@ _registered(
     Exercise(
         id="ex_screw",
         kind="screw",
-        title="Screw parameters of T: (axis, point on the axis, angle, translation)",
+        title=N_("Screw parameters of T: (axis, point on the axis, angle, translation)"),
         params={**_SCREW_LECTURE, "T": _screw_transform(**_SCREW_LECTURE)},
         expected=lambda axis, point, theta, d, T: (axis, point, theta, d),
         draw=_drawn("ex_screw", _draw_screw, key=_screw_key),
-        statement=lambda axis, point, theta, d, T: (
-            f"the rigid motion $T_s = {_bmatrix(T)}$ (all digits in `params`), a screw. Give "
+        statement=lambda axis, point, theta, d, T: _(
+            "the rigid motion $T_s = {T}$ (all digits in `params`), a screw. Give "
             "(axis, point on the axis, angle in radians, translation along the axis)."
-        ),
+        ).format(T=_bmatrix(T)),
         tools=_not(
             *_rk("screw_from_transform"),
-            why="The screw's parameters are the exercise: find them from R and t (rk.axis_angle "
-            "for R is fine), not with rk.screw_from_transform.",
+            why=N_(
+                "The screw's parameters are the exercise: find them from R and t "
+                "(rk.axis_angle for R is fine), not with rk.screw_from_transform."
+            ),
         ),
         points=1,
     ),
@@ -1343,16 +1428,16 @@ register(
     Exercise(
         id="ex_axial_vectors",
         kind="choice",
-        title="Which of these quantities are axial vectors?",
+        title=N_("Which of these quantities are axial vectors?"),
         params={"quantities": AXIAL_CHOICES},
         expected=lambda quantities: {q for q in quantities if q in AXIAL},
         options={"choices": AXIAL + POLAR},
         draw=_draw_quantities,
-        statement=lambda quantities: (
-            "which of these quantities are **axial** vectors: "
-            + ", ".join(quantities)
-            + "? Give the set of their names (spelling as listed; case does not matter)."
-        ),
+        # the quantities' names are the answer's data (the student types them): not translated
+        statement=lambda quantities: _(
+            "which of these quantities are **axial** vectors: {quantities}? Give the set of "
+            "their names (spelling as listed; case does not matter)."
+        ).format(quantities=", ".join(quantities)),
         points=1,
     )
 )

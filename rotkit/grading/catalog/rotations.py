@@ -43,7 +43,9 @@ from rotkit.grading.functions import (
     FunctionSpec,
     edge_axes,
     random_axis,
+    shown_part,
 )
+from rotkit.grading.i18n import N_, _
 from rotkit.grading.tools import NOTEBOOK_API, ROTATION_LIBRARIES, Tools, numpy_only
 
 register = registry.registrar("rotations")
@@ -98,7 +100,7 @@ def _angle_of(R) -> float:
 
 def _retry(make, ok):
     """Draw with ``make()`` until ``ok(drawn)`` (at most :data:`variants.MAX_REDRAWS` times)."""
-    for _ in range(variants.MAX_REDRAWS):
+    for _attempt in range(variants.MAX_REDRAWS):
         drawn = make()
         if ok(drawn):
             return drawn
@@ -135,21 +137,27 @@ COMPOSERS = (
 
 PRODUCT_BY_HAND = Tools(
     COMPOSERS + OTHER_LIBRARIES + GRADING_INSIDES,
-    "This exercise asks for the product of elementary rotations written by you, with "
-    "rk.rot_x / rk.rot_y / rk.rot_z and @ (or NumPy): not compose, rotation_from_factors, "
-    "successive_frames or Euler angles, which do the ordering for you, nor SciPy's Rotation.",
+    N_(
+        "This exercise asks for the product of elementary rotations written by you, with "
+        "rk.rot_x / rk.rot_y / rk.rot_z and @ (or NumPy): not compose, rotation_from_factors, "
+        "successive_frames or Euler angles, which do the ordering for you, nor SciPy's Rotation."
+    ),
 )
 CONJUGATION_BY_HAND = Tools(
     COMPOSERS + ("rotkit.axis_angle", "rotkit.skew") + OTHER_LIBRARIES + GRADING_INSIDES,
-    "Exercise 3.4 asks for a product of elementary rotations (bring w onto x, turn, bring it "
-    "back), written by you with rk.rot_x / rk.rot_y / rk.rot_z and @: not rodrigues, nor "
-    "compose, quaternions or SciPy's Rotation.",
+    N_(
+        "Exercise 3.4 asks for a product of elementary rotations (bring w onto x, turn, bring "
+        "it back), written by you with rk.rot_x / rk.rot_y / rk.rot_z and @: not rodrigues, nor "
+        "compose, quaternions or SciPy's Rotation."
+    ),
 )
 BY_REASONING = Tools(
     tuple(g for g in GRADING_INSIDES if g != "rotkit.grading.catalog")
     + ("rotkit.grading.catalog.get", "rotkit.grading.catalog.rotations.registry"),
-    "Answer from the drawing and your own products of rk.rot_x / rk.rot_y / rk.rot_z, not "
-    "from the grader's catalog.",
+    N_(
+        "Answer from the drawing and your own products of rk.rot_x / rk.rot_y / rk.rot_z, not "
+        "from the grader's catalog."
+    ),
     # the question's own data (the candidate frames, the four options), not its answer
     allow=NOTEBOOK_API
     + (
@@ -186,9 +194,11 @@ def _dcm_mistakes(frame1, frame2):
         (
             F2 @ F1.T,
             "wrong_order",
-            "This is the turn from {1} to {2} written in the reference {0} (F2 F1ᵀ), not in "
-            "{1}: entry (i, j) of R is (basis vector j of {2})·(basis vector i of {1}), "
-            "R = F1ᵀ F2.",
+            N_(
+                "This is the turn from {1} to {2} written in the reference {0} (F2 F1ᵀ), not in "
+                "{1}: entry (i, j) of R is (basis vector j of {2})·(basis vector i of {1}), "
+                "R = F1ᵀ F2."
+            ),
         ),
     ]
 
@@ -213,20 +223,20 @@ def _draw_frames(rng):
 def _dcm_statement(frame1, frame2):
     x1, y1, z1 = (_vec(v) for v in frame1)
     x2, y2, z2 = (_vec(v) for v in frame2)
-    return (
-        "both frames (*repères*) are given by their basis vectors in a common reference {0} "
+    return _(
+        "both frames (*repères*) are given by their basis vectors in a common reference {{0}} "
         '(rounded here; `params("ex_dcm_frames")` has all the digits): '
-        f"{{1}}: $\\underline x_1 = {x1}$, $\\underline y_1 = {y1}$, $\\underline z_1 = {z1}$; "
-        f"{{2}}: $\\underline x_2 = {x2}$, $\\underline y_2 = {y2}$, $\\underline z_2 = {z2}$. "
-        "Give the direction cosine matrix $R$ of {2} relative to {1}, $V_1 = R\\,V_2$."
-    )
+        "{{1}}: $\\underline x_1 = {x1}$, $\\underline y_1 = {y1}$, $\\underline z_1 = {z1}$; "
+        "{{2}}: $\\underline x_2 = {x2}$, $\\underline y_2 = {y2}$, $\\underline z_2 = {z2}$. "
+        "Give the direction cosine matrix $R$ of {{2}} relative to {{1}}, $V_1 = R\\,V_2$."
+    ).format(x1=x1, y1=y1, z1=z1, x2=x2, y2=y2, z2=z2)
 
 
 register(
     Exercise(
         id="ex_dcm_frames",
         kind="matrix",
-        title="Matrice des Cosinus directeurs: R with V1 = R V2 from two given frames",
+        title=N_("Matrice des Cosinus directeurs: R with V1 = R V2 from two given frames"),
         params=FRAMES,
         expected=lambda frame1, frame2: rk.dcm_from_frames(_columns(frame1), _columns(frame2)),
         mistakes=_dcm_mistakes,
@@ -236,8 +246,10 @@ register(
             ("rotkit.dcm_from_frames", "rotkit.sym.dcm", "rotkit.sym.dcm_passive")
             + OTHER_LIBRARIES
             + GRADING_INSIDES,
-            "This exercise asks for the dot products written by you (NumPy's @ or np.dot): "
-            "not dcm_from_frames, the converter being practised.",
+            N_(
+                "This exercise asks for the dot products written by you (NumPy's @ or np.dot): "
+                "not dcm_from_frames, the converter being practised."
+            ),
         ),
         points=2,
     )
@@ -257,21 +269,23 @@ register(
     Exercise(
         id="ex_passive",
         kind="matrix",
-        title="Transformation passive: R_p (V2 = R_p V1) for {2} = {1} turned about one axis",
+        title=N_("Transformation passive: R_p (V2 = R_p V1) for {2} = {1} turned about one axis"),
         params={"angle": pi / 6},  # about z, the default axis
         # R_p = R_axis(angle)ᵀ = R_axis(−angle): as a rotation, −angle about the axis
         factors=lambda angle, axis="z": [(axis, -angle)],
         draw=_draw_passive,
-        statement=lambda angle, axis="z": (
-            f"frame (*repère*) {{2}} is frame {{1}} turned by **{deg(angle)} about "
-            f"${axis}_1$**. Give $R_p$, the matrix with $V_2 = R_p\\,V_1$."
-        ),
+        statement=lambda angle, axis="z": _(
+            "frame (*repère*) {{2}} is frame {{1}} turned by **{angle} about ${axis}_1$**. "
+            "Give $R_p$, the matrix with $V_2 = R_p\\,V_1$."
+        ).format(angle=deg(angle), axis=axis),
         tools=Tools(
             ("rotkit.dcm_from_frames", "rotkit.sym.dcm", "rotkit.sym.dcm_passive")
             + OTHER_LIBRARIES
             + GRADING_INSIDES,
-            "This exercise asks for R_p from an elementary rotation (rk.rot_x / rk.rot_y / "
-            "rk.rot_z, transposed or not): not dcm_from_frames or dcm_passive.",
+            N_(
+                "This exercise asks for R_p from an elementary rotation (rk.rot_x / rk.rot_y / "
+                "rk.rot_z, transposed or not): not dcm_from_frames or dcm_passive."
+            ),
         ),
         points=1,
     )
@@ -301,15 +315,23 @@ def _angles_31(axis="y", k=1):
     return table.applyfunc(lambda e: sympy.Abs(k) * phi if e == _turn_31(k) else e)
 
 
-def _statement_31(what):
-    def statement(axis="y", k=1):
-        turn = {1: r"\varphi", -1: r"-\varphi", 2: r"2\varphi", -2: r"-2\varphi"}[k]
-        return (
-            f"frame (*repère*) {{2}} is frame {{1}} turned by ${turn}$ about ${axis}$; "
-            f"{what} $R_{axis}({turn})$, in the symbol `phi` (φ)."
-        )
+_TURNS_31 = {1: r"\varphi", -1: r"-\varphi", 2: r"2\varphi", -2: r"-2\varphi"}
 
-    return statement
+
+def _statement_31_angles(axis="y", k=1):
+    return _(
+        "frame (*repère*) {{2}} is frame {{1}} turned by ${turn}$ about ${axis}$; the angles "
+        "of the table of $R_{axis}({turn})$, in the symbol `phi` (φ). Entry $(i, j)$: the "
+        "angle between basis vector j of {{2}} and basis vector i of {{1}}, for "
+        "$0 \\le \\varphi \\le \\pi/4$."
+    ).format(turn=_TURNS_31[k], axis=axis)
+
+
+def _statement_31_matrix(axis="y", k=1):
+    return _(
+        "frame (*repère*) {{2}} is frame {{1}} turned by ${turn}$ about ${axis}$; the rotation "
+        "matrix $R_{axis}({turn})$, in the symbol `phi` (φ)."
+    ).format(turn=_TURNS_31[k], axis=axis)
 
 
 SYMBOLIC_BY_HAND = Tools(
@@ -338,24 +360,23 @@ SYMBOLIC_BY_HAND = Tools(
     )
     + OTHER_LIBRARIES
     + GRADING_INSIDES,
-    "Exercise 3.1 asks you to build the matrix yourself from the angles between the axes "
-    "(sp.Matrix, sp.cos, sp.sin, sp.pi): not rs.angle_table, rs.rot_x/y/z or SymPy's rot_axis.",
+    N_(
+        "Exercise 3.1 asks you to build the matrix yourself from the angles between the axes "
+        "(sp.Matrix, sp.cos, sp.sin, sp.pi): not rs.angle_table, rs.rot_x/y/z or SymPy's "
+        "rot_axis."
+    ),
 )
 
 register(
     Exercise(
         id="ex3_1_angles",
         kind="symbolic",
-        title="Exercice 3.1 a): the angles between the axes of {2} and {1}",
+        title=N_("Exercice 3.1 a): the angles between the axes of {2} and {1}"),
         params={},  # the slide's R_y(φ): axis "y", k = 1 by default
         expected=_angles_31,
         options={"symbols": {"phi": (0.05, pi / 4 - 0.05)}},
         draw=_draw_31,
-        statement=lambda axis="y", k=1: (
-            _statement_31("the angles of the table of")(axis, k)
-            + r" Entry $(i, j)$: the angle between basis vector j of {2} and basis vector i of "
-            r"{1}, for $0 \le \varphi \le \pi/4$."
-        ),
+        statement=_statement_31_angles,
         tools=SYMBOLIC_BY_HAND,
         points=1,
     )
@@ -364,14 +385,14 @@ register(
     Exercise(
         id="ex3_1",
         kind="symbolic",
-        title="Exercice 3.1 b): the elementary rotation matrix",
+        title=N_("Exercice 3.1 b): the elementary rotation matrix"),
         params={},  # the slide's R_y(φ): axis "y", k = 1 by default
         expected=lambda axis="y", k=1: _sym().rot(axis, _turn_31(k)),
         factors=lambda axis="y", k=1: [(axis, _turn_31(k))],
         options={"symbols": {"phi": (-1.5, 1.5)}},
         draw=_draw_31,
         same_numbers_as="ex3_1_angles",
-        statement=_statement_31("the rotation matrix"),
+        statement=_statement_31_matrix,
         tools=SYMBOLIC_BY_HAND,
         points=1,
     )
@@ -416,24 +437,29 @@ def _draw_two_turns(rng, frame: str = "fixed"):
 def _two_turns_text(turns, frame="fixed"):
     (a1, t1), (a2, t2) = turns
     if frame == "fixed":
-        return (
-            f"a rotation by {deg(t1)} about ${a1}$, then by {deg(t2)} about the fixed ${a2}$ axis"
+        text = _(
+            "a rotation by {angle1} about ${axis1}$, then by {angle2} about the fixed "
+            "${axis2}$ axis"
         )
-    return (
-        f"a rotation by {deg(t1)} about ${a1}$, then by {deg(t2)} about the body's new "
-        f"${a2}'$ axis (*axes liés au corps*)"
-    )
+    else:
+        text = _(
+            "a rotation by {angle1} about ${axis1}$, then by {angle2} about the body's new "
+            "${axis2}'$ axis (*axes liés au corps*)"
+        )
+    return text.format(angle1=deg(t1), axis1=a1, angle2=deg(t2), axis2=a2)
 
 
 register(
     Exercise(
         id="ex3_2a",
         kind="matrix",
-        title="Exercice 3.2 a): two turns about fixed axes",
+        title=N_("Exercice 3.2 a): two turns about fixed axes"),
         params=TWO_TURNS,
         factors=_turns_a,
         draw=_draw_two_turns,
-        statement=lambda **p: f"a) {_two_turns_text(_turns_a(**p))}. Give `R_a`.",
+        statement=lambda **p: _("a) {turns}. Give `R_a`.").format(
+            turns=_two_turns_text(_turns_a(**p))
+        ),
         tools=PRODUCT_BY_HAND,
         points=1,
     )
@@ -442,15 +468,14 @@ register(
     Exercise(
         id="ex3_2b",
         kind="matrix",
-        title="Exercice 3.2 b): the same turns in the other order",
+        title=N_("Exercice 3.2 b): the same turns in the other order"),
         params=TWO_TURNS,
         factors=_turns_b,
         draw=_draw_two_turns,
         same_numbers_as="ex3_2a",
-        statement=lambda **p: (
-            f"b) the same two turns in the other order: {_two_turns_text(_turns_b(**p))}. "
-            "Give `R_b`."
-        ),
+        statement=lambda **p: _(
+            "b) the same two turns in the other order: {turns}. Give `R_b`."
+        ).format(turns=_two_turns_text(_turns_b(**p))),
         tools=PRODUCT_BY_HAND,
         points=1,
     )
@@ -514,7 +539,7 @@ def _letter(labels, kind):
 def _draw_predict(rng):
     def make():
         axes = [rng.choice("xyz")]
-        for _ in range(2):
+        for _turn in range(2):
             axes.append(rng.choice([a for a in "xyz" if a != axes[-1]]))
         return {
             "first": axes[0],
@@ -539,37 +564,58 @@ def _draw_predict(rng):
 def _three_turns_text(turns, frame="fixed"):
     (a1, t1), (a2, t2), (a3, t3) = turns
     if frame == "fixed":
-        return (
-            f"{deg(t1)} about ${a1}$, then {deg(t2)} about the fixed ${a2}$, "
-            f"then {deg(t3)} about the fixed ${a3}$"
+        text = _(
+            "{angle1} about ${axis1}$, then {angle2} about the fixed ${axis2}$, "
+            "then {angle3} about the fixed ${axis3}$"
         )
-    return (
-        f"{deg(t1)} about ${a1}$, then {deg(t2)} about the body's new ${a2}'$, "
-        f"then {deg(t3)} about the body's ${a3}''$ (*axes liés au corps*)"
-    )
+    else:
+        text = _(
+            "{angle1} about ${axis1}$, then {angle2} about the body's new ${axis2}'$, "
+            "then {angle3} about the body's ${axis3}''$ (*axes liés au corps*)"
+        )
+    return text.format(angle1=deg(t1), axis1=a1, angle2=deg(t2), axis2=a2, angle3=deg(t3), axis3=a3)
+
+
+#: The wrong-sign candidate of "predict the frame", by the turn whose sign is wrong.
+_WRONG_SIGN = (
+    N_(
+        "That frame has the first turn the wrong way round: counter-clockwise seen from the "
+        "tip of the axis is positive (right-hand rule)."
+    ),
+    N_(
+        "That frame has the second turn the wrong way round: counter-clockwise seen from the "
+        "tip of the axis is positive (right-hand rule)."
+    ),
+    N_(
+        "That frame has the third turn the wrong way round: counter-clockwise seen from the "
+        "tip of the axis is positive (right-hand rule)."
+    ),
+)
 
 
 def _predict_mistakes(**p):
     labels = p["labels"]
-    turn = ("first", "second", "third")[p["sign_turn"]]
     return [
         (
             {_letter(labels, "body")},
             "wrong_order",
-            "That frame is where the turns lead about the body's own axes (R = R₁R₂R₃); "
-            "about fixed axes the last turn stands on the left, R = R₃R₂R₁.",
+            N_(
+                "That frame is where the turns lead about the body's own axes (R = R₁R₂R₃); "
+                "about fixed axes the last turn stands on the left, R = R₃R₂R₁."
+            ),
         ),
         (
             {_letter(labels, "order")},
             "wrong_order",
-            "That frame has the first two turns swapped: about fixed axes every turn acts on "
-            "the frame the earlier ones left, in the order performed.",
+            N_(
+                "That frame has the first two turns swapped: about fixed axes every turn acts "
+                "on the frame the earlier ones left, in the order performed."
+            ),
         ),
         (
             {_letter(labels, "sign")},
             "inverse",
-            f"That frame has the {turn} turn the wrong way round: counter-clockwise seen from "
-            "the tip of the axis is positive (right-hand rule).",
+            _WRONG_SIGN[p["sign_turn"]],
         ),
     ]
 
@@ -578,17 +624,16 @@ register(
     Exercise(
         id="ex3_3_predict",
         kind="choice",
-        title="Exercice 3.3: predict the end frame of three turns about fixed axes",
+        title=N_("Exercice 3.3: predict the end frame of three turns about fixed axes"),
         params=THREE_TURNS,
         expected=lambda **p: {_letter(p["labels"], "right")},
         options={"choices": LETTERS, "shuffled": True},
         draw=_draw_predict,
         mistakes=_predict_mistakes,
-        statement=lambda **p: (
-            f"the turns {_three_turns_text(_turns_3(**p))} (fixed axes of the *repère*). "
-            "Which of the frames A, B, C, D drawn below is the end frame? Answer one letter, "
-            'e.g. `{"A"}`.'
-        ),
+        statement=lambda **p: _(
+            "the turns {turns} (fixed axes of the *repère*). Which of the frames A, B, C, D "
+            'drawn below is the end frame? Answer one letter, e.g. `{{"A"}}`.'
+        ).format(turns=_three_turns_text(_turns_3(**p))),
         tools=BY_REASONING,
         points=1,
     )
@@ -601,12 +646,14 @@ register(
     Exercise(
         id="ex3_3a",
         kind="matrix",
-        title="Exercice 3.3 cas a: two turns about body axes",
+        title=N_("Exercice 3.3 cas a: two turns about body axes"),
         params=TWO_TURNS,
         factors=_turns_a,
         options={"frame": "body"},
         draw=functools.partial(_draw_two_turns, frame="body"),
-        statement=lambda **p: f"cas a: {_two_turns_text(_turns_a(**p), 'body')}. Give `R_body_a`.",
+        statement=lambda **p: _("cas a: {turns}. Give `R_body_a`.").format(
+            turns=_two_turns_text(_turns_a(**p), "body")
+        ),
         tools=PRODUCT_BY_HAND,
         points=1,
     )
@@ -615,16 +662,15 @@ register(
     Exercise(
         id="ex3_3b",
         kind="matrix",
-        title="Exercice 3.3 cas b: the same turns about body axes, in the other order",
+        title=N_("Exercice 3.3 cas b: the same turns about body axes, in the other order"),
         params=TWO_TURNS,
         factors=_turns_b,
         options={"frame": "body"},
         draw=functools.partial(_draw_two_turns, frame="body"),
         same_numbers_as="ex3_3a",
-        statement=lambda **p: (
-            f"cas b: the same two turns in the other order, "
-            f"{_two_turns_text(_turns_b(**p), 'body')}. Give `R_body_b`."
-        ),
+        statement=lambda **p: _(
+            "cas b: the same two turns in the other order, {turns}. Give `R_body_b`."
+        ).format(turns=_two_turns_text(_turns_b(**p), "body")),
         tools=PRODUCT_BY_HAND,
         points=1,
     )
@@ -690,14 +736,14 @@ def _order_text(kind, p):
 
 def _order_statement(**p):
     lines = "; ".join(
-        f"**{LETTERS[i]}**: {_order_text(kind, p)}"
+        _("**{letter}**: {sequence}").format(letter=LETTERS[i], sequence=_order_text(kind, p))
         for i, kind in enumerate(_decode(p["labels"], ORDER_KINDS))
     )
-    return (
-        f'the matrix $M = {_bmatrix(order_matrix(**p))}$ (`params("ex3_3_order")["M"]`). '
-        f"Which of these sequences turn the frame by $M$? {lines}. Answer the set of all the "
-        'right letters, e.g. `{"A", "C"}`.'
-    )
+    return _(
+        'the matrix $M = {matrix}$ (`params("ex3_3_order")["M"]`). Which of these sequences '
+        "turn the frame by $M$? {options}. Answer the set of all the right letters, e.g. "
+        '`{{"A", "C"}}`.'
+    ).format(matrix=_bmatrix(order_matrix(**p)), options=lines)
 
 
 def _order_mistakes(**p):
@@ -711,26 +757,35 @@ def _order_mistakes(**p):
         (
             set(fixed_right),
             "wrong",
-            "One is missing: a sequence about the body's own axes (*axes liés au corps*) gives "
-            "M too, with the turns in the reverse order (R = R₁R₂ about body axes).",
+            N_(
+                "One is missing: a sequence about the body's own axes (*axes liés au corps*) "
+                "gives M too, with the turns in the reverse order (R = R₁R₂ about body axes)."
+            ),
         ),
         (
             set(body_right),
             "wrong",
-            "One is missing: a sequence about fixed axes gives M too, with the turns in the "
-            "reverse order (R = R₂R₁ about fixed axes).",
+            N_(
+                "One is missing: a sequence about fixed axes gives M too, with the turns in the "
+                "reverse order (R = R₂R₁ about fixed axes)."
+            ),
         ),
         (
             same_order,
             "wrong_order",
-            "The same turns in the same order do not give the same matrix about fixed and "
-            "about body axes: about body axes the product reverses (R = R₁R₂ instead of R₂R₁).",
+            N_(
+                "The same turns in the same order do not give the same matrix about fixed and "
+                "about body axes: about body axes the product reverses (R = R₁R₂ instead of "
+                "R₂R₁)."
+            ),
         ),
         (
             set(wrong),
             "inverse",
-            "These give M's turns in the other order: about fixed axes the last turn stands "
-            "on the left, R = R₂R₁; about body axes the first, R = R₁R₂.",
+            N_(
+                "These give M's turns in the other order: about fixed axes the last turn stands "
+                "on the left, R = R₂R₁; about body axes the first, R = R₁R₂."
+            ),
         ),
     ]
 
@@ -739,7 +794,7 @@ register(
     Exercise(
         id="ex3_3_order",
         kind="choice",
-        title="Rotation autour d'axes liés au corps: which orders give this matrix?",
+        title=N_("Rotation autour d'axes liés au corps: which orders give this matrix?"),
         params={**ORDER_PARAMS, "M": _plain_matrix(order_matrix(**ORDER_PARAMS))},
         expected=lambda **p: _order_right(p),
         options={"choices": LETTERS, "shuffled": True},
@@ -757,7 +812,7 @@ register(
 def _draw_three_body(rng):
     def make():
         axes = [rng.choice("xyz")]
-        for _ in range(2):
+        for _turn in range(2):
             axes.append(rng.choice([a for a in "xyz" if a != axes[-1]]))
         return {
             "first": axes[0],
@@ -776,15 +831,14 @@ register(
     Exercise(
         id="ex3_3_three",
         kind="matrix",
-        title="Rotation autour d'axes liés au corps: three turns about body axes",
+        title=N_("Rotation autour d'axes liés au corps: three turns about body axes"),
         params=THREE_BODY,
         factors=_turns_3,
         options={"frame": "body"},
         draw=_draw_three_body,
-        statement=lambda **p: (
-            f"the turns {_three_turns_text(_turns_3(**p), 'body')}. Give `R_three`, the "
-            "matrix of the whole motion."
-        ),
+        statement=lambda **p: _(
+            "the turns {turns}. Give `R_three`, the matrix of the whole motion."
+        ).format(turns=_three_turns_text(_turns_3(**p), "body")),
         tools=PRODUCT_BY_HAND,
         points=1,
     )
@@ -812,10 +866,12 @@ def _mistakes_34(phi, theta):
         (
             rk.rot_z(-phi) @ rk.rot_x(theta) @ rk.rot_z(phi),
             "wrong_order",
-            "This is the slide's product R_z(−φ) R_x(θ) R_z(φ) as printed: it turns about the "
-            "mirrored axis (cos φ, −sin φ, 0). Here w = (cos φ, sin φ, 0): the factor applied "
-            "first, R_z(−φ) (bring w onto x), stands on the right: R = R_z(φ) R_x(θ) R_z(−φ). "
-            "Both conventions are right for their own axis.",
+            N_(
+                "This is the slide's product R_z(−φ) R_x(θ) R_z(φ) as printed: it turns about "
+                "the mirrored axis (cos φ, −sin φ, 0). Here w = (cos φ, sin φ, 0): the factor "
+                "applied first, R_z(−φ) (bring w onto x), stands on the right: "
+                "R = R_z(φ) R_x(θ) R_z(−φ). Both conventions are right for their own axis."
+            ),
         ),
     ]
 
@@ -831,19 +887,19 @@ register(
     Exercise(
         id="ex3_4",
         kind="matrix",
-        title="Exercice 3.4: rotation by θ about w = (cos φ, sin φ, 0)",
+        title=N_("Exercice 3.4: rotation by θ about w = (cos φ, sin φ, 0)"),
         params=W_PARAMS,
         factors=_factors_34,
         expected=lambda phi, theta: rk.rodrigues(_w(phi), theta),
         mistakes=_mistakes_34,
         draw=_draw_34,
-        statement=lambda phi, theta: (
-            f"the rotation by $\\theta = {deg(theta)}$ about "
-            f"$\\underline w = (\\cos\\varphi, \\sin\\varphi, 0)$, $\\varphi = {deg(phi)}$, as "
+        statement=lambda phi, theta: _(
+            "the rotation by $\\theta = {theta}$ about "
+            "$\\underline w = (\\cos\\varphi, \\sin\\varphi, 0)$, $\\varphi = {phi}$, as "
             "a product of elementary rotations. (The slide's $R(-\\varphi)R(\\theta)R(\\varphi)$ "
             "is the same construction for the axis $(\\cos\\varphi, -\\sin\\varphi, 0)$; with "
             "this $\\underline w$ the factors are in the reverse order.)"
-        ),
+        ).format(theta=deg(theta), phi=deg(phi)),
         tools=CONJUGATION_BY_HAND,
         points=1,
     )
@@ -869,9 +925,12 @@ def _mistakes_tilted(phi, psi, theta):
         (
             rk.rodrigues(mirrored, theta),
             "wrong_axis",
-            "This turns about (cos ψ cos φ, cos ψ sin φ, −sin ψ), w mirrored in the xy-plane: "
-            "the turns about y have the wrong signs. After R_z(−φ), w = (cos ψ, 0, sin ψ); "
-            "R_y(+ψ) brings it down onto x (check with the right-hand rule about y).",
+            N_(
+                "This turns about (cos ψ cos φ, cos ψ sin φ, −sin ψ), w mirrored in the "
+                "xy-plane: the turns about y have the wrong signs. After R_z(−φ), "
+                "w = (cos ψ, 0, sin ψ); R_y(+ψ) brings it down onto x (check with the "
+                "right-hand rule about y)."
+            ),
         ),
     ]
 
@@ -891,18 +950,18 @@ register(
     Exercise(
         id="ex3_4_tilted",
         kind="matrix",
-        title="Exercice 3.4 with the axis off the xy-plane (azimuth φ, elevation ψ)",
+        title=N_("Exercice 3.4 with the axis off the xy-plane (azimuth φ, elevation ψ)"),
         params=TILTED,
         factors=_factors_tilted,
         expected=lambda phi, psi, theta: rk.rodrigues(_w_tilted(phi, psi), theta),
         mistakes=_mistakes_tilted,
         draw=_draw_tilted,
-        statement=lambda phi, psi, theta: (
-            f"the rotation by $\\theta = {deg(theta)}$ about "
+        statement=lambda phi, psi, theta: _(
+            "the rotation by $\\theta = {theta}$ about "
             "$\\underline w = (\\cos\\psi\\cos\\varphi, \\cos\\psi\\sin\\varphi, \\sin\\psi)$, "
-            f"$\\varphi = {deg(phi)}$, $\\psi = {deg(psi)}$, as a product of elementary "
+            "$\\varphi = {phi}$, $\\psi = {psi}$, as a product of elementary "
             "rotations (bring w onto x in two turns, turn, bring it back)."
-        ),
+        ).format(theta=deg(theta), phi=deg(phi), psi=deg(psi)),
         tools=CONJUGATION_BY_HAND,
         points=1,
     )
@@ -911,10 +970,31 @@ register(
 # --- inputs of the write-your-own-function exercises (10), (11) ----------------------------
 
 
+#: A case's label (data, English) → the labels of its angle and axis, to show it translated.
+_CASE_PARTS: dict[str, tuple[str, str, str]] = {}
+
+
+def _case_label(template: str, a_label: str, n_label: str) -> str:
+    """The label of a case of (10) or (11), ``template`` (marked with ``N_``) filled in
+    English; its parts are kept to show it in the current language (:func:`shown_case`)."""
+    label = template.format(angle=a_label, axis=n_label)
+    _CASE_PARTS[label] = (template, a_label, n_label)
+    return label
+
+
+def shown_case(label: str) -> str | None:
+    """A case's label of (10) or (11) in the current language (None for another label)."""
+    parts = _CASE_PARTS.get(label)
+    if parts is None:
+        return None
+    template, a_label, n_label = parts
+    return _(template).format(angle=shown_part(a_label), axis=shown_part(n_label))
+
+
 @functools.cache
 def _rodrigues_cases() -> tuple:
     return tuple(
-        (f"angle {a_label} about {n_label}", [n, angle])
+        (_case_label(N_("angle {angle} about {axis}"), a_label, n_label), [n, angle])
         for n_label, n in edge_axes()
         for a_label, angle in EDGE_ANGLES
     )
@@ -942,7 +1022,8 @@ def _axis_angle_cases() -> tuple:
     for n_label, n in edge_axes():
         for a_label, angle in EDGE_ANGLES[:6]:
             R = rk.rodrigues(n, angle).tolist()
-            out.append((f"R = rotation by {a_label} about {n_label}", R))
+            label = _case_label(N_("R = rotation by {angle} about {axis}"), a_label, n_label)
+            out.append((label, R))
     return tuple(out)
 
 
@@ -975,9 +1056,9 @@ def _angle_category(angle: float) -> str:
 #: Partial credit of the write-your-own (10) and (11): half for the generic inputs, a quarter
 #: for the angles near 0 and near 180° each, where the textbook formulas break.
 EDGE_WEIGHTS = {
-    "generic": (0.5, "generic inputs"),
-    "near 0": (0.25, "angles near 0"),
-    "near π": (0.25, "angles near 180° (see Limitations)"),
+    "generic": (0.5, N_("generic inputs")),
+    "near 0": (0.25, N_("angles near 0")),
+    "near π": (0.25, N_("angles near 180° (see Limitations)")),
 }
 
 
@@ -986,7 +1067,7 @@ register(
     Exercise(
         id="ex_rodrigues",
         kind="function",
-        title="Your Rodrigues formula (10): rodrigues(axis, angle) → 3×3",
+        title=N_("Your Rodrigues formula (10): rodrigues(axis, angle) → 3×3"),
         function=FunctionSpec(
             reference="rodrigues",
             cases=rodrigues_cases,
@@ -996,8 +1077,9 @@ register(
             signature="def rodrigues(axis, angle)",
             category=lambda label, args: _angle_category(args[1]),
             weights=EDGE_WEIGHTS,
+            shown=shown_case,
         ),
-        tools=numpy_only("the Rodrigues formula (10)"),
+        tools=numpy_only(N_("the Rodrigues formula (10)")),
         points=2,
     )
 )
@@ -1017,8 +1099,10 @@ EQ11_TOOLS = Tools(
     )
     + OTHER_LIBRARIES
     + GRADING_INSIDES,
-    "This exercise asks you to apply (11) yourself (trace and differences f − h, g − c, "
-    "b − d, with NumPy): not rk.axis_angle, axis_angle_eq11 or another converter.",
+    N_(
+        "This exercise asks you to apply (11) yourself (trace and differences f − h, g − c, "
+        "b − d, with NumPy): not rk.axis_angle, axis_angle_eq11 or another converter."
+    ),
 )
 
 
@@ -1026,10 +1110,10 @@ def _eq11_statement(case):
     turns = _turns_a if case == "a" else _turns_b
 
     def statement(**p):
-        return (
-            f"the rotation of your Exercise 3.2 {case}): {_two_turns_text(turns(**p))}. Give its "
-            r"unit axis and its angle in radians, $0 \le \theta \le \pi$."
-        )
+        return _(
+            "the rotation of your Exercise 3.2 {case}): {turns}. Give its unit axis and its "
+            "angle in radians, $0 \\le \\theta \\le \\pi$."
+        ).format(case=case, turns=_two_turns_text(turns(**p)))
 
     return statement
 
@@ -1038,7 +1122,7 @@ register(
     Exercise(
         id="ex3_2a_axis_angle",
         kind="axis_angle",
-        title="Application de (11) à l'ex. 3.2 a): axis and angle",
+        title=N_("Application de (11) à l'ex. 3.2 a): axis and angle"),
         params=TWO_TURNS,
         expected=lambda **p: rk.axis_angle(compose_factors(normalize_factors(_turns_a(**p)))),
         draw=_draw_two_turns,
@@ -1052,7 +1136,7 @@ register(
     Exercise(
         id="ex3_2b_axis_angle",
         kind="axis_angle",
-        title="Application de (11) à l'ex. 3.2 b): axis and angle",
+        title=N_("Application de (11) à l'ex. 3.2 b): axis and angle"),
         params=TWO_TURNS,
         expected=lambda **p: rk.axis_angle(compose_factors(normalize_factors(_turns_b(**p)))),
         draw=_draw_two_turns,
@@ -1068,7 +1152,9 @@ register(
     Exercise(
         id="ex_axis_angle",
         kind="function",
-        title="Your matrix → axis/angle (11), robust near 0 and π: axis_angle(R) → (axis, angle)",
+        title=N_(
+            "Your matrix → axis/angle (11), robust near 0 and π: axis_angle(R) → (axis, angle)"
+        ),
         function=FunctionSpec(
             reference="axis_angle",
             cases=axis_angle_cases,
@@ -1078,8 +1164,9 @@ register(
             signature="def axis_angle(R)",
             category=lambda label, args: _angle_category(rk.axis_angle(np.array(args[0]))[1]),
             weights=EDGE_WEIGHTS,
+            shown=shown_case,
         ),
-        tools=numpy_only("the conversion matrix → axis/angle (11)"),
+        tools=numpy_only(N_("the conversion matrix → axis/angle (11)")),
         points=2,
     )
 )
