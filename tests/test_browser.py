@@ -5,8 +5,10 @@ folders; tests/browser/lab.py) serves a copy of the course; headless Chromium, d
 Playwright, opens one notebook of each assignment, solution and release, runs all cells as
 a student does, and checks what the page shows:
 
-- solution: no error output; formulas typeset by MathJax; at least one figure; a slider
-  that, moved with the keyboard, redraws its figure; every self-check line green;
+- solution: no error output; formulas typeset by MathJax; at least one figure, the 3D ones
+  live canvases (ipympl); the slider's 3D figure, dragged with the mouse, turns (its pixels
+  on the page and its view angles in the kernel change); the slider, moved with the
+  keyboard, redraws that same canvas and keeps the view; every self-check line green;
 - release: the student types their id first; the notebook then says whose numbers its
   exercises use and shows the student's own statements; the only errors are the graded
   cells' AssertionErrors; formulas typeset; an answer typed in wrong on purpose (the inverse
@@ -214,10 +216,14 @@ def test_solution_notebook_in_the_browser(assignment, lab, student):
             f"{pick.solution}: MathJax could not typeset: {student.math_errors()}"
         )
 
-        figures = student.figures()
-        assert figures.count() > 0, f"{pick.solution}: no figure (img) in any output"
+        figures, canvases = student.figures(), student.canvases()
+        assert figures.count() + canvases.count() > 0, f"{pick.solution}: no figure at all"
         sizes = figures.evaluate_all("els => els.map(e => [e.naturalWidth, e.naturalHeight])")
         assert all(w > 0 and h > 0 for w, h in sizes), f"{pick.solution}: broken figures {sizes}"
+        assert canvases.count() > 0, (
+            f"{pick.solution}: no live canvas on the page: the 3D figures are static images "
+            "(the set-up cell's rp.lab_figures() selects ipympl in JupyterLab)"
+        )
 
         lines = student.page.locator(f"{student.panel_selector()} [data-rotkit-code]")
         codes = lines.evaluate_all("els => els.map(e => e.dataset.rotkitCode + ': ' + e.innerText)")
@@ -228,11 +234,83 @@ def test_solution_notebook_in_the_browser(assignment, lab, student):
         sliders = student.slider_cells()
         assert pick.solution_has_slider, f"no notebook of {assignment} has a slider"
         assert sliders, f"{pick.solution}: the slider's code ran but no slider is on the page"
-        before, after, _, _ = student.move_slider(sliders[0])
-        assert before != after, f"{pick.solution}: the slider did not move ({before} → {after})"
+        _turn_and_slide(student, pick.solution, sliders[0])
     finally:
         shot = _screenshot(student, pick.solution, "solution")
         print(f"{pick.solution}: {time.monotonic() - start:.1f} s {student.timings}; {shot}")
+
+
+# The views of the live figures, asked of the kernel: per figure (rp.live_figures(), in the
+# order shown), per 3D axes [title, elev, azim, roll].
+VIEWS = (
+    "print(__import__('json').dumps([[[ax.get_title(), ax.elev, ax.azim, ax.roll]"
+    " for ax in f.axes if ax.name == '3d']"
+    " for f in __import__('rotkit.plot', fromlist=['plot']).live_figures()]))"
+)
+
+
+def _views(student, what: str) -> list:
+    import json
+
+    return json.loads(student.kernel_output(VIEWS, f"the kernel to tell the views {what}"))
+
+
+# ipympl sends mouse moves at most every 33 ms (its pan_zoom_throttle), the last one of a
+# drag up to 33 ms after the mouse stopped: the views are read until two answers, at least
+# this far apart, agree.
+SETTLE = 0.1
+
+
+def _settled_views(student, what: str, timeout: float = 10.0) -> list:
+    deadline = time.monotonic() + timeout
+    last = _views(student, what)
+    while True:
+        time.sleep(SETTLE)
+        now = _views(student, what)
+        if now == last:
+            return now
+        assert time.monotonic() < deadline, (
+            f"the views {what} were still changing after {timeout:.0f} s: {last} → {now}"
+        )
+        last = now
+
+
+def _angles(view) -> list:
+    return [axes[1:] for axes in view]
+
+
+def _turn_and_slide(student, path: Path, cell: int) -> None:
+    """The student turns the slider's 3D figure with the mouse, then moves the slider: the
+    drag changes the figure's view (on the page and in the kernel); the slider redraws the
+    same canvas and keeps the view the student turned it to."""
+    from tests.browser.page import LIVE_CANVAS  # Playwright: imported once the test runs
+
+    assert student.cell(cell).locator(LIVE_CANVAS).count() == 1, (
+        f"{path}: the slider of cell {cell} has no live canvas (a static image is redrawn)"
+    )
+    start = _views(student, "before the drag")
+    before, dragged = student.drag_canvas(cell)
+    assert before != dragged, f"{path}: the canvas of cell {cell} did not change when dragged"
+    turned = _settled_views(student, "after the drag")
+    changed = [k for k, (a, b) in enumerate(zip(start, turned, strict=True)) if a != b]
+    assert len(turned) == len(start) and len(changed) == 1, (
+        f"{path}: dragging across cell {cell} should turn one figure's view; views before "
+        f"{start}, after {turned}"
+    )
+    (k,) = changed
+    assert _angles(turned[k]) != _angles(start[k]), f"{path}: the drag left the angles alone"
+
+    value_before, value_after, _, _ = student.move_slider(cell)
+    assert value_before != value_after, (
+        f"{path}: the slider did not move ({value_before} → {value_after})"
+    )
+    student.wait_idle(f"moving the slider of cell {cell}", timeout=30.0)
+    slid = _settled_views(student, "after the slider moved")
+    assert len(slid) == len(turned), f"{path}: the slider made a new figure: {turned} → {slid}"
+    assert _angles(slid[k]) == _angles(turned[k]), (
+        f"{path}: moving the slider reset the view the student turned to: "
+        f"{_angles(turned[k])} → {_angles(slid[k])}"
+    )
 
 
 @pytest.mark.parametrize("assignment", ASSIGNMENTS)

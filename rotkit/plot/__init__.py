@@ -1,26 +1,40 @@
 """Matplotlib figures of the course: frames as coloured triads, axes of rotation, arcs,
 sliders, and the figures of each assignment.
 
+One way to choose how figures are shown: the set-up cell of every notebook calls
+:func:`lab_figures` once, after ``from rotkit import plot as rp``. In JupyterLab it selects
+the widget backend (ipympl, as ``%matplotlib widget`` would): a 3D figure is a live canvas
+that the student turns with the mouse (drag; the toolbar's buttons pan and zoom), a 2D
+figure is an image. When ``MPLBACKEND`` is set (``Agg`` in the tests and in the grader's
+sandbox) it keeps that backend and does not import ipympl. Not a ``%matplotlib widget``
+magic: a magic overrides ``MPLBACKEND`` and would load ipympl in the tests and in every
+graded submission.
+
 One way to make and show a figure: a figure function returns a ``matplotlib.figure.Figure``
-and the notebook shows it with :func:`show_figure` (inline in Jupyter; headless under Agg,
-as in the tests, it is only closed)::
+and the notebook shows it with :func:`show_figure` (a live canvas if it is 3D under the
+widget backend, else an image; headless under Agg, as in the tests, it is only closed)::
 
     import rotkit.plot as rp            # or: from rotkit import plot as rp
+    rp.lab_figures()                    # the set-up cell, once
     rp.show_figure(rp.steps_figure([("z", np.pi / 2), ("y", np.pi / 2)]))
 
-A slider is the last expression of its cell (or ``display(...)``); on each move it shows a
-Figure the same way.
+A slider is the last expression of its cell (or ``display(...)``): a box of the slider above
+its figure (:func:`figure_slider`). With the widget backend the figure is one live canvas,
+redrawn in place on each move (``fig.canvas.draw_idle()``), keeping the view the student
+turned it to; otherwise each move shows a new Figure the same way as :func:`show_figure`.
 
 The map (every name is re-exported here, ``rp.<name>``):
 
 ``primitives``
-    ``AXIS_COLOURS`` (x red, y green, z blue), ``TURN_COLOUR``, ``show_figure``, ``axes3d``,
+    ``AXIS_COLOURS`` (x red, y green, z blue), ``TURN_COLOUR``, ``lab_figures``,
+    ``show_figure``, ``live_figures``, ``is_live``, ``redraw_keeping_view``, ``axes3d``,
     ``bare3d``, ``draw_frame``, ``shared_axis_names``, ``draw_axis``, ``draw_arc``,
     ``draw_screw``, ``frames_figure``, ``axis_text``; 2D: ``plane_axes``, ``arrow_2d``,
     ``arc_2d``.
 ``widgets``
-    ``rotation_slider`` (with ``rotation_frame_figure``), ``slerp_slider`` (with
-    ``slerp_frame_figure``), ``steps_slider`` (with ``steps_progress_figure``).
+    ``figure_slider`` (a slider above its figure), ``rotation_slider`` (with
+    ``rotation_frame_figure``), ``slerp_slider`` (with ``slerp_frame_figure``),
+    ``steps_slider`` (with ``steps_progress_figure``).
 ``rotations`` — assignment ``rotations`` (solutions/rotations/)
     ``rotation_2d_3d_figure``, ``active_passive_figure``, ``axis_angles_figure``,
     ``steps_figure``, ``axis_rotation_figure``, ``rodrigues_figure``,
@@ -63,7 +77,11 @@ from rotkit.plot.primitives import (
     draw_frame,
     draw_screw,
     frames_figure,
+    is_live,
+    lab_figures,
+    live_figures,
     plane_axes,
+    redraw_keeping_view,
     shared_axis_names,
     show_figure,
 )
@@ -89,6 +107,7 @@ from rotkit.plot.rotations import (
     steps_figure,
 )
 from rotkit.plot.widgets import (
+    figure_slider,
     rotation_frame_figure,
     rotation_slider,
     slerp_frame_figure,
@@ -152,16 +171,21 @@ __all__ = [
     "draw_screw",
     "drift_figure",
     "euler_extraction_figure",
+    "figure_slider",
     "frames_figure",
     "gimbal_figure",
     "gimbal_slider",
+    "is_live",
     "jacobian_conditioning_figure",
     "kinematics",
+    "lab_figures",
+    "live_figures",
     "period_figure",
     "plane_axes",
     "primitives",
     "quaternion_rotation_figure",
     "quaternions",
+    "redraw_keeping_view",
     "rodrigues_figure",
     "rotation_2d_3d_figure",
     "rotation_about_point_figure",

@@ -31,16 +31,11 @@ def _turn_names(convention: str) -> list[str]:
     return list(letters)
 
 
-def gimbal_figure(angles, convention: str = "ZYX", title: str | None = None):
-    """The body frame of Euler ``angles`` (3,) in ``convention`` (default ZYX, yaw–pitch–roll),
-    the fixed frame faintly, and the three axes the turns are about (the columns of the rate
-    Jacobian J, ω = J · rates, in the fixed frame), each a dashed line in its own colour. At
-    gimbal lock (pitch ±90° for ZYX) the first and the third lie on one line, and the title's
-    det J is 0. Returns the figure."""
+def _draw_gimbal(ax, angles, convention, title):
     angles = as_vectors(angles, 3, "angles")
     R = euler_to_matrix(angles, convention)
     J = euler_rates_matrix(angles, convention, "fixed")
-    ax = axes3d(limit=1.3, title=None, figsize=(5.2, 5.2))
+    axes3d(ax, limit=1.3)
     draw_frame(ax, np.eye(3), label="", alpha=0.25, linestyle=":")
     draw_frame(ax, R, label="b", length=0.8)
     names = _turn_names(convention)
@@ -54,30 +49,44 @@ def gimbal_figure(angles, convention: str = "ZYX", title: str | None = None):
     rank = int(np.linalg.matrix_rank(J, tol=1e-9))
     degrees = ", ".join(f"{np.degrees(a):.0f}°" for a in angles)
     ax.set_title(title or f"{convention} ({degrees}): det J = {det:+.3f}, rank {rank}")
+
+
+def gimbal_figure(angles, convention: str = "ZYX", title: str | None = None):
+    """The body frame of Euler ``angles`` (3,) in ``convention`` (default ZYX, yaw–pitch–roll),
+    the fixed frame faintly, and the three axes the turns are about (the columns of the rate
+    Jacobian J, ω = J · rates, in the fixed frame), each a dashed line in its own colour. At
+    gimbal lock (pitch ±90° for ZYX) the first and the third lie on one line, and the title's
+    det J is 0. Returns the figure."""
+    ax = axes3d(limit=1.3, title=None, figsize=(5.2, 5.2))
+    _draw_gimbal(ax, angles, convention, title)
     return ax.figure
 
 
 def gimbal_slider(convention: str = "ZYX", outer=(0.5236, 0.3491)):
     """An ipywidgets slider on the middle angle of ``convention`` (degrees, −90° … 90° for
     Tait–Bryan such as ZYX, 0° … 180° for proper Euler angles such as ZYZ, start 60°), the
-    first and third angles fixed at ``outer`` (rad, default 30° and 20°); draws
+    first and third angles fixed at ``outer`` (rad, default 30° and 20°), above
     :func:`gimbal_figure`. Move it to the end of its range: two turn axes merge, det J → 0.
-    Returns ``ipywidgets.interactive``."""
+    Returns the box of :func:`rotkit.plot.widgets.figure_slider`."""
     import ipywidgets
+
+    from rotkit.plot.widgets import figure_slider
 
     proper = convention[0].lower() == convention[2].lower()
     low, high = (0.0, 180.0) if proper else (-90.0, 90.0)
     first, third = (float(a) for a in outer)
 
-    def show(middle_deg=60.0):
-        from rotkit.plot.primitives import show_figure
-
-        show_figure(gimbal_figure([first, np.radians(middle_deg), third], convention))
+    def angles(middle_deg):
+        return [first, np.radians(middle_deg), third]
 
     slider = ipywidgets.FloatSlider(
         value=60.0, min=low, max=high, step=1.0, description="middle (°)", readout_format=".0f"
     )
-    return ipywidgets.interactive(show, middle_deg=slider)
+    return figure_slider(
+        slider,
+        lambda middle: gimbal_figure(angles(middle), convention),
+        lambda fig, middle: _draw_gimbal(fig.axes[0], angles(middle), convention, None),
+    )
 
 
 def jacobian_conditioning_figure(middle_deg, singular_values, convention: str = "ZYX"):

@@ -1,5 +1,11 @@
 """Drawing primitives: 3D axes, frames as coloured triads, axes of rotation, arcs, screws,
-the 2D helpers, and :func:`show_figure`, the one way a notebook shows a figure.
+the 2D helpers, :func:`show_figure`, the one way a notebook shows a figure, and
+:func:`lab_figures`, the one way a notebook chooses how figures are shown.
+
+How a figure is shown depends on matplotlib's backend, chosen once by the set-up cell's
+``rp.lab_figures()``: in JupyterLab the widget backend (ipympl), where a 3D figure is a live
+canvas the student turns with the mouse and a 2D figure an image; under ``MPLBACKEND``
+(the tests and the grader set ``Agg``) that backend, untouched: headless, nothing is shown.
 
 Colours: x red, y green, z blue (the usual RGB ↔ xyz), ``AXIS_COLOURS``; a turn (arc, path
 of a tip) is purple, ``TURN_COLOUR``. A frame is drawn from a rotation matrix R (3, 3) whose
@@ -10,6 +16,10 @@ successive rotations lives in :mod:`rotkit.elementary`.
 """
 
 from __future__ import annotations
+
+import io
+import os
+import sys
 
 import matplotlib.pyplot as plt
 import numpy as np
@@ -22,16 +32,144 @@ AXIS_COLOURS = ("tab:red", "tab:green", "tab:blue")
 TURN_COLOUR = "tab:purple"
 
 
+#: The backend ipykernel writes into ``MPLBACKEND`` when it starts without one: not a choice.
+KERNEL_DEFAULT_BACKEND = "module://matplotlib_inline.backend_inline"
+
+
+def lab_figures() -> None:
+    """Choose how the notebook shows figures; its set-up cell calls this once.
+
+    In a Jupyter kernel (JupyterLab) select the widget backend (ipympl, as ``%matplotlib
+    widget`` does): a 3D figure is then a live canvas, turned with the mouse, and a slider
+    redraws it in place, keeping the view the student chose. If ``MPLBACKEND`` names a
+    backend (the tests and the grader's sandbox set ``Agg``), keep it and never import
+    ipympl: graded kernels stay headless and fast. ipykernel itself sets ``MPLBACKEND`` to
+    the inline backend when it starts without one (:data:`KERNEL_DEFAULT_BACKEND`): that is
+    no one's choice, and the widget backend is selected. Outside a kernel (a script, a
+    terminal) nothing is done; without ipympl, figures are inline images. A plain
+    ``%matplotlib widget`` magic would instead override ``MPLBACKEND`` and load ipympl in
+    the tests and in every graded submission: hence this one call.
+    """
+    chosen = os.environ.get("MPLBACKEND", "")
+    if chosen and chosen != KERNEL_DEFAULT_BACKEND:
+        return
+    shell = _kernel_shell()
+    if shell is None:
+        return
+    try:
+        import ipympl  # noqa: F401 - only to know it is there
+    except ImportError:
+        shell.run_line_magic("matplotlib", "inline")
+        return
+    shell.run_line_magic("matplotlib", "widget")
+
+
+def _kernel_shell():
+    """The IPython shell of a Jupyter kernel we run in, or None (a script, a terminal)."""
+    if "IPython" not in sys.modules:
+        return None
+    from IPython import get_ipython
+
+    shell = get_ipython()
+    return shell if getattr(shell, "kernel", None) is not None else None
+
+
+def is_live(fig) -> bool:
+    """True if ``fig`` is drawn on a live canvas of the widget backend (ipympl): its artists
+    can be changed and redrawn in place (``fig.canvas.draw_idle()``), and the mouse turns its
+    3D axes."""
+    return type(fig.canvas).__module__.startswith("ipympl")
+
+
+def is_3d(fig) -> bool:
+    """True if ``fig`` has a 3D axes."""
+    return any(ax.name == "3d" for ax in fig.axes)
+
+
+#: The live canvases shown so far (weak references, in order): a test in the browser asks
+#: the kernel for their view angles.
+_LIVE: list = []
+
+
+def live_figures() -> list:
+    """The figures shown as live canvases (3D, widget backend) that are still alive, in the
+    order shown; a slider's figure once, however often it moved."""
+    return [f for f in (ref() for ref in _LIVE) if f is not None]
+
+
+def show_live(fig):
+    """Prepare the 3D figure ``fig`` of the widget backend to be shown once as a live canvas
+    (no title bar, a fixed size) and detach it from pyplot: the cell's end does not show it
+    a second time, ``plt.close("all")`` does not close it, a click on it does not make it
+    pyplot's current figure. Returns the canvas, a widget to display (or put in a box)."""
+    import weakref
+
+    from matplotlib._pylab_helpers import Gcf
+
+    canvas = fig.canvas
+    manager = canvas.manager
+    if manager is not None:
+        cid = getattr(manager, "_cidgcf", None)
+        if cid is not None:
+            canvas.mpl_disconnect(cid)
+        Gcf.figs.pop(manager.num, None)
+    backend = sys.modules.get("ipympl.backend_nbagg")
+    pending = getattr(getattr(backend, "_Backend_ipympl", None), "_to_show", [])
+    if fig in pending:
+        pending.remove(fig)
+    canvas.header_visible = False
+    canvas.resizable = False
+    _LIVE.append(weakref.ref(fig))
+    return canvas
+
+
 def show_figure(fig) -> None:
-    """Show ``fig`` (a ``matplotlib.figure.Figure``) and release it: inline in Jupyter it is
-    displayed once; with the headless Agg backend (the tests) it is only closed. Every figure
-    function of :mod:`rotkit.plot` returns a Figure for this, so a notebook never piles up
-    open figures: ``rp.show_figure(rp.some_figure(...))``."""
+    """Show ``fig`` (a ``matplotlib.figure.Figure``) and release it.
+
+    With the widget backend (``rp.lab_figures()`` in JupyterLab) a figure with 3D axes is
+    shown as a live canvas: drag it to turn the view. A 2D figure is shown as an image,
+    as it is inline in Jupyter; with the headless Agg backend (the tests, the grader) it is
+    only closed. Every figure function of :mod:`rotkit.plot` returns a Figure for this, so
+    a notebook never piles up open figures: ``rp.show_figure(rp.some_figure(...))``."""
     import matplotlib
 
+    if is_live(fig):
+        from IPython.display import display
+
+        if is_3d(fig):
+            display(show_live(fig))
+            return
+        from IPython.display import Image
+
+        buffer = io.BytesIO()
+        fig.savefig(buffer, format="png", bbox_inches="tight")
+        plt.close(fig)
+        display(Image(buffer.getvalue(), format="png"))
+        return
     if matplotlib.get_backend().lower() != "agg":
         plt.show()
     plt.close(fig)
+
+
+def redraw_keeping_view(fig, draw) -> None:
+    """Redraw ``fig`` in place: clear its axes, call ``draw()`` (which draws into them
+    again), give each 3D axes back the view it had (angles and limits: the student's turn
+    and zoom), and ask the canvas to redraw (``draw_idle``; a live canvas sends the new
+    image to the page)."""
+    views = [
+        (ax, ax.elev, ax.azim, ax.roll, ax.get_xlim3d(), ax.get_ylim3d(), ax.get_zlim3d())
+        for ax in fig.axes
+        if ax.name == "3d"
+    ]
+    for ax in fig.axes:
+        ax.cla()
+    draw()
+    for ax, elev, azim, roll, xlim, ylim, zlim in views:
+        ax.view_init(elev=elev, azim=azim, roll=roll)
+        ax.set_xlim3d(xlim)
+        ax.set_ylim3d(ylim)
+        ax.set_zlim3d(zlim)
+    fig.canvas.draw_idle()
 
 
 def axes3d(ax=None, limit: float = 1.2, title: str | None = None, figsize=(5.0, 5.0)):

@@ -23,6 +23,24 @@ LOAD_TIMEOUT = 60.0  # JupyterLab's page, the notebook and its kernel ready
 RUN_TIMEOUT = 90.0  # "Run all" of one notebook (the course asks < 15 s outside the browser)
 CELL_TIMEOUT = 30.0  # one cell, a widget's redraw, a self-check's line
 
+# A live figure's canvas (ipympl): the one it paints the kernel's image on (another canvas
+# above it takes the mouse).
+LIVE_CANVAS = ".jupyter-matplotlib-canvas-div canvas:first-child"
+# What the first figure of a cell element shows, in JS: a live canvas's pixels, else an
+# image's src; false while nothing is painted yet.
+_FIGURE_PIXELS = """((el) => {
+    const canvas = el.querySelector('.jupyter-matplotlib-canvas-div canvas');
+    if (canvas) {
+        if (!canvas.width || !canvas.height) return false;
+        const pixels = canvas.toDataURL();
+        const blank = document.createElement('canvas');
+        blank.width = canvas.width; blank.height = canvas.height;
+        return pixels !== blank.toDataURL() ? pixels : false;
+    }
+    const img = el.querySelector('.jp-OutputArea-output img');
+    return img && img.complete && img.naturalWidth > 0 ? img.src : false;
+})"""
+
 # The current notebook panel, and one of its cells, in JS.
 _PANEL = "window.jupyterapp.shell.currentWidget"
 _CELLS = f"{_PANEL}.content.widgets"
@@ -255,7 +273,12 @@ class Student:
         return self.page.locator(f"{self.panel_selector()} mjx-merror").all_inner_texts()
 
     def figures(self):
+        """The figures shown as images (2D figures; every figure under the inline backend)."""
         return self.page.locator(f"{self.panel_selector()} .jp-OutputArea-output img")
+
+    def canvases(self):
+        """The figures shown as live canvases (ipympl: the 3D figures in JupyterLab)."""
+        return self.page.locator(f"{self.panel_selector()} {LIVE_CANVAS}")
 
     def wait_rendered(self) -> None:
         """Wait until typesetting is done: no Markdown cell left unrendered and MathJax
@@ -289,35 +312,88 @@ class Student:
             self.panel_selector(),
         )
 
+    def figure_of(self, index: int) -> str:
+        """What the first figure of cell ``index`` shows now: its canvas's pixels (a data
+        URL) for a live canvas, its ``src`` for an image; waits until it shows something."""
+        return self.wait_for(
+            f"the figure of cell {index} to be drawn",
+            f"(el) => {_FIGURE_PIXELS}(el)",
+            arg=self.cell(index).element_handle(),
+        )
+
+    def wait_figure_change(self, index: int, old: str, what: str) -> str:
+        """Wait until the first figure of cell ``index`` shows something else than ``old``
+        (after ``what``); returns what it shows."""
+        return self.wait_for(
+            f"the figure of cell {index} to change after {what}",
+            f"([el, old]) => {{ const now = {_FIGURE_PIXELS}(el);"
+            " return now && now !== old ? now : false; }",
+            arg=[self.cell(index).element_handle(), old],
+        )
+
     def move_slider(self, index: int, presses: int = 3) -> tuple[str, str, str, str]:
         """Focus the first slider of cell ``index`` and press → ``presses`` times, as a
-        student can; wait for the figure of that cell to be redrawn. Returns
-        (value before, value after, image src before, image src after)."""
+        student can; wait for the figure of that cell to be redrawn (a live canvas redrawn
+        in place, or a new image). Returns (value before, value after, figure before,
+        figure after), a figure as :meth:`figure_of` gives it."""
         cell = self.cell(index)
         handle = cell.locator(".widget-slider .noUi-handle").first
-        image = cell.locator(".jp-OutputArea-output img").first
-        self.wait_for(
-            f"the slider of cell {index} to show its figure",
-            "(el) => !!el.querySelector('.jp-OutputArea-output img')",
-            arg=cell.element_handle(),
-        )
+        before_figure = self.figure_of(index)
         before_value = handle.get_attribute("aria-valuenow")
-        before_src = image.get_attribute("src")
         handle.scroll_into_view_if_needed()
         handle.focus()
         for _ in range(presses):
             handle.press("ArrowRight")
-        after_src = self.wait_for(
-            f"the figure of cell {index} to change after moving its slider "
-            f"({presses} × → from {before_value})",
-            """([el, old]) => {
-                const img = el.querySelector('.jp-OutputArea-output img');
-                return img && img.src !== old && img.complete ? img.src : false;
-            }""",
-            arg=[cell.element_handle(), image.evaluate("i => i.src")],
+        after_figure = self.wait_figure_change(
+            index, before_figure, f"moving its slider ({presses} × → from {before_value})"
         )
         after_value = handle.get_attribute("aria-valuenow")
-        return before_value, after_value, before_src, after_src
+        return before_value, after_value, before_figure, after_figure
+
+    def drag_canvas(self, index: int, dx: float = 140.0, dy: float = 50.0) -> tuple[str, str]:
+        """Drag the mouse across the live canvas of cell ``index`` (press at its middle, move
+        by (dx, dy), release), as a student turns a 3D figure; wait until the canvas shows
+        something else before releasing. Returns (pixels before, pixels after)."""
+        canvas = self.cell(index).locator(LIVE_CANVAS).first
+        canvas.scroll_into_view_if_needed()
+        before = self.figure_of(index)
+        box = canvas.bounding_box()
+        assert box, f"the canvas of cell {index} has no box on the page"
+        x, y = box["x"] + box["width"] / 2, box["y"] + box["height"] / 2
+        mouse = self.page.mouse
+        mouse.move(x, y)
+        mouse.down()
+        try:
+            mouse.move(x + dx, y + dy, steps=12)
+            after = self.wait_figure_change(index, before, "dragging the mouse across it")
+        finally:
+            mouse.up()
+        return before, after
+
+    def kernel_output(self, code: str, what: str, timeout: float = CELL_TIMEOUT) -> str:
+        """Run ``code`` in the notebook's kernel, outside any cell (nothing is shown on the
+        page), and return what it printed; an error raises."""
+        out = self.js(
+            what,
+            f"""async (code) => {{
+                const kernel = {_PANEL}.sessionContext.session.kernel;
+                const future = kernel.requestExecute(
+                    {{code, silent: false, store_history: false}});
+                let text = '';
+                future.onIOPub = (msg) => {{
+                    const t = msg.header.msg_type;
+                    if (t === 'stream') text += msg.content.text;
+                    if (t === 'error') text += '\\nERROR ' + msg.content.ename
+                        + ': ' + msg.content.evalue;
+                }};
+                await future.done;
+                return text;
+            }}""",
+            arg=code,
+            timeout=timeout,
+        )
+        assert "\nERROR " not in out, f"{what}: the kernel raised:{out}"
+        return out
 
     # answering --------------------------------------------------------------------------
 
