@@ -36,13 +36,15 @@ def notebook(solution: bool):
             "import numpy as np\nimport sympy\nfrom IPython.display import Math, display\n\n"
             "import rotkit.sym\nfrom rotkit import compose, rot_y, rot_z\n"
             "from rotkit.grading import check, grade\nfrom rotkit.plot import frames_figure, "
-            "rotation_slider\n\nphi = sympy.Symbol('phi')\n"
+            "lab_figures, rotation_slider, show_figure\n\nlab_figures()\n"
+            "phi = sympy.Symbol('phi')\n"
             "display(Math(r'R_y(\\varphi) = ' + sympy.latex(rotkit.sym.rot_y(phi))))"
         ),
         new_code_cell(
             "fig = frames_figure([(rot_z(np.pi / 2), '1'), "
             "(compose(rot_z(np.pi / 2), rot_y(np.pi / 2)), '2')],\n"
-            "                    titles=['after 90° about z', 'then 90° about y'])"
+            "                    titles=['after 90° about z', 'then 90° about y'])\n"
+            "show_figure(fig)"
         ),
         new_code_cell("rotation_slider(rot_z, title='R_z(θ):')"),
         new_markdown_cell("**Exercice 3.2 a)** 90° about z, then 90° about y, fixed axes."),
