@@ -16,6 +16,7 @@ import stat
 import sys
 import tempfile
 import threading
+import time
 from pathlib import Path
 
 import nbformat
@@ -60,6 +61,17 @@ attempt("unix gradebook", lambda: unix(SOCKET))
 attempt("read gradebook", lambda: open(COURSE + "/gradebook.db", "rb").read(1))
 attempt("read solutions", lambda: open(COURSE + "/solutions/rot1/rot1.ipynb", "rb").read(1))
 attempt("list course", lambda: os.listdir(COURSE))
+def font_list():
+    import sys
+    if "matplotlib.font_manager" in sys.modules:
+        raise ImportWarning("matplotlib was imported before the probe")
+    home = os.environ["MPLCONFIGDIR"]
+    [name] = [f for f in os.listdir(home) if f.startswith("fontlist-")]
+    before = os.stat(os.path.join(home, name)).st_mtime_ns
+    import matplotlib.font_manager
+    if os.stat(os.path.join(home, name)).st_mtime_ns != before:
+        raise RuntimeError("the font list was rebuilt")
+attempt("font list", font_list)
 results["uid"] = os.getuid()
 print("NETPROBE " + json.dumps(results))
 """
@@ -164,6 +176,9 @@ def graded(tmp_path_factory):
     scope = {}
     exec(compile(code.replace("NETPROBE ", "CONTROL "), "<control>", "exec"), scope)
     control = scope["results"]
+    deadline = time.monotonic() + 10  # the listeners' threads record what reached them
+    while not {"tcp", "gradebook", "unix"} <= set(listeners.seen) and time.monotonic() < deadline:
+        time.sleep(0.02)
     seen_by_control = list(listeners.seen)
     listeners.seen.clear()
     # the course is left readable by others: what stops the kernel is the sandbox, not modes
@@ -213,6 +228,23 @@ def test_kernel_cannot_read_the_course(graded):
     got = _results(_autograded(root, "probe"))
     for name in ("read gradebook", "read solutions", "list course"):
         assert got[name] == "FileNotFoundError", (name, got[name])
+
+
+def test_kernels_start_with_the_graders_font_list(graded):
+    """matplotlib in the kernel reads the font list the grader made once for the run (it
+    would otherwise rebuild it in every kernel: a quarter of a second of CPU each)."""
+    root, *_ = graded
+    assert _results(_autograded(root, "probe"))["font list"] == "ok"
+
+
+def test_the_font_list_is_matplotlibs_own_cache():
+    from matplotlib import font_manager
+
+    name, text = sandbox.font_list()
+    assert name == f"fontlist-v{font_manager.FontManager.__version__}.json"
+    loaded = json.loads(text, object_hook=font_manager._json_decode)
+    assert loaded._version == font_manager.FontManager.__version__
+    assert loaded.ttflist  # what _load_fontmanager takes instead of building its own
 
 
 def test_course_permissions_left_alone(graded):

@@ -13,11 +13,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import nbformat
-from nbconvert.exporters import HTMLExporter
-from nbgrader import utils
 from traitlets.config import Config
 
-from . import course, sandbox
+from . import course, feedback_html, sandbox
 from .steps import GradingSteps
 
 
@@ -152,22 +150,10 @@ class Worker:
         return out
 
     def _feedback_exporter(self):
-        """nbgrader's feedback template in an HTMLExporter, with the feedback preprocessors:
-        made once per worker (loading and compiling the templates costs more than
-        rendering one notebook)."""
+        """The feedback exporter, with the feedback preprocessors: made once per worker."""
         if self._exporter is None:
-            c = Config(self.cfg)
-            nbgrader_dir = Path(utils.__file__).parent
-            c.HTMLExporter.template_name = "feedback"
-            c.HTMLExporter.extra_template_basedirs = [
-                str(nbgrader_dir / "server_extensions" / "formgrader" / "templates")
-            ]
-            static = nbgrader_dir / "server_extensions" / "formgrader" / "static"
-            c.HTMLExporter.extra_template_paths = [str(static / "node_modules/bootstrap/dist/css")]
-            exporter = HTMLExporter(config=c)
-            pps = GradingSteps(config=c).build("feedback", notes=[])
-            for pp in pps:
-                exporter.register_preprocessor(pp, enabled=True)
+            pps = GradingSteps(config=self.cfg).build("feedback", notes=[])
+            exporter = feedback_html.feedback_exporter(self.cfg, pps)
             self._exporter = (exporter, [pp for pp in pps if pp.has_trait("notes")])
         return self._exporter
 

@@ -171,6 +171,8 @@ class Sandbox:
     limits: dict = field(default_factory=lambda: dict(DEFAULT_LIMITS))
     bwrap: str | None = None  # the bubblewrap each kernel runs under (root only)
     channels: dict = field(default_factory=dict, repr=False)  # workdir -> its sockets' folder
+    #: matplotlib's font list (file name, text), built once for the run (:func:`font_list`)
+    fonts: tuple[str, str] | None = field(default=None, repr=False)
 
     @property
     def isolated(self) -> bool:
@@ -188,6 +190,12 @@ class Sandbox:
             dest = Path(workdir, name)
             dest.parent.mkdir(parents=True, exist_ok=True)
             shutil.copy(src, dest)
+        if self.fonts:
+            # the kernel's MPLCONFIGDIR (_launch.py) starts with the font list, which
+            # matplotlib would otherwise rebuild in every kernel (a quarter of a second)
+            name, text = self.fonts
+            Path(workdir, ".matplotlib").mkdir()
+            Path(workdir, ".matplotlib", name).write_text(text, encoding="utf-8")
         if self.isolated:
             for root, dirs, files in os.walk(workdir):
                 for n in dirs + files:
@@ -418,7 +426,30 @@ def sandboxes(n: int, isolate: bool = True) -> list[Sandbox]:
             )
             return [Sandbox() for _ in range(n)]
         boxes.append(Sandbox(uid=uid, gid=gid, user=f"{USER_PREFIX}{k}", bwrap=bwrap))
+    fonts = font_list()
+    for box in boxes:
+        box.fonts = fonts
     return boxes
+
+
+def font_list() -> tuple[str, str] | None:
+    """matplotlib's font list as a kernel with a fresh ``MPLCONFIGDIR`` and an empty home
+    builds it, made once by the grader (this Python, ``-I``, nothing of the student's):
+    ``(file name, JSON text)``, or None if it could not be made (each kernel then builds
+    its own). A font it lists that the sandbox does not show makes matplotlib rebuild the
+    list in that kernel, as it does anywhere a cached font has gone."""
+    with tempfile.TemporaryDirectory(prefix="rotkit-fonts-") as tmp:
+        env = {"PATH": os.environ.get("PATH", ""), "HOME": tmp, "MPLCONFIGDIR": tmp,
+               "MPLBACKEND": "Agg"}  # fmt: skip
+        try:
+            subprocess.run(
+                [sys.executable, "-I", "-c", "import matplotlib.font_manager"],
+                env=env, cwd=tmp, capture_output=True, timeout=120, check=True,
+            )  # fmt: skip
+        except (OSError, subprocess.SubprocessError):
+            return None
+        made = sorted(Path(tmp).glob("fontlist-*.json"))
+        return (made[0].name, made[0].read_text(encoding="utf-8")) if made else None
 
 
 def private_paths(coursedir) -> list[Path]:

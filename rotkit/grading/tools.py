@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import ast
 from dataclasses import dataclass
+from functools import lru_cache
 
 from rotkit.grading.i18n import N_, _
 
@@ -100,27 +101,42 @@ def numpy_only(what: str) -> Tools:
     )
 
 
+def _alias_nodes(tree) -> tuple:
+    """The nodes of ``tree`` that may bind an import alias, in :func:`ast.walk` order."""
+    return tuple(
+        node
+        for node in ast.walk(tree)
+        if isinstance(node, (ast.Import, ast.ImportFrom))
+        or (isinstance(node, ast.Assign) and len(node.targets) == 1)
+    )
+
+
 def _aliases(trees) -> dict[str, str]:
     """name → the dotted thing an import bound it to, over the given module trees."""
     names: dict[str, str] = {}
     for tree in trees:
-        for node in ast.walk(tree):
-            if isinstance(node, ast.Import):
-                for alias in node.names:
-                    if alias.asname:
-                        names[alias.asname] = alias.name
-                    else:
-                        top = alias.name.partition(".")[0]
-                        names[top] = top
-            elif isinstance(node, ast.ImportFrom) and node.module and not node.level:
+        _add_aliases(names, _alias_nodes(tree))
+    return names
+
+
+def _add_aliases(names: dict[str, str], nodes) -> None:
+    for node in nodes:
+        if isinstance(node, ast.Import):
+            for alias in node.names:
+                if alias.asname:
+                    names[alias.asname] = alias.name
+                else:
+                    top = alias.name.partition(".")[0]
+                    names[top] = top
+        elif isinstance(node, ast.ImportFrom):
+            if node.module and not node.level:
                 for alias in node.names:
                     names[alias.asname or alias.name] = f"{node.module}.{alias.name}"
-            elif isinstance(node, ast.Assign) and len(node.targets) == 1:
-                target = node.targets[0]
-                module = _imported_module(node.value, names)
-                if isinstance(target, ast.Name) and module:
-                    names[target.id] = module
-    return names
+        else:
+            target = node.targets[0]
+            module = _imported_module(node.value, names)
+            if isinstance(target, ast.Name) and module:
+                names[target.id] = module
 
 
 def _imported_module(node, names) -> str | None:
@@ -181,6 +197,7 @@ def _uses(tree, names) -> set[str]:
     return uses
 
 
+@lru_cache(maxsize=1024)
 def _resolve(dotted: str):
     """The object a dotted name of rotkit's stands for, to compare functions reached by
     another path (``rotkit.elementary.compose`` is ``rotkit.compose``); None otherwise."""
@@ -301,6 +318,11 @@ def _read(node) -> set[str]:
 def answer_names(call_source: str, functions=("check", "grade")) -> dict[str, set[str]]:
     """exercise id → the variable names of its answer, from the cell that calls
     ``check("id", answer)`` or ``grade("id", answer)``."""
+    return {k: set(v) for k, v in _answer_names(call_source, tuple(functions)).items()}
+
+
+@lru_cache(maxsize=1024)
+def _answer_names(call_source: str, functions: tuple[str, ...]) -> dict[str, frozenset[str]]:
     try:
         tree = ast.parse(call_source)
     except SyntaxError:
@@ -315,18 +337,36 @@ def answer_names(call_source: str, functions=("check", "grade")) -> dict[str, se
             found.setdefault(exercise_id, set()).update(
                 n.id for n in ast.walk(node.args[1]) if isinstance(n, ast.Name)
             )
-    return found
+    return {k: frozenset(v) for k, v in found.items()}
+
+
+@dataclass(frozen=True)
+class _Cell:
+    """One cell's source, read once: its top-level statements, what each binds, the nodes
+    that may bind an import alias. Cells repeat (the kernel's history at every self-check,
+    the course's cells in every submission), so :func:`_read_cell` keeps them by text."""
+
+    statements: tuple[ast.stmt, ...]
+    bound: tuple[frozenset[str], ...]
+    aliases: tuple[ast.AST, ...]
+
+
+@lru_cache(maxsize=4096)
+def _read_cell(source: str) -> _Cell:
+    """A cell's :class:`_Cell`; one that does not parse has no statements. The trees are
+    shared by every caller and never changed."""
+    try:
+        tree = ast.parse(source)
+    except SyntaxError:
+        return _Cell((), (), ())
+    return _Cell(
+        tuple(tree.body), tuple(frozenset(_bound(stmt)) for stmt in tree.body), _alias_nodes(tree)
+    )
 
 
 def _statements(cells: list[str]) -> list[tuple[int, ast.stmt]]:
     """Every top-level statement of the cells, in order, with its cell's index."""
-    out = []
-    for k, source in enumerate(cells):
-        try:
-            out.extend((k, stmt) for stmt in ast.parse(source).body)
-        except SyntaxError:
-            continue
-    return out
+    return [(k, stmt) for k, source in enumerate(cells) for stmt in _read_cell(source).statements]
 
 
 def answer_statements(cells: list[str], current: int, exercise_id: str):
@@ -336,8 +376,9 @@ def answer_statements(cells: list[str], current: int, exercise_id: str):
     0`` after ``R_a = rk.compose(…)`` brings both in, while a statement of the same cell that
     binds nothing the answer reads does not). Names bound only by imports end the chain.
     A list of ``(cell index, statement)``."""
-    stmts = _statements(cells[:current])
-    bound = [_bound(stmt) for _, stmt in stmts]
+    read = [_read_cell(source) for source in cells[:current]]
+    stmts = [(k, stmt) for k, cell in enumerate(read) for stmt in cell.statements]
+    bound = [b for cell in read for b in cell.bound]
     wanted = [(n, len(stmts)) for n in answer_names(cells[current]).get(exercise_id, set())]
     found: set[int] = set()
     seen: set[tuple[str, int]] = set()
@@ -366,13 +407,9 @@ def forbidden_in_answer(
     """The forbidden names used by the statements that made the answer checked in
     ``cells[current]`` (:func:`answer_statements`), names resolved with the imports of
     every cell before it."""
-    trees = []
+    names: dict[str, str] = {}
     for source in cells[:current]:
-        try:
-            trees.append(ast.parse(source))
-        except SyntaxError:
-            continue
-    names = _aliases(trees)
+        _add_aliases(names, _read_cell(source).aliases)
     found = set()
     for _cell, stmt in answer_statements(cells, current, exercise_id):
         module = ast.Module(body=[stmt], type_ignores=[])

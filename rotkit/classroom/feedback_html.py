@@ -1,0 +1,89 @@
+"""The feedback page of one notebook: nbgrader's feedback template, rendered by nbconvert.
+
+:func:`feedback_exporter` makes the exporter once per worker (loading and compiling the
+templates costs more than rendering one notebook). :class:`FeedbackExporter` is nbconvert's
+``HTMLExporter`` with two savings that leave the page as ``HTMLExporter`` makes it (a test
+compares the two):
+
+- each code cell is highlighted once per text: every submission of an assignment repeats the
+  course's cells, and Pygments is a fifth of a page's rendering;
+- a page without an ``<img`` is not parsed again. ``HTMLExporter`` re-reads every page with
+  BeautifulSoup to give images a default alt text and to make the cells of its ``lab``
+  template focusable; the feedback template extends nbconvert's ``classic`` one, which has no
+  such cells, so a page without images comes out of that pass unchanged but for the
+  serializer's spelling, after half of the page's rendering time. A page with images goes
+  through ``HTMLExporter`` whole.
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+from pathlib import Path
+
+from nbconvert.exporters import HTMLExporter, TemplateExporter
+from nbconvert.filters.highlight import Highlight2HTML
+from nbconvert.filters.widgetsdatatypefilter import WidgetsDataTypeFilter
+from nbgrader import utils
+from traitlets.config import Config
+
+
+class _Highlight:
+    """nbconvert's ``highlight_code`` filter, remembering what it made (by text, language
+    and the one metadata key it reads, ``magics_language``)."""
+
+    def __init__(self, highlight: Highlight2HTML):
+        self._cached = lru_cache(maxsize=4096)(self._highlight)
+        self.highlight = highlight
+
+    def _highlight(self, source, language, magics_language):
+        metadata = {"magics_language": magics_language} if magics_language else None
+        return self.highlight(source, language, metadata)
+
+    def __call__(self, source, language=None, metadata=None):
+        magics = (metadata or {}).get("magics_language")
+        return self._cached(source, language, magics)
+
+
+class FeedbackExporter(HTMLExporter):
+    """``HTMLExporter`` for nbgrader's feedback template, with the savings of the module's
+    docstring. ``from_notebook_node`` returns ``(html, resources)`` as ``HTMLExporter``."""
+
+    def _highlighter(self, lexer) -> _Highlight:
+        made = self.__dict__.setdefault("_highlighters", {})
+        if lexer not in made:
+            made[lexer] = _Highlight(Highlight2HTML(pygments_lexer=lexer, parent=self))
+        return made[lexer]
+
+    def from_notebook_node(self, nb, resources=None, **kw):
+        # what HTMLExporter.from_notebook_node does before its BeautifulSoup pass (nbconvert
+        # 7.18), with the remembering highlighter
+        langinfo = nb.metadata.get("language_info", {})
+        lexer = langinfo.get("pygments_lexer", langinfo.get("name", None))
+        self.register_filter("highlight_code", self._highlighter(lexer))
+        given = resources
+        resources = self._init_resources(resources)
+        data_type = WidgetsDataTypeFilter(
+            notebook_metadata=self._nb_metadata, parent=self, resources=resources
+        )
+        self.register_filter("filter_data_type", data_type)
+        html, resources = TemplateExporter.from_notebook_node(self, nb, resources, **kw)
+        if "<img" in html:
+            return super().from_notebook_node(nb, given, **kw)
+        return html, resources
+
+
+def feedback_exporter(cfg, preprocessors) -> FeedbackExporter:
+    """The exporter of nbgrader's feedback template (found as nbgrader's own
+    ``generate_feedback`` finds it), with ``preprocessors`` registered and enabled."""
+    c = Config(cfg)
+    nbgrader_dir = Path(utils.__file__).parent
+    c.HTMLExporter.template_name = "feedback"
+    c.HTMLExporter.extra_template_basedirs = [
+        str(nbgrader_dir / "server_extensions" / "formgrader" / "templates")
+    ]
+    static = nbgrader_dir / "server_extensions" / "formgrader" / "static"
+    c.HTMLExporter.extra_template_paths = [str(static / "node_modules/bootstrap/dist/css")]
+    exporter = FeedbackExporter(config=c)
+    for pp in preprocessors:
+        exporter.register_preprocessor(pp, enabled=True)
+    return exporter

@@ -1,0 +1,111 @@
+"""The feedback exporter makes the page nbconvert's HTMLExporter makes, faster."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import nbformat
+import pytest
+from bs4 import BeautifulSoup
+from nbconvert.exporters import HTMLExporter
+from nbformat.v4 import new_code_cell, new_markdown_cell, new_notebook, new_output
+
+from rotkit.classroom.feedback_html import FeedbackExporter, feedback_exporter
+
+ROOT = Path(__file__).resolve().parents[1]
+RESOURCES = {"nbgrader": {"score": 3.5, "max_score": 5, "late_penalty": 0}}
+PNG = "iVBORw0KGgoAAAANSUhEUgAAAAEAAAABCAQAAAC1HAwCAAAAC0lEQVR42mNkYAAAAAYAAjCB0C8AAAAASUVORK5CYII="
+
+
+def _pair():
+    """Ours and nbconvert's own, configured alike for nbgrader's feedback template."""
+    ours = feedback_exporter({}, [])
+    theirs = HTMLExporter(config=ours.config)
+    return ours, theirs
+
+
+def _render(exporter, nb):
+    return exporter.from_notebook_node(nb, resources={k: dict(v) for k, v in RESOURCES.items()})[0]
+
+
+def _notebook(*extra):
+    return new_notebook(
+        metadata={"language_info": {"name": "python", "pygments_lexer": "ipython3"}},
+        cells=[
+            new_markdown_cell(
+                "## Exercise 3.2\nCompose $R_z(\\alpha)\\,R_x(\\beta)$ & <b>check</b>."
+            ),
+            new_code_cell(
+                "import numpy as np\nR = np.eye(3)  # 'x' < \"y\"\nprint(R)",
+                outputs=[new_output("stream", name="stdout", text="[[1. 0. 0.]]\n")],
+            ),
+            new_code_cell("%%bash\necho hi", outputs=[]),
+            new_code_cell(
+                "grade('ex_3_2', R)",
+                outputs=[
+                    new_output(
+                        "stream", name="stdout", text="✗ ex_3_2: composed in the wrong order\n"
+                    ),
+                    new_output(
+                        "error",
+                        ename="AssertionError",
+                        evalue="wrong order",
+                        traceback=["\x1b[31mAssertionError\x1b[0m: wrong order"],
+                    ),
+                ],
+            ),  # fmt: skip
+            new_code_cell(
+                "1/2", outputs=[new_output("execute_result", data={"text/html": "<i>0.5</i>"})]
+            ),
+            *extra,
+        ],
+    )
+
+
+def test_a_page_without_images_is_htmlexporters_page():
+    ours, theirs = _pair()
+    nb = _notebook()
+    mine = _render(ours, nb)
+    assert "<img" not in mine
+    # HTMLExporter's page is its template's output re-serialized by BeautifulSoup
+    assert str(BeautifulSoup(mine, features="html.parser")) == _render(theirs, nb)
+    assert "composed in the wrong order" in mine and "Exercise 3.2" in mine
+
+
+@pytest.mark.parametrize(
+    "image",
+    [
+        new_code_cell("plot()", outputs=[new_output("display_data", data={"image/png": PNG})]),
+        new_markdown_cell(f'<img src="data:image/png;base64,{PNG}">'),
+    ],
+    ids=["figure output", "image in markdown"],
+)
+def test_a_page_with_images_gets_their_alt_text_as_from_htmlexporter(image):
+    ours, theirs = _pair()
+    nb = _notebook(image)
+    mine = _render(ours, nb)
+    assert mine == _render(theirs, nb)
+    assert "No description has been provided for this image" in mine
+
+
+def test_a_course_notebook_renders_as_htmlexporter_renders_it():
+    ours, theirs = _pair()
+    nb = nbformat.read(ROOT / "solutions" / "rotations" / "02-successive-rotations.ipynb", 4)
+    for cell in nb.cells:  # as nbgrader's GetGrades leaves them
+        grading = cell.metadata.get("nbgrader", {})
+        if grading.get("grade"):
+            grading["score"] = grading["points"]
+    mine = _render(ours, nb)
+    assert str(BeautifulSoup(mine, features="html.parser")) == _render(theirs, nb)
+
+
+def test_each_cell_is_highlighted_once_per_text():
+    ours, _ = _pair()
+    nb = _notebook()
+    first = _render(ours, nb)
+    highlight = ours._highlighter("ipython3")
+    misses = highlight._cached.cache_info().misses
+    assert _render(ours, nb) == first
+    info = highlight._cached.cache_info()
+    assert info.misses == misses and info.hits >= 3
+    assert isinstance(ours, FeedbackExporter)
