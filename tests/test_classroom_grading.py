@@ -360,3 +360,23 @@ def test_exercises_in_reads_the_trusted_source():
     assert exercises_in(src) == ["ex1", "ex2"]
     assert exercises_in("%time grade('ex3', a)") == ["ex3"]
     assert exercises_in("assert x == 1") == []
+
+
+def test_largest_submissions_are_graded_first(tmp_path):
+    """The longest runs start first, so that the run does not end on one long submission
+    while the other workers wait."""
+    from nbgrader.coursedir import CourseDirectory
+
+    from rotkit.classroom import submissions
+
+    cd = CourseDirectory(root=str(tmp_path))
+    sizes = {("a1", "ann"): 10, ("a1", "bob"): 3000, ("a2", "ann"): 700, ("a2", "cy"): 0}
+    for (a, s), n in sizes.items():
+        folder = submissions.submission_dir(cd, s, a)
+        folder.mkdir(parents=True)
+        if n:
+            (folder / "nb.ipynb").write_bytes(b"x" * n)
+    todo = list(sizes)
+    assert submissions.largest_first(cd, todo) == [
+        ("a1", "bob"), ("a2", "ann"), ("a1", "ann"), ("a2", "cy")
+    ]  # fmt: skip

@@ -205,6 +205,7 @@ def _grade(opts: Options, writer: GradebookWriter) -> dict:
 
     subs = submissions.find(cd, assignments, opts.students)
     todo = [x for x in subs if submissions.needs_grading(cd, *x, force=opts.force)]
+    todo = submissions.largest_first(cd, todo)
     skipped = len(subs) - len(todo)
     n = opts.workers or os.cpu_count() or 1
     n = max(1, min(n, len(todo) or 1))

@@ -59,6 +59,18 @@ def find(cd, assignments, students=()) -> list[tuple[str, str]]:
     return found
 
 
+def largest_first(cd, todo: list[tuple[str, str]]) -> list[tuple[str, str]]:
+    """``todo`` ((assignment, student) pairs) with the largest submissions first (the bytes of
+    their notebooks, a stand-in for their running time), so that the last ones to run, while
+    the other workers have nothing left, are the short ones."""
+
+    def size(item) -> int:
+        a, s = item
+        return sum(p.stat().st_size for p in submission_dir(cd, s, a).rglob("*.ipynb"))
+
+    return sorted(todo, key=size, reverse=True)
+
+
 def needs_grading(cd, a, s, force=False) -> bool:
     """Not graded yet, or submitted again since (``timestamp.txt``, else the files' times)."""
     if force:
