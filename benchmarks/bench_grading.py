@@ -51,7 +51,11 @@ def run_ours(root: Path) -> float:
 
 def run_nbgrader(root: Path, assignments=("rot1",)) -> float:
     nbgrader = str(Path(sys.executable).with_name("nbgrader"))
-    env = dict(os.environ, PATH=str(Path(sys.executable).parent) + os.pathsep + os.environ["PATH"])
+    # the grader's kernels are headless (Agg, rotkit.classroom.sandbox.KERNEL_ENV): so are
+    # nbgrader's here, or they would also draw every figure (ipympl through the notebooks'
+    # rp.lab_figures(), PNGs inline) and the ratio would flatter the grader
+    env = dict(os.environ, MPLBACKEND="Agg",
+               PATH=str(Path(sys.executable).parent) + os.pathsep + os.environ["PATH"])  # fmt: skip
     for a in assignments:
         subprocess.run([nbgrader, "generate_assignment", a, "--force"], cwd=root, env=env,
                        check=True, capture_output=True)  # fmt: skip

@@ -26,7 +26,9 @@ def main(argv=None) -> int:
     g = sub.add_parser("grade", help="autograde, feedback, grades.csv and a summary")
     g.add_argument("assignments", nargs="*")
     g.add_argument("--student", action="append", default=[], help="only this student")
-    g.add_argument("-j", "--workers", type=int, default=0, help="parallel kernels (0: cores)")
+    g.add_argument(
+        "-j", "--workers", type=int, default=0, help="parallel kernels (0: one more than the cores)"
+    )
     g.add_argument("--force", action="store_true", help="regrade unchanged submissions too")
     g.add_argument("--no-isolation", action="store_true", help="run kernels as yourself")
     g.add_argument("--to", default=None, help="grades CSV (default: <root>/grades.csv)")

@@ -6,8 +6,8 @@ The work of nbgrader's ``autograde`` is split at its two gradebook steps:
    the student and the submission in the gradebook, read the submitted notebook
    (:mod:`rotkit.classroom.submissions`; an unreadable or missing one becomes an empty
    notebook), and sanitize it (``GradingSteps.sanitize_preprocessors``).
-2. **execute** (a worker process, one per core, :mod:`rotkit.classroom.jobs`): run it in the
-   student's kernel, then recompute the verdicts (``autograde_preprocessors``,
+2. **execute** (a worker process, one more than the cores, :mod:`rotkit.classroom.jobs`): run
+   it in the student's kernel, then recompute the verdicts (``autograde_preprocessors``,
    ``verdict_preprocessors``); no gradebook access.
 3. **save** (the writer): ``save_preprocessors``, the autograded notebook, ``GetGrades``.
 4. **feedback** (a worker): the HTML, by nbgrader's feedback template, sanitized.
@@ -44,7 +44,7 @@ __all__ = ["Options", "grade", "format_summary", "GradebookWriter", "Writer"]
 class Options:
     root: str
     db_url: str | None = None
-    workers: int = 0  # 0: every core
+    workers: int = 0  # 0: one more than the cores (default_workers)
     force: bool = False
     isolate: bool = True
     assignments: list[str] = field(default_factory=list)
@@ -55,6 +55,14 @@ class Options:
 
     def config(self) -> Config:
         return course.load_config(self.root, self.db_url, Config(self.overrides))
+
+
+def default_workers() -> int:
+    """One worker more than the cores: a worker and its kernel take turns (the kernel runs a
+    cell, the worker reads its messages and judges), and a kernel takes a moment to start, so
+    with one worker per core the cores wait now and then; one more keeps them busy (the
+    course, 6 students x 3 assignments on 2 cores: 75 s against 82 s with 2 workers)."""
+    return (os.cpu_count() or 1) + 1
 
 
 def Writer(opts: Options) -> GradebookWriter:  # noqa: N802 - the name __main__ uses
@@ -207,7 +215,7 @@ def _grade(opts: Options, writer: GradebookWriter) -> dict:
     todo = [x for x in subs if submissions.needs_grading(cd, *x, force=opts.force)]
     todo = submissions.largest_first(cd, todo)
     skipped = len(subs) - len(todo)
-    n = opts.workers or os.cpu_count() or 1
+    n = opts.workers or default_workers()
     n = max(1, min(n, len(todo) or 1))
     boxes = sandbox.sandboxes(n, isolate=opts.isolate)
     leaks = sandbox.probe(boxes[0], locked)
