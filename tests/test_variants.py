@@ -339,3 +339,21 @@ def test_a_change_in_place_is_traced_too():
         "check('test_variant_turns', R_a)",
     ]
     assert answer_cells(cells, 3, "test_variant_turns") == [1, 2]
+
+
+def test_the_tools_rule_reads_each_cell_once_and_long_cells_alike():
+    """The cells of a notebook are read once (the course's cells repeat in every submission,
+    the kernel's history at every self-check); a long cell is read at each use, not kept;
+    either way the rule finds the same uses."""
+    from rotkit.grading import tools
+
+    answer = "R_a = rk.compose([('z', 0.3), ('x', 0.2)])"
+    padding = "\n".join(f"data_{k} = {k}" for k in range(3000))  # over the cached size
+    call = "grade('test_variant_turns', R_a)"
+    for cells in ([SETUP, answer, call], [SETUP, padding + "\n" + answer, call]):
+        first = tools.forbidden_in_answer(cells, 2, "test_variant_turns", RULE)
+        hits = tools._cached_cell.cache_info().hits
+        assert tools.forbidden_in_answer(cells, 2, "test_variant_turns", RULE) == first
+        assert first == ["rotkit.compose"]
+        assert tools._cached_cell.cache_info().hits > hits  # SETUP at least, from the cache
+    assert len(cells[1]) > tools._CACHED_CELL_CHARS

@@ -351,10 +351,19 @@ class _Cell:
     aliases: tuple[ast.AST, ...]
 
 
-@lru_cache(maxsize=4096)
+#: Cells longer than this (pasted data, say) are read again at each use rather than kept.
+_CACHED_CELL_CHARS = 20_000
+
+
 def _read_cell(source: str) -> _Cell:
     """A cell's :class:`_Cell`; one that does not parse has no statements. The trees are
     shared by every caller and never changed."""
+    if len(source) > _CACHED_CELL_CHARS:
+        return _parse_cell(source)
+    return _cached_cell(source)
+
+
+def _parse_cell(source: str) -> _Cell:
     try:
         tree = ast.parse(source)
     except SyntaxError:
@@ -362,6 +371,9 @@ def _read_cell(source: str) -> _Cell:
     return _Cell(
         tuple(tree.body), tuple(frozenset(_bound(stmt)) for stmt in tree.body), _alias_nodes(tree)
     )
+
+
+_cached_cell = lru_cache(maxsize=2048)(_parse_cell)
 
 
 def _statements(cells: list[str]) -> list[tuple[int, ast.stmt]]:
