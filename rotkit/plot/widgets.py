@@ -51,8 +51,6 @@ def figure_slider(slider, make, draw):
             redraw_keeping_view(fig, lambda: draw(fig, value))
 
     else:
-        plt.close(fig)
-        fig = None
         out = ipywidgets.Output()
         box = ipywidgets.VBox([slider, out])
 
@@ -61,7 +59,9 @@ def figure_slider(slider, make, draw):
                 clear_output(wait=True)
                 show_figure(make(value))
 
-        update(slider.value)
+        with out:  # the figure made above, not made again
+            show_figure(fig)
+        fig = None
     slider.observe(lambda change: update(change["new"]), names="value")
     box.update = lambda: update(slider.value)
     box.figure = fig
