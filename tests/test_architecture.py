@@ -96,11 +96,11 @@ def test_the_cycle_finder_finds_a_cycle():
 # --- grading: the layers point one way ----------------------------------------------------------
 
 LAYERS = [
-    {"feedback", "coerce", "i18n"},
+    {"feedback", "coerce", "i18n", "formatting"},
     {"exprtree"},
     {"reading"},
     {"diagnose", "checks", "symbolic", "functions", "tools"},
-    {"kinds", "exercises", "variants"},
+    {"kinds", "exercises", "scenario", "variants"},
     {"registry", "catalog", "catalog.rotations", "catalog.quaternions"},
     {"payload", "notebook", "student"},
     {"verdict"},
@@ -124,6 +124,54 @@ def test_grading_modules_import_only_their_own_layer_or_below(module):
     assert "rotkit.classroom" not in {o.rpartition(".")[0] for o in GRAPH[module]}
 
 
+# --- the catalog: each scenario's public part apart from its key ------------------------------
+
+
+def _catalog_modules():
+    return sorted(m for m in MODULES if m.startswith("rotkit.grading.catalog."))
+
+
+def _reaches(module: str) -> set[str]:
+    seen, todo = set(), [module]
+    while todo:
+        for other in GRAPH.get(todo.pop(), ()):
+            if other.startswith("rotkit.") and other not in seen:
+                seen.add(other)
+                todo.append(other)
+    return seen
+
+
+@pytest.mark.parametrize("module", [m for m in _catalog_modules() if not m.endswith("_key")])
+def test_a_public_part_imports_nothing_of_a_key(module):
+    keys = sorted(m for m in _reaches(module) if m.endswith("_key"))
+    assert keys == [], f"{module} (public) reaches the key modules {keys}"
+
+
+def test_the_key_walk_finds_a_planted_import():
+    public = next(m for m in _catalog_modules() if not m.endswith("_key"))
+    key = next(m for m in _catalog_modules() if m.endswith("_key"))
+    GRAPH[public].add(key)
+    try:
+        assert _reaches(public) & {key}
+    finally:
+        GRAPH[public].discard(key)
+
+
+def test_no_exercise_dispatches_on_its_kind():
+    """What depends on the kind lives in its row of rotkit/grading/kinds.py."""
+    text = (PACKAGE / "grading" / "exercises.py").read_text()
+    assert not re.search(r"\bkind\s*(==|!=|\bin\b|\bnot in\b)", text)
+
+
+def test_no_notebook_imports_the_grader_beyond_its_api():
+    bad = [
+        str(nb.relative_to(ROOT))
+        for nb in [*ROOT.glob("solutions/**/*.ipynb"), *ROOT.glob("notebooks/**/*.ipynb")]
+        if re.search(r"rotkit\.grading\.(catalog|checks|exercises|registry)", nb.read_text())
+    ]
+    assert bad == []
+
+
 # --- one home for each rule and constant ---------------------------------------------------------
 
 
@@ -140,6 +188,12 @@ def _sources():
         (r'"version":\s*1\b', None),
         (r"(?<![\w.])1e-6(?![\d])", "rotkit/_validate.py"),
         (r'\{"x": 0, "y": 1, "z": 2\}', None),
+        (r"(?<![\w.])(1e-3|0\.001)(?![\d])", "rotkit/grading/scenario.py"),
+        (r"SEPARATION\s*=", "rotkit/grading/scenario.py"),
+        (r"def _?deg\(", "rotkit/grading/formatting.py"),
+        (r"def _?num\(", "rotkit/grading/formatting.py"),
+        (r"def _?vec\(", "rotkit/grading/formatting.py"),
+        (r"def _?bmatrix\(", "rotkit/grading/formatting.py"),
     ],
 )
 def test_each_shared_constant_is_written_once(pattern, home):

@@ -126,7 +126,7 @@ def test_statements_render_with_the_numbers_but_without_the_answer(exercise_id):
             r"\end{bmatrix}", ""
         ).replace(r"\{", "").replace(r"\}", "").replace("{1, 0, 0, 0}", ""), text
         if ex.kind == "choice":
-            assert not any(choice in text for choice in ex.options["choices"])
+            assert not any(choice in text for choice in ex.options.choices)
             continue
         for shown in _renderings(ex.expected_for(p)):
             assert shown not in text, (student, shown)
@@ -135,13 +135,13 @@ def test_statements_render_with_the_numbers_but_without_the_answer(exercise_id):
 # --- diagnoses ----------------------------------------------------------------------------------
 
 
-@pytest.mark.parametrize("exercise_id", [i for i in DRAWN if exercise(i).mistakes])
+@pytest.mark.parametrize("exercise_id", [i for i in DRAWN if exercise(i).key.mistakes])
 def test_each_known_mistake_gets_its_own_code_and_message(exercise_id):
     ex = exercise(exercise_id)
     codes = set()
     for student in STUDENTS:
         p = drawn(exercise_id, student)
-        for wrong, code, message in ex.mistakes(**p):
+        for wrong, code, message in ex.mistakes_for(p):
             feedback = ex.check(wrong, p)
             assert (feedback.code, feedback.message) == (code, message), (student, code)
             codes.add(code)
@@ -312,7 +312,7 @@ def _textbook(R):
 
 def _verdict(fn):
     ex = exercise("ex_matrix_to_euler")
-    return ex.check_data(run_function(ex.function, fn))
+    return ex.check_data(run_function(ex.key.function, fn))
 
 
 def test_robust_function_passes_and_the_usual_mistakes_are_named():

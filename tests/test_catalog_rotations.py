@@ -14,8 +14,9 @@ import sympy as sp
 
 import rotkit as rk
 from rotkit.grading import check, check_axis_angle, exercise
-from rotkit.grading.catalog import rotations as catalog
-from rotkit.grading.catalog.rotations import axis_angle_cases
+from rotkit.grading.catalog import assignment_ids
+from rotkit.grading.catalog.rotations.axis_angle_key import axis_angle_cases
+from rotkit.grading.catalog.rotations.dcm_frames import FRAMES
 from rotkit.grading.functions import FRESH_COUNT
 from tests.notebooks import SOLUTIONS
 
@@ -58,9 +59,9 @@ def test_every_exercise_is_graded_once_with_the_catalog_points_and_they_sum_to_2
         assert re.search(rf"# {points:g} points?\b", source), (name, exercise_id)
         seen.append(exercise_id)
         total += meta["points"]
-    assert seen == list(catalog.IDS)
-    assert total == catalog.TOTAL_POINTS == 20
-    assert sum(exercise(i).points for i in catalog.IDS) == 20
+    assert seen == list(assignment_ids("rotations"))
+    assert total == grading_catalog.total("rotations") == 20
+    assert sum(exercise(i).points for i in assignment_ids("rotations")) == 20
 
 
 def test_the_parameters_are_the_ones_the_prompts_state():
@@ -135,7 +136,7 @@ def test_eq11_on_exercise_3_2():
         (
             "ex_dcm_frames",
             rk.dcm_from_frames(
-                np.array(catalog.FRAMES["frame1"]).T, np.array(catalog.FRAMES["frame2"]).T
+                np.array(FRAMES["frame1"]).T, np.array(FRAMES["frame2"]).T
             ),
         ),
         ("ex_passive", rk.rot_z(np.radians(30)).T),

@@ -10,9 +10,9 @@ import sympy as sp
 
 import rotkit as rk
 from rotkit.grading import MIME, check, exercise, get, grade, ids, verdict
-from rotkit.grading.exercises import Exercise
 from rotkit.grading.payload import make_payload
 from rotkit.grading.registry import register
+from tests.defining import define
 
 # These tests check the lecture's numbers, the worked example of the text (tests/conftest.py).
 pytestmark = pytest.mark.usefixtures("lecture_numbers")
@@ -120,7 +120,7 @@ def test_parameters_recompute_the_expected_answer():
 
 
 def test_per_student_draw():
-    ex = Exercise(
+    ex = define(
         id="test_drawn",
         kind="matrix",
         params={"theta": 1.0},
@@ -135,7 +135,7 @@ def test_per_student_draw():
 
 def test_adding_an_exercise_is_a_few_lines():
     register(
-        Exercise(
+        define(
             id="test_example",
             kind="matrix",
             points=1,
@@ -146,7 +146,7 @@ def test_adding_an_exercise_is_a_few_lines():
     )
     assert check("test_example", rk.rot_z(pi / 3) @ rk.rot_x(pi / 3)).passed
     with pytest.raises(ValueError):
-        register(Exercise(id="test_example", kind="number", expected=lambda: 1))
+        register(define(id="test_example", kind="number", expected=lambda: 1))
 
 
 # --- check and grade ---------------------------------------------------------------------------
@@ -341,7 +341,7 @@ def test_self_check_latency(exercise_id):
 
 
 def test_known_mistakes_of_one_exercise():
-    ex = Exercise(
+    ex = define(
         id="test_mistakes",
         kind="vector",
         expected=lambda: (9, 6),
@@ -350,7 +350,7 @@ def test_known_mistakes_of_one_exercise():
     assert ex.check((9, 6)).passed
     assert ex.check([27, 18]).message == "That is a matrix times a matrix."
     assert ex.check([1, 2]).message != "That is a matrix times a matrix."
-    q = Exercise(
+    q = define(
         id="test_mistakes_q",
         kind="quaternion",
         expected=lambda: (1.0, 0.0, 0.0, 0.0),

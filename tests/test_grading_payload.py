@@ -233,7 +233,7 @@ def _real_rodrigues(axis, angle):
 def test_a_table_of_the_public_inputs_fails_on_the_fresh_ones():
     """rotkit's answers to the fixed (public) inputs, tabulated outside the function, do not
     pass: each run adds inputs drawn at random then."""
-    spec = get("ex_rodrigues").function
+    spec = get("ex_rodrigues").key.function
     table = {json.dumps(args): rk.rodrigues(*args) for _, args in spec.cases()}
 
     def tabulated(axis, angle):

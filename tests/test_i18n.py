@@ -370,18 +370,18 @@ def _rendered(exercise, params) -> dict[str, str]:
     out = {"title": exercise.shown_title(), "statement": exercise.statement_for(params)}
     if exercise.tools is not None:
         out["tools"] = exercise.tools.reason()
-    if exercise.mistakes is not None:
-        for k, (wrong, code, message) in enumerate(exercise.mistakes(**params)):
+    if exercise.key.mistakes is not None:
+        for k, (wrong, code, message) in enumerate(exercise.mistakes_for(params)):
             out[f"mistake {k} ({code})"] = _(message)
             feedback = exercise.check_data(_answer_data(exercise, wrong), params)
             if not feedback.passed:  # (the lecture's numbers may make a mistake right)
                 out[f"feedback {k} ({code})"] = feedback.message
-    rows = exercise.options.get("rows")
+    rows = exercise.options.rows
     if rows:
         wrong = np.array(to_numbers(exercise.expected_for(params)), dtype=float)
         wrong[0] += 0.5
         out["wrong row"] = exercise.check_data(wrong.tolist(), params).message
-    spec = exercise.function
+    spec = exercise.key.function
     if spec is not None:
         for label, _args in spec.cases():
             out[f"label {label}"] = functions._shown(spec, label)
@@ -458,7 +458,7 @@ def test_a_constant_marked_at_import_is_translated_when_it_is_shown():
 def test_the_cached_diagnosis_of_a_catalog_follows_the_language():
     """kinematics caches its factor mistakes: the cache is per language."""
     exercise = get("ex_euler_zyx")
-    wrong, code, _message = exercise.mistakes(**exercise.params)[0]
+    wrong, code, _message = exercise.mistakes_for(exercise.params)[0]
     data = to_numbers(wrong)
     with i18n.using("en"):
         english = exercise.check_data(data).message

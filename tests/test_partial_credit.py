@@ -139,7 +139,7 @@ def test_the_slides_formula_11_earns_three_quarters_of_ex_axis_angle():
         v = np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]])
         return v / (2 * math.sin(theta)), theta
 
-    spec = catalog.get("ex_axis_angle").function
+    spec = catalog.get("ex_axis_angle").key.function
     fb = check_function_data(spec, run_function(spec, slide_11)).with_points(2)
     assert fb.points == pytest.approx(1.5) and "near 180°" in fb.message
 
@@ -151,7 +151,7 @@ def test_a_hamilton_product_that_normalises_earns_three_quarters():
         q = good_product(m, l)
         return q / np.linalg.norm(q)
 
-    spec = catalog.get("ex_quat_multiply").function
+    spec = catalog.get("ex_quat_multiply").key.function
     assert check_function_data(spec, run_function(spec, good_product)).passed
     fb = check_function_data(spec, run_function(spec, normalising)).with_points(2)
     assert fb.points == pytest.approx(1.5) and "not of norm 1" in fb.message

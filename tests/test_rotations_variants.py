@@ -14,14 +14,15 @@ import sympy as sp
 
 import rotkit as rk
 from rotkit.grading import exercise
-from rotkit.grading.catalog import rotations as catalog
+from rotkit.grading.catalog import assignment_ids
+from rotkit.grading.catalog.rotations import common, elementary, elementary_key, predict
 from rotkit.grading.diagnose import factor_candidates, normalize_factors
 
 IDS = [f"{100000 + 7919 * k % 900000}" for k in range(200)]
-DRAWN = [i for i in catalog.IDS if exercise(i).draw is not None]
+DRAWN = [i for i in assignment_ids("rotations") if exercise(i).draw is not None]
 FUNCTIONS = ["ex_rodrigues", "ex_axis_angle"]
 MATRIX = [i for i in DRAWN if exercise(i).kind == "matrix"]
-FACTORED = [i for i in MATRIX if exercise(i).factors is not None]
+FACTORED = [i for i in MATRIX if exercise(i).key.factors is not None]
 CHOICE = [i for i in DRAWN if exercise(i).kind == "choice"]
 
 
@@ -31,13 +32,14 @@ def student_params(exercise_id, student):
 
 def judge(exercise_id, answer, params):
     ex = exercise(exercise_id)
-    data = ex.serialize(answer, params)
+    data = ex.serialize(answer)
     return ex.judge(data, params, [("the lecture's numbers", dict(ex.params))])
 
 
 def test_every_exercise_draws_but_the_function_exercises():
-    assert set(catalog.IDS) - set(DRAWN) == set(FUNCTIONS)
-    assert len(catalog.IDS) >= 13 + 4  # the 13 of the lecture and at least 4 new ones
+    assert set(assignment_ids("rotations")) - set(DRAWN) == set(FUNCTIONS)
+    # the 13 of the lecture and at least 4 new ones
+    assert len(assignment_ids("rotations")) >= 13 + 4
 
 
 @pytest.mark.parametrize("exercise_id", DRAWN)
@@ -103,8 +105,8 @@ def test_the_statement_renders_and_gives_no_answer_away(exercise_id):
 
 def candidates(exercise_id, p):
     ex = exercise(exercise_id)
-    factors = normalize_factors(ex.factors(**p))
-    return list(factor_candidates(factors, ex.options.get("frame", "fixed")))
+    factors = normalize_factors(ex.factors_for(p))
+    return list(factor_candidates(factors, ex.options.frame))
 
 
 @pytest.mark.parametrize("exercise_id", FACTORED)
@@ -113,7 +115,7 @@ def test_each_mistake_of_the_students_numbers_gets_its_own_diagnosis(exercise_id
     for student in IDS[:40]:
         p = student_params(exercise_id, student)
         found = candidates(exercise_id, p)
-        known = {code: message for _, code, message in (ex.mistakes(**p) if ex.mistakes else [])}
+        known = {code: message for _, code, message in ex.mistakes_for(p)}
         for k, (code, message, M) in enumerate(found):
             if "Also," in message:  # two mistakes at once: may be one of the single ones
                 continue
@@ -161,15 +163,15 @@ def test_dcm_frames_mistakes_for_every_student():
 
 def test_exercise_3_1_mistakes_for_every_variant():
     phi = sp.Symbol("phi")
-    for axis, k in catalog.VARIANTS_31:
+    for axis, k in elementary.VARIANTS_31:
         p = {"axis": axis, "k": k}
         right = rk.sym.rot(axis, k * phi)
         assert exercise("ex3_1").check(right, p).passed
         assert exercise("ex3_1").check(rk.sym.rot(axis, -k * phi), p).code == "inverse"
         other = "xyz"[("xyz".index(axis) + 1) % 3]
         assert exercise("ex3_1").check(rk.sym.rot(other, k * phi), p).code == "wrong_axis"
-        assert exercise("ex3_1_angles").check(catalog._angles_31(axis, k), p).passed
-        cosines = catalog._angles_31(axis, k).applyfunc(sp.cos)
+        assert exercise("ex3_1_angles").check(elementary_key._angles(axis, k), p).passed
+        cosines = elementary_key._angles(axis, k).applyfunc(sp.cos)
         assert sp.simplify(cosines - right) == sp.zeros(3)
 
 
@@ -199,9 +201,9 @@ def test_predict_the_frame_each_wrong_frame_has_its_diagnosis():
     ex = exercise("ex3_3_predict")
     for student in IDS[:60]:
         p = student_params("ex3_3_predict", student)
-        kinds = catalog._decode(p["labels"], catalog.PREDICT_KINDS)
+        kinds = common.decode(p["labels"], predict.PREDICT_KINDS)
         codes = {}
-        for letter, kind in zip(catalog.LETTERS, kinds, strict=True):
+        for letter, kind in zip(common.LETTERS, kinds, strict=True):
             feedback = ex.check({letter}, p)
             codes[kind] = (feedback.passed, feedback.code, feedback.message)
         assert codes["right"][:2] == (True, "ok")
@@ -210,12 +212,12 @@ def test_predict_the_frame_each_wrong_frame_has_its_diagnosis():
         assert codes["sign"][:2] == (False, "inverse")
         assert len({c[2] for c in codes.values()}) == 4
         # the candidates are four different frames, and the right one is the turns' product
-        frames = catalog.predict_candidates(**p)
-        turns = catalog._turns_3(**p)
+        frames = ex.data_for(p)["frames"]
+        turns = predict.turns_3(**p)
         R = np.eye(3)
         for axis, angle in turns:
             R = {"x": rk.rot_x, "y": rk.rot_y, "z": rk.rot_z}[axis](angle) @ R
-        assert np.allclose(frames[catalog._letter(p["labels"], "right")], R)
+        assert np.allclose(frames[common.letter(p["labels"], predict.PREDICT_KINDS, "right")], R)
 
 
 def test_which_order_gives_M_each_mistake_has_its_diagnosis():
@@ -225,11 +227,11 @@ def test_which_order_gives_M_each_mistake_has_its_diagnosis():
         right = ex.expected_for(p)
         assert len(right) == 2 and ex.check(right, p).passed
         M = np.array(p["M"])
-        for letter, (turns, frame) in catalog.order_options(**p).items():
+        for letter, (turns, frame) in ex.data_for(p)["options"].items():
             made = rk.rotation_from_factors(turns, frame)
             assert np.allclose(made, M) == (letter in right)
         seen = set()
-        for names, code, message in catalog._order_mistakes(**p):
+        for names, code, message in ex.mistakes_for(p):
             feedback = ex.check(set(names), p)
             assert (feedback.passed, feedback.code, feedback.message) == (False, code, message)
             seen.add(message)
@@ -330,7 +332,7 @@ HONEST_AND_SHORTCUTS = {
 
 
 def test_every_exercise_has_a_tools_rule_with_a_reason():
-    for exercise_id in catalog.IDS:
+    for exercise_id in assignment_ids("rotations"):
         tools = exercise(exercise_id).tools
         assert tools is not None and tools.why and tools.forbid, exercise_id
 

@@ -9,7 +9,6 @@ import pytest
 
 import rotkit as rk
 from rotkit.grading import check, grade, me, params, practice, statement, student, variants, verdict
-from rotkit.grading.exercises import Exercise
 from rotkit.grading.notebook import NoIdentity
 from rotkit.grading.payload import make_payload
 from rotkit.grading.registry import register
@@ -20,8 +19,9 @@ from rotkit.grading.tools import (
     forbidden_uses,
     numpy_only,
 )
+from tests.defining import define
 
-TURNS = Exercise(
+TURNS = define(
     id="test_variant_turns",
     kind="matrix",
     title="Two turns about fixed axes",
@@ -91,7 +91,7 @@ def test_the_quarter_turns_of_the_lecture_are_ambiguous_and_so_never_drawn():
 
 
 def test_a_draw_that_is_never_well_posed_is_the_authors_error():
-    bad = Exercise(
+    bad = define(
         id="test_never_posed", kind="matrix", params={"a": 0.0},
         factors=lambda a: [("x", a), ("x", a)], draw=lambda rng: {"a": math.pi / 2},
     )  # fmt: skip
@@ -167,7 +167,7 @@ def test_practice_variants_are_fresh_and_never_the_graded_one():
     assert "Practice variant" in d._repr_markdown_()
     assert check("test_variant_turns", answer_for(params("test_variant_turns"))).passed
     fixed = register(
-        Exercise(id="test_fixed_numbers", kind="number", expected=lambda: 1.0), replace=True
+        define(id="test_fixed_numbers", kind="number", expected=lambda: 1.0), replace=True
     )
     with pytest.raises(ValueError, match="same numbers for everyone"):
         practice(fixed.id)
@@ -243,7 +243,7 @@ def test_no_exercise_takes_its_answer_from_the_grader(source):
     cells = [context, source, "check('test_variant_turns', R_a)"]
     refused = TURNS.forbidden(cells, 2)
     assert refused is not None and "grader" in refused.message
-    rules_free = Exercise(id="test_no_tools", kind="number", expected=lambda: 1.0)
+    rules_free = define(id="test_no_tools", kind="number", expected=lambda: 1.0)
     cells = [context, source.replace("R_a", "x"), "check('test_no_tools', x)"]
     assert rules_free.forbidden(cells, 2) is not None, "every exercise refuses the grader"
 

@@ -38,6 +38,7 @@ from rotkit.grading.i18n import language
 from rotkit.grading.kinds import KINDS
 from rotkit.grading.notebook import (
     check,
+    data,
     exercise,
     grade,
     how_it_works,
@@ -68,6 +69,7 @@ __all__ = [
     "check_symbolic",
     "check_transform",
     "check_vector",
+    "data",
     "deserialize_answer",
     "exercise",
     "get",

@@ -499,7 +499,7 @@ def _identities(axes, pattern, frame, rep, separation) -> frozenset:
     return frozenset(generic)
 
 
-def _identity_free(factors, frame: str = "fixed", rep: str = "matrix", separation=1e-3):
+def _identity_free(factors, frame: str, rep: str, separation: float):
     """The collisions of these factors, less those that hold for every angle on the same
     axes with the same ties between angles (e.g. the other order with every sign reversed
     *is* the inverse; for a conjugation R_z(φ) R_x(θ) R_z(−φ), the middle turn's sign
@@ -513,7 +513,7 @@ def _identity_free(factors, frame: str = "fixed", rep: str = "matrix", separatio
 
 
 def ambiguous_mistakes(
-    factors, frame: str = "fixed", rep: str = "matrix", separation: float = 1e-3
+    factors, frame: str, rep: str, separation: float
 ) -> list[str]:
     """Why these factors make a poor exercise: the diagnosable mistakes (of
     :func:`factor_candidates`) that give the right rotation, or the same rotation as another

@@ -1,143 +1,207 @@
-"""Exercises, defined once: what kind of answer, how to compute the expected one, points.
+"""Exercises, in two parts a reader sees: the public :class:`Exercise` and its :class:`Key`.
 
-An :class:`Exercise` holds no answer, only how to compute it from its parameters, so the
-same definition serves the self-check cell, the graded cell and the trusted grader, and the
-parameters (angles, axes) can later be drawn per student (``draw``) with the expected answer
-recomputed from them. Exercises live in the catalog modules (:mod:`rotkit.grading.catalog`),
-one per assignment, and are found by id with :func:`rotkit.grading.catalog.get`. How each
-kind of answer travels and is checked is the table of :mod:`rotkit.grading.kinds`.
+The **public part** is what a student may know: the id, the kind of answer, the points, the
+title, the notebook it is graded in, the :class:`~rotkit.grading.scenario.Scenario` whose
+numbers it works on, the statement, the tools rules and the question's own data (``data``:
+e.g. the candidate frames of "predict the frame"). The **key** is what computes the answer:
+the expected answer, the factors (the elementary rotations in the order performed), the known
+mistakes, a function exercise's :class:`~rotkit.grading.functions.FunctionSpec`, and the
+conditions a draw must meet that read the answer. A catalog keeps the two in separate modules
+(``catalog/<assignment>/<scenario>.py`` and ``<scenario>_key.py``); the key module imports the
+public one and attaches the key with :func:`answer_key`, never the other way round.
 
-Adding one (in a catalog module)::
+Defining one (the public module, then its key)::
 
-    register(Exercise(
-        id="ex3_2a", kind="matrix", points=1, title="Exercice 3.2 a)",
-        params={"alpha": pi / 2, "beta": pi / 2},
-        factors=lambda alpha, beta: [("z", alpha), ("y", beta)],  # in the order performed
+    TWO_TURNS = Scenario("ex3_2a", {"alpha": pi / 2, "beta": pi / 2}, draw=draw_two_turns)
+    ex3_2a = register(Exercise(
+        id="ex3_2a", kind="matrix", points=1, title=N_("Exercice 3.2 a)"),
+        notebook="02-successive-rotations", scenario=TWO_TURNS, statement=statement_a,
     ))
+    # …_key.py
+    answer_key(ex3_2a, factors=lambda alpha, beta, **_: [("z", alpha), ("y", beta)])
 
 With ``factors`` and no ``expected``, the expected rotation is their composition
-(``options={"frame": "body"}`` for body axes). Otherwise ``expected(**params)`` returns it.
+(``Options(frame="body")`` for body axes). Otherwise ``expected(**params)`` returns it. How
+each kind of answer travels and is checked is the table of :mod:`rotkit.grading.kinds`.
 """
 
 from __future__ import annotations
 
 import random
+from collections import OrderedDict
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, NamedTuple
 
-import numpy as np
-
-from rotkit.grading import checks, variants
-from rotkit.grading.coerce import Invalid, as_array, raise_if_invalid
-from rotkit.grading.diagnose import ambiguous_mistakes, compose_factors, normalize_factors
+from rotkit.grading import variants
+from rotkit.grading.diagnose import (
+    ambiguous_mistakes,
+    compose_factors,
+    factor_candidates,
+    normalize_factors,
+)
 from rotkit.grading.feedback import Feedback, fail
+from rotkit.grading.functions import FunctionSpec
 from rotkit.grading.i18n import _
-from rotkit.grading.kinds import KINDS, kind
-from rotkit.grading.reading import normalize_choice, to_plain
-from rotkit.grading.tools import GRADER, GRADER_WHY, NOTEBOOK_API, forbidden_in_answer
-from rotkit.quaternions import quat_from_matrix
+from rotkit.grading.kinds import KINDS, Kind, Options, floats, kind
+from rotkit.grading.reading import to_plain
+from rotkit.grading.scenario import SEPARATION, Scenario, collisions
+from rotkit.grading.tools import GRADER, GRADER_WHY, NOTEBOOK_API, Tools, forbidden_in_answer
+
+#: How many answers per exercise are kept computed (least recently used dropped).
+CACHE_SIZE = 4096
+
+
+class Mistake(NamedTuple):
+    """A known wrong answer of one exercise. ``answer``: what the mistake gives (for a
+    choice, the names picked); ``code``: a key of :data:`rotkit.grading.feedback.CODES`;
+    ``message``: what the student is told (a constant marked with ``N_``, or made with
+    ``_("… {x} …").format(x=…)`` when the key is called; translated when shown), or None for
+    a mistake the kind's own check names (listed so that a draw keeps it apart and the tests
+    check that it gets ``code``)."""
+
+    answer: Any
+    code: str
+    message: str | None = None
+
+
+class KeyMissing(LookupError):
+    """The exercise's answer key is not installed here (a student's copy of the course)."""
+
+
+@dataclass(frozen=True)
+class Key:
+    """What computes an exercise's answer (never shown to the student).
+
+    ``expected(**params)``: the expected answer (for ``axis_angle``: ``(axis, angle)``; for
+    ``screw``: ``(axis, point, angle, translation)``; for ``choice``: a set of names);
+    ``factors(**params)``: the elementary rotations ``[(axis, angle), …]`` in the order
+    performed, for the diagnosis (and the expected rotation when ``expected`` is None);
+    ``mistakes(**params)``: the exercise's known mistakes, a list of :class:`Mistake` (for an
+    array kind an answer within ``atol`` of one, ±q for a quaternion, gets its code and
+    message; for a choice, the same set of names); ``function``: a function exercise's
+    :class:`FunctionSpec`; ``condition(**params)``: False for numbers that make a poor
+    variant for a reason the separation of the answers does not see (the answer's angle too
+    close to 0 or π; numbers printed to three decimals that must differ by more);
+    ``generic``: False when the kind's generic mistakes are the right answer by the
+    exercise's nature (a half turn is its own inverse), so a draw need not keep them apart.
+    """
+
+    expected: Callable[..., Any] | None = None
+    factors: Callable[..., Sequence] | None = None
+    mistakes: Callable[..., Sequence[Mistake]] | None = None
+    function: FunctionSpec | None = None
+    condition: Callable[..., bool] | None = None
+    generic: bool = True
 
 
 @dataclass(frozen=True, eq=False)
 class Exercise:
-    """One exercise.
-
-    ``id``: the name used in ``check(id, answer)``; ``kind``: a key of :data:`KINDS`;
-    ``expected(**params)``: the expected answer (for ``axis_angle``: ``(axis, angle)``; for
-    ``screw``: ``(axis, point, angle, translation)``; for ``choice``: a set of names);
-    ``params``: default parameters; ``factors(**params)``: the elementary rotations in the
-    order performed, for the diagnosis (and the expected rotation if ``expected`` is None);
-    ``points``: the exercise's points (also in the nbgrader cell metadata);
-    ``options``: passed to the check (``frame``, ``atol``, ``symbols``, ``choices``,
-    ``angle``); ``draw(rng)``: per-student parameters (a ``random.Random`` in, a dict out);
-    ``function``: for kind ``function``, a :class:`rotkit.grading.functions.FunctionSpec`;
-    ``mistakes(**params)``: known wrong answers specific to this exercise, a list of
-    ``(wrong_answer, code, message)``: an answer that fails the generic check and equals one
-    of them (entries within ``atol``; ±q for a quaternion) gets that code and message (the
-    message is translated when it is shown, ``_(message)``: a constant is marked with ``N_``,
-    one with numbers is made with ``_("… {x} …").format(x=…)`` when ``mistakes`` is called). For
-    kind ``vector``, ``options["rows"]`` names the rows of the expected array, and an answer
-    of the right shape matching no known mistake is told which rows are wrong.
+    """One exercise, its public part. ``id``: the name used in ``check(id, answer)``;
+    ``kind``: a key of :data:`KINDS`; ``points``: its points (the notebook's cell metadata is
+    made from them by ``make release``); ``title``: marked with ``N_``, shown translated
+    (:meth:`shown_title`); ``notebook``: the notebook whose graded cell grades it (its name
+    without ``.ipynb``, e.g. ``"02-successive-rotations"``); ``scenario``: the numbers it
+    works on (None: the lecture's numbers ``params`` for everyone, a scenario of its own);
     ``statement(**params)``: the exercise as the student reads it, with their numbers
-    (Markdown with ``$…$`` LaTeX), e.g. "a rotation by 35° about z, then by −70° about y",
-    made in the current language when it is called (``_("… {angle} …").format(…)``).
-    ``title``: marked with ``N_``, shown translated (:meth:`shown_title`); the data (reports)
-    keep the English.
-    ``tools``: a :class:`rotkit.grading.tools.Tools`, what the answer may not use (checked
-    on the answer's source by the self-check and by the grader: :meth:`forbidden`).
-    ``same_numbers_as``: the id of an exercise whose variant this one shares (3.2 b is 3.2 a's
-    turns in the other order): the seed is drawn from that id, so with the same ``draw``
-    the student's numbers are the same. For kind ``choice``, ``mistakes`` lists wrong sets
-    of names: ``(names, code, message)``, and ``options["shuffled"]`` says the labels are
-    shuffled per student (then no answer is told ``other_variant``).
+    (Markdown with ``$…$`` LaTeX), made in the current language when it is called;
+    ``tools``: what the answer may not use (:meth:`forbidden`); ``options``: how the answer
+    is checked beyond its kind (:class:`~rotkit.grading.kinds.Options`, or a dict of its
+    fields); ``data(**params)``: the question's own data a notebook may show or compute with
+    (``rotkit.grading.data(id)``), never the answer.
     """
 
     id: str
     kind: str
-    expected: Callable[..., Any] | None = None
-    params: Mapping[str, Any] = field(default_factory=dict)
-    factors: Callable[..., Sequence] | None = None
     points: float = 1.0
     title: str = ""
-    options: Mapping[str, Any] = field(default_factory=dict)
-    draw: Callable[[random.Random], Mapping[str, Any]] | None = None
-    function: Any = None
-    mistakes: Callable[..., Sequence] | None = None
+    notebook: str = ""
+    scenario: Scenario | None = None
+    params: Mapping[str, Any] = field(default_factory=dict)
     statement: Callable[..., str] | None = None
-    tools: Any = None
-    same_numbers_as: str = ""
+    tools: Tools | None = None
+    options: Options = field(default_factory=Options)
+    data: Callable[..., dict] | None = None
 
     def __post_init__(self):
         if self.kind not in KINDS:
             raise ValueError(f"{self.id}: kind must be one of {sorted(KINDS)}, got {self.kind!r}")
-        if self.kind == "function":
-            if self.function is None:
-                raise ValueError(f"{self.id}: a function exercise needs function=FunctionSpec(...)")
-        elif self.expected is None and not (self.factors and self.kind in ("matrix", "quaternion")):
-            raise ValueError(f"{self.id}: give expected=, or factors= for a matrix/quaternion")
-        object.__setattr__(self, "_cache", {})
+        if isinstance(self.options, Mapping):
+            object.__setattr__(self, "options", Options(**self.options))
+        self.rule.check_options(self.options, self.id)
+        if self.scenario is None:
+            object.__setattr__(self, "scenario", Scenario(self.id, self.params))
+        elif self.params:
+            raise ValueError(f"{self.id}: the lecture's numbers are the scenario's, not params=")
+        object.__setattr__(self, "params", self.scenario.params)
+        object.__setattr__(self, "_key", None)
+        object.__setattr__(self, "_cache", OrderedDict())
+        self.scenario.join(self)
+
+    # the two parts -------------------------------------------------------------------------
+
+    @property
+    def rule(self) -> Kind:
+        """The row of :data:`rotkit.grading.kinds.TABLE` for this exercise's kind."""
+        return kind(self.kind)
+
+    @property
+    def key(self) -> Key:
+        """The answer key; :class:`KeyMissing` where it is not installed."""
+        if self._key is None:
+            raise KeyMissing(_("The answer key of {id} is not installed here.").format(id=self.id))
+        return self._key
+
+    @property
+    def has_key(self) -> bool:
+        return self._key is not None
 
     # parameters ---------------------------------------------------------------------------
 
+    @property
+    def draw(self):
+        """The scenario's draw (None: everyone has the lecture's numbers)."""
+        return self.scenario.draw
+
     def params_for(self, student: str | None = None, salt: str = variants.DEFAULT_SALT):
-        """The parameters of ``student``'s variant: the defaults (the lecture's numbers) for
-        ``student=None`` or an exercise without ``draw``; otherwise drawn from the seed of
-        (salt, exercise id — or ``same_numbers_as`` —, student id), so always the same for
-        the same three. A draw whose diagnosable mistakes would look alike
-        (:meth:`ambiguities`) is drawn again. Computed once per student and salt."""
-        if student is None or self.draw is None:
-            return dict(self.params)
-        seed_id = self.same_numbers_as or self.id
-        drawn = self._cached(
-            f"draw:{seed_id}:{salt}:{student}",
-            None,
-            lambda _: self.draw_params(variants.rng_for(salt, seed_id, student)),
-        )
-        return dict(drawn)
+        """The parameters of ``student``'s variant (:meth:`Scenario.params_for`)."""
+        return self.scenario.params_for(student, salt)
 
     def draw_params(self, rng: random.Random) -> dict[str, Any]:
-        """Parameters drawn with ``rng`` (also a practice variant's), well posed."""
-        for _attempt in range(variants.MAX_REDRAWS):
-            drawn = dict(self.params)
-            drawn.update(self.draw(rng))
-            if not self.ambiguities(drawn):
-                return drawn
-        raise RuntimeError(f"{self.id}: no well-posed variant in {variants.MAX_REDRAWS} draws")
+        """Parameters drawn with ``rng`` (a practice variant's), well posed."""
+        return self.scenario.draw_params(rng)
 
     def ambiguities(self, params) -> list[str]:
-        """Why these parameters make a poor variant (empty when they are fine): two of the
-        diagnosable mistakes give the same answer, or one gives the right answer."""
+        """Why these parameters make a poor variant of this exercise (empty when they are
+        fine): two answers its check tells apart are within
+        :data:`~rotkit.grading.scenario.SEPARATION` (the right one, the factors' mistakes,
+        the kind's generic mistakes, the known mistakes; ±q for a quaternion), or the key's
+        condition fails (:mod:`rotkit.grading.scenario`)."""
+        key, rule = self.key, self.rule
+        p = self._resolve(params)
+        if key.condition is not None and not key.condition(**p):
+            return ["the key's condition on the draw fails"]
         found = []
-        if self.factors is not None and self.kind in ("matrix", "quaternion"):
-            frame = self.options.get("frame", "fixed")
-            found += ambiguous_mistakes(self.factors(**params), frame, self.kind)
-        if self.mistakes is not None and kind(self.kind).arrays:
-            expected = np.asarray(to_numbers(self.expected_for(params)), dtype=np.float64)
-            for wrong, code, _message in self.mistakes(**params):
-                wrong = np.asarray(to_numbers(wrong), dtype=np.float64)
-                if wrong.shape == expected.shape and np.allclose(wrong, expected, atol=1e-3):
-                    found.append(f"the known mistake {code!r} gives the right answer")
+        factors = self.factors_for(p)
+        if factors is not None and rule.from_rotation is not None:
+            found += ambiguous_mistakes(factors, self.options.frame, self.kind, SEPARATION)
+        if rule.comparable is None:
+            return found
+        expected = self.expected_for(p)
+        named = [(rule.comparable(expected), "ok")]
+        if factors is None and key.generic:
+            named += [(rule.comparable(a), code) for a, code in rule.generic(expected)]
+        mistakes = [(rule.comparable(m.answer), m.code) for m in self.mistakes_for(p)]
+        named += mistakes
+        found += collisions(named, sign_free=rule.sign_free)
+        if mistakes and factors is not None and rule.from_rotation is not None:
+            candidates = [
+                (rule.comparable(rule.from_rotation(M)), code)
+                for code, _message, M in factor_candidates(
+                    normalize_factors(factors), self.options.frame
+                )
+            ]
+            found += collisions(mistakes, candidates, sign_free=rule.sign_free)
         return found
 
     def statement_for(self, params=None) -> str:
@@ -150,6 +214,10 @@ class Exercise:
         """The title in the current language."""
         return _(self.title)
 
+    def data_for(self, params=None) -> dict:
+        """The question's own data for these parameters (``{}`` when it has none)."""
+        return {} if self.data is None else dict(self.data(**self._resolve(params)))
+
     def _resolve(self, params) -> dict[str, Any]:
         merged = dict(self.params)
         if params:
@@ -160,102 +228,73 @@ class Exercise:
         merged = self._resolve(params)
         key = (what, repr(sorted(merged.items())))
         cache = self._cache
-        if key not in cache:
-            if len(cache) > 256:
-                cache.clear()
+        if key in cache:
+            cache.move_to_end(key)
+        else:
             cache[key] = compute(merged)
+            if len(cache) > CACHE_SIZE:
+                cache.popitem(last=False)
         return cache[key]
 
+    # the key, for these parameters -----------------------------------------------------------
+
     def factors_for(self, params=None):
-        if self.factors is None:
+        """The factors ``[(axis, angle), …]`` in the order performed, or None."""
+        if self.key.factors is None:
             return None
-        return self._cached("factors", params, lambda p: list(self.factors(**p)))
+        return self._cached("factors", params, lambda p: list(self.key.factors(**p)))
 
     def expected_for(self, params=None):
         """The expected answer for ``params`` (defaults if None); computed once and cached."""
         return self._cached("expected", params, self._compute_expected)
 
+    def mistakes_for(self, params=None) -> list[Mistake]:
+        """The known mistakes for ``params``, as :class:`Mistake` records."""
+        if self.key.mistakes is None:
+            return []
+        return [Mistake(*m) for m in self.key.mistakes(**self._resolve(params))]
+
     def _compute_expected(self, p):
-        if self.kind == "function":
-            return self.function
-        if self.expected is not None:
-            return self.expected(**p)
-        frame = self.options.get("frame", "fixed")
-        R = compose_factors(normalize_factors(self.factors(**p)), frame)
-        return quat_from_matrix(R) if self.kind == "quaternion" else R
+        key = self.key
+        if key.function is not None:
+            return key.function
+        if key.expected is not None:
+            return key.expected(**p)
+        frame = self.options.frame
+        return self.rule.from_rotation(compose_factors(normalize_factors(key.factors(**p)), frame))
 
     # checking -----------------------------------------------------------------------------
 
-    def serialize(self, answer, params=None):
+    def serialize(self, answer):
         """The student's answer as plain JSON data (runs the function, for kind "function")."""
-        return kind(self.kind).serialize(answer, self.function)
+        return self.rule.serialize(answer, self.key.function)
 
     def check_data(self, data, params=None) -> Feedback:
         """The verdict on plain data (from :meth:`serialize` or a payload)."""
         expected = self.expected_for(params)
-        feedback = kind(self.kind).check(
-            data, expected, self.factors_for(params), dict(self.options)
-        )
-        if feedback.passed or self.kind == "function":
+        feedback = self.rule.check(data, expected, self.factors_for(params), self.options)
+        if feedback.passed:
             return feedback
         known = self._known_mistake(data, expected, params)
         return feedback if known is None else known
 
     def _known_mistake(self, data, expected, params) -> Feedback | None:
-        """The exercise's own diagnosis of a wrong answer: a listed mistake, or wrong rows."""
-        rows = self.options.get("rows")
-        if self.kind == "choice" and self.mistakes is not None:
-            return self._known_choice(data, params)
-        if not kind(self.kind).arrays or (self.mistakes is None and not rows):
+        """The exercise's own diagnosis of a wrong answer: a known mistake (told by the
+        kind's :attr:`~rotkit.grading.kinds.Kind.known`), or the rows that are wrong."""
+        known = [m for m in self.mistakes_for(params) if m.message is not None]
+        if self.rule.known is None or (not known and not self.options.rows):
             return None
-        expected = np.asarray(to_numbers(expected), dtype=np.float64)
-        shape = kind(self.kind).shape
-        try:
-            answer = as_array(data, expected.shape if shape is None else shape)
-        except Invalid:
-            return None
-        atol = self.options.get("atol", checks.ATOL)
-        signs = (1.0, -1.0) if self.kind == "quaternion" else (1.0,)
-        known = self.mistakes(**self._resolve(params)) if self.mistakes else ()
-        for wrong, code, message in known:
-            wrong = np.asarray(to_numbers(wrong), dtype=np.float64)
-            if wrong.shape == answer.shape and any(
-                np.all(np.abs(answer - s * wrong) <= atol) for s in signs
-            ):
-                return fail(code, _(message))
-        if rows and self.kind == "vector" and expected.ndim == 2:
-            bad = [
-                name
-                for name, a, e in zip(rows, answer, expected, strict=True)
-                if not np.all(np.abs(a - e) <= atol)
-            ]
-            return fail(
-                "wrong",
-                _("Not right: {rows} (the other rows are right).").format(
-                    rows=", ".join(_(name) for name in bad)
-                ),
-            )
-        return None
-
-    def _known_choice(self, data, params) -> Feedback | None:
-        if type(data) is not list or not all(type(x) is str for x in data):
-            return None
-        got = {normalize_choice(x) for x in data}
-        for names, code, message in self.mistakes(**self._resolve(params)):
-            if got == {normalize_choice(n) for n in names}:
-                return fail(code, _(message))
-        return None
+        return self.rule.known(data, expected, known, self.options)
 
     def check(self, answer, params=None) -> Feedback:
         """Serialize, then check the data: exactly what the graded cell and the grader do."""
-        return self.check_data(self.serialize(answer, params), params)
+        return self.check_data(self.serialize(answer), params)
 
     def forbidden(self, cells: list[str], current: int) -> Feedback | None:
         """The ``forbidden`` Feedback if the cells that made the answer checked in
         ``cells[current]`` use a tool this exercise does not allow, or the grader itself
         (every exercise refuses that: :data:`rotkit.grading.tools.GRADER`, beyond the
-        notebook's API and what ``tools.allow`` names, e.g. the question's own data); None
-        otherwise."""
+        notebook's API and what ``tools.allow`` names); None otherwise."""
         given = self.tools.allow if self.tools is not None else NOTEBOOK_API
         rules = [(GRADER, given, _(GRADER_WHY))]
         if self.tools is not None:
@@ -269,14 +308,18 @@ class Exercise:
                 )
         return None
 
+    def tells_other_variants(self) -> bool:
+        """Whether a wrong answer may be told ``other_variant``: not for a function (run on
+        inputs of its own), nor for a choice whose labels are shuffled per student (a wrong
+        letter may be another variant's right one by chance, which says nothing)."""
+        return self.rule.other_variant and not self.options.shuffled
+
     def judge(self, data, params=None, others=()) -> Feedback:
         """:meth:`check_data`, and for a wrong answer whether it is right for one of the
         ``others``, ``(label, params)`` pairs of other variants (the lecture's numbers, other
         students'): then the code is ``other_variant``, and the answer still scores zero."""
         feedback = self.check_data(data, params)
-        # a choice whose labels are shuffled per student (options["shuffled"]): a wrong letter
-        # may be another variant's right one by chance, so it says nothing
-        if feedback.passed or self.kind == "function" or self.options.get("shuffled"):
+        if feedback.passed or not self.tells_other_variants():
             return feedback
         for label, other in others:
             if other != params and self.check_data(data, other).passed:
@@ -290,11 +333,40 @@ class Exercise:
         return feedback
 
 
+def answer_key(
+    exercise: Exercise,
+    *,
+    expected: Callable[..., Any] | None = None,
+    factors: Callable[..., Sequence] | None = None,
+    mistakes: Callable[..., Sequence] | None = None,
+    function: FunctionSpec | None = None,
+    condition: Callable[..., bool] | None = None,
+    generic: bool = True,
+) -> Exercise:
+    """Attach the key to a public exercise (what a ``<scenario>_key.py`` module does, once
+    per exercise). A function exercise needs ``function``; any other ``expected``, or
+    ``factors`` for a kind defined by a rotation (matrix, quaternion)."""
+    if not isinstance(exercise, Exercise):
+        raise TypeError(f"answer_key() takes an Exercise, got {type(exercise).__name__}")
+    rule = exercise.rule
+    if exercise.kind == "function" or function is not None:
+        if exercise.kind != "function" or function is None:
+            raise ValueError(f"{exercise.id}: function= goes with kind 'function', and back")
+    elif expected is None and not (factors is not None and rule.from_rotation is not None):
+        raise ValueError(
+            f"{exercise.id}: give expected=, or factors= for a matrix or quaternion exercise"
+        )
+    if exercise._key is not None:
+        raise ValueError(f"{exercise.id}: its answer key is already attached")
+    key = Key(expected, factors, mistakes, function, condition, generic)
+    object.__setattr__(exercise, "_key", key)
+    exercise._cache.clear()
+    return exercise
+
+
 def to_numbers(value):
     """A trusted value (expected answer, known mistake) as nested lists of floats."""
-    data = to_plain(value)
-    raise_if_invalid(data)
-    return data
+    return floats(value).tolist()
 
 
 def plain_params(params: Mapping[str, Any]) -> dict:
@@ -302,4 +374,13 @@ def plain_params(params: Mapping[str, Any]) -> dict:
     return {k: (to_plain(v) if not isinstance(v, str) else v) for k, v in params.items()}
 
 
-__all__ = ["Exercise", "KINDS", "plain_params", "to_numbers"]
+__all__ = [
+    "Exercise",
+    "KINDS",
+    "Key",
+    "KeyMissing",
+    "Mistake",
+    "answer_key",
+    "plain_params",
+    "to_numbers",
+]

@@ -385,5 +385,5 @@ def random_axis(rng: random.Random) -> list[float]:
     """A random unit axis (rejecting the near-zero vectors)."""
     while True:
         v = [rng.gauss(0.0, 1.0) for _ in range(3)]
-        if math.hypot(*v) > 1e-3:
+        if math.hypot(*v) > 0.01:
             return unit(v)

@@ -1,6 +1,7 @@
 """The kinds of answer: for each, what the student gives, how it travels, how it is checked.
 
-One row per kind in :data:`TABLE`; adding a kind is adding a row. Each :class:`Kind` has
+One row per kind in :data:`TABLE`; adding a kind is adding a row. Everything that depends
+on the kind lives in its :class:`Kind`, never in ``if kind == …`` elsewhere:
 
 - ``gives``: what the student gives, in words;
 - ``serialize(answer, spec)``: the student's object → plain JSON data, never raising and never
@@ -9,38 +10,82 @@ One row per kind in :data:`TABLE`; adding a kind is adding a row. Each :class:`K
 - ``deserialize(data)``: plain data → Python values (raises
   :class:`~rotkit.grading.coerce.Invalid`);
 - ``check(data, expected, factors, options)``: the :class:`~rotkit.grading.feedback.Feedback`
-  on plain data (``expected``: the exercise's expected answer; for ``function`` its spec);
-- ``arrays``: whether answers are arrays that an exercise's known mistakes can be compared
-  with, and ``shape`` the shape they are read in (None: the expected answer's).
+  on plain data (``expected``: the exercise's expected answer; for ``function`` its spec;
+  ``options``: the exercise's :class:`Options`);
+- ``options``: the :class:`Options` fields an exercise of this kind may set;
+- ``sign_free``: q and −q are the same answer (quaternions);
+- ``from_rotation(R)``: the answer of a rotation (3, 3), for an exercise defined by its factors
+  (None: the kind cannot be defined so);
+- ``comparable(answer)``: an answer as the float array two answers are told apart by (an
+  axis/angle as its rotation matrix, a screw as its transform), for the separation of a draw's
+  answers (:mod:`rotkit.grading.scenario`); None when the kind has none;
+- ``generic(expected)``: the mistakes the kind's own check names from the expected answer
+  alone, ``[(answer, code)]`` (the transpose of a matrix; the conjugate and the scalar-last
+  reading of a quaternion), which a draw must keep apart from the exercise's own;
+- ``known(data, expected, mistakes, options)``: the Feedback of the first of an exercise's
+  known mistakes (``(answer, code, message)`` records) the answer is, or None (array kinds:
+  entries within ``atol``, ±q when ``sign_free``, and a vector's wrong rows by name when
+  ``options.rows`` names them; a choice: the same set of names); None for kinds whose
+  mistakes the check names alone;
+- ``other_variant``: whether a wrong answer may be recognised as another variant's right one
+  (not for a function, which is run on inputs of its own).
 
 Layer 4 of :mod:`rotkit.grading`: uses the checks, knows nothing of exercises or payloads.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
-from dataclasses import dataclass
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field, fields
 from typing import Any
 
+import numpy as np
+
+import rotkit as rk
 from rotkit.grading import checks
-from rotkit.grading.coerce import Invalid, as_array, as_parts, shape_of
+from rotkit.grading.coerce import Invalid, as_array, as_parts, raise_if_invalid, shape_of
 from rotkit.grading.exprtree import from_tree, to_tree
-from rotkit.grading.feedback import Feedback
+from rotkit.grading.feedback import Feedback, fail
 from rotkit.grading.functions import check_function_data, run_function
 from rotkit.grading.i18n import _
-from rotkit.grading.reading import choice_plain, to_plain
+from rotkit.grading.reading import choice_plain, normalize_choice, to_plain
 from rotkit.grading.symbolic import check_symbolic_data
 
 
 @dataclass(frozen=True)
-class Kind:
-    name: str
-    gives: str
-    serialize: Callable[[Any, Any], Any]
-    deserialize: Callable[[Any], Any]
-    check: Callable[[Any, Any, Any, dict], Feedback]
-    arrays: bool = False
-    shape: tuple[int, ...] | None = None
+class Options:
+    """How an exercise's answer is checked, beyond its kind. Each kind accepts some of them
+    (:attr:`Kind.options`); an exercise that sets another is refused when it is defined.
+
+    ``frame``: ``"fixed"`` or ``"body"``, the axes its factors turn about (matrix,
+    quaternion, symbolic); ``atol``: the entry-wise tolerance (array kinds, axis/angle,
+    screw); ``symbols``: symbol name → (low, high), where a symbolic answer is probed;
+    ``choices``: the names a choice answer is made of; ``shuffled``: the choice's labels are
+    drawn per student, so a wrong one is never "another variant's"; ``angle``: a number
+    that is an angle (degrees and half angles are named); ``rows``: the names of a vector
+    answer's rows, told when some are wrong.
+    """
+
+    frame: str = "fixed"
+    atol: float = checks.ATOL
+    symbols: Mapping[str, tuple[float, float]] | None = None
+    choices: tuple[str, ...] | None = None
+    shuffled: bool = False
+    angle: bool = False
+    rows: tuple[str, ...] | None = None
+
+    def __post_init__(self):
+        if self.frame not in ("fixed", "body"):
+            raise ValueError(f"Options.frame: expected 'fixed' or 'body', got {self.frame!r}")
+        if self.choices is not None:
+            object.__setattr__(self, "choices", tuple(self.choices))
+        if self.rows is not None:
+            object.__setattr__(self, "rows", tuple(self.rows))
+
+    def set_fields(self) -> set[str]:
+        """The fields given another value than the default."""
+        default = Options()
+        return {f.name for f in fields(self) if getattr(self, f.name) != getattr(default, f.name)}
 
 
 def _numbers(answer, spec=None):
@@ -78,12 +123,85 @@ def _records(data):
     return data
 
 
-def _atol(options) -> float:
-    return options.get("atol", checks.ATOL)
+def floats(value) -> np.ndarray:
+    """A trusted value (an expected answer, a known mistake) as a float64 array."""
+    data = to_plain(value)
+    raise_if_invalid(data)
+    return np.asarray(data, dtype=np.float64)
 
 
-def _frame(options) -> str:
-    return options.get("frame", "fixed")
+def _no_generic(expected) -> list:
+    return []
+
+
+def _known_arrays(sign_free: bool):
+    def known(data, expected, mistakes, options: Options) -> Feedback | None:
+        expected = floats(expected)
+        try:
+            answer = as_array(data, expected.shape)
+        except Invalid:
+            return None
+        signs = (1.0, -1.0) if sign_free else (1.0,)
+        for wrong, code, message in mistakes:
+            wrong = floats(wrong)
+            if wrong.shape == answer.shape and any(
+                np.all(np.abs(answer - s * wrong) <= options.atol) for s in signs
+            ):
+                return fail(code, _(message))
+        if options.rows and expected.ndim == 2:
+            bad = [
+                name
+                for name, a, e in zip(options.rows, answer, expected, strict=True)
+                if not np.all(np.abs(a - e) <= options.atol)
+            ]
+            return fail(
+                "wrong",
+                _("Not right: {rows} (the other rows are right).").format(
+                    rows=", ".join(_(name) for name in bad)
+                ),
+            )
+        return None
+
+    return known
+
+
+def _known_names(data, expected, mistakes, options: Options) -> Feedback | None:
+    if type(data) is not list or not all(type(x) is str for x in data):
+        return None
+    got = {normalize_choice(x) for x in data}
+    for names, code, message in mistakes:
+        if got == {normalize_choice(n) for n in names}:
+            return fail(code, _(message))
+    return None
+
+
+@dataclass(frozen=True)
+class Kind:
+    name: str
+    gives: str
+    serialize: Callable[[Any, Any], Any]
+    deserialize: Callable[[Any], Any]
+    check: Callable[[Any, Any, Any, Options], Feedback]
+    options: frozenset[str] = frozenset()
+    sign_free: bool = False
+    from_rotation: Callable[[np.ndarray], Any] | None = None
+    comparable: Callable[[Any], np.ndarray] | None = None
+    generic: Callable[[Any], list] = field(default=_no_generic)
+    known: Callable[[Any, Any, list, Options], Feedback | None] | None = None
+    other_variant: bool = True
+
+    def check_options(self, options: Options, where: str) -> None:
+        """ValueError if ``options`` sets a field this kind does not read."""
+        extra = options.set_fields() - self.options
+        if extra:
+            raise ValueError(
+                f"{where}: a {self.name} exercise takes the options {sorted(self.options)}, "
+                f"got {sorted(extra)}"
+            )
+
+
+_ARRAY_OPTIONS = frozenset({"atol"})
+_ROTATION_OPTIONS = frozenset({"atol", "frame"})
 
 
 TABLE: dict[str, Kind] = {
@@ -94,78 +212,97 @@ TABLE: dict[str, Kind] = {
             "a 3×3 rotation matrix",
             _numbers,
             _array,
-            lambda d, e, f, o: checks.check_matrix_data(d, e, f, frame=_frame(o), atol=_atol(o)),
-            True,
-            (3, 3),
+            lambda d, e, f, o: checks.check_matrix_data(d, e, f, frame=o.frame, atol=o.atol),
+            _ROTATION_OPTIONS,
+            known=_known_arrays(False),
+            from_rotation=lambda R: R,
+            comparable=floats,
+            generic=lambda e: [(floats(e).T, "inverse")],
         ),
         Kind(
             "quaternion",
             "a unit quaternion (λ0, λ1, λ2, λ3), scalar first",
             _numbers,
             _array,
-            lambda d, e, f, o: checks.check_quaternion_data(
-                d, e, f, frame=_frame(o), atol=_atol(o)
-            ),
-            True,
-            (4,),
+            lambda d, e, f, o: checks.check_quaternion_data(d, e, f, frame=o.frame, atol=o.atol),
+            _ROTATION_OPTIONS,
+            sign_free=True,
+            known=_known_arrays(True),
+            from_rotation=rk.quat_from_matrix,
+            comparable=floats,
+            generic=lambda e: [
+                (rk.quat_conjugate(floats(e)), "inverse"),
+                (np.roll(floats(e), -1), "scalar_last"),
+            ],
         ),
         Kind(
             "axis_angle",
             "a tuple (axis, angle)",
             _numbers,
             _axis_angle,
-            lambda d, e, f, o: checks.check_axis_angle_data(d, e[0], e[1], atol=_atol(o)),
+            lambda d, e, f, o: checks.check_axis_angle_data(d, e[0], e[1], atol=o.atol),
+            _ARRAY_OPTIONS,
+            # the rotation its numbers make (an angle in degrees read as radians)
+            comparable=lambda a: rk.rodrigues(floats(a[0]), float(a[1])),
         ),
         Kind(
             "transform",
             "a 4×4 homogeneous transform",
             _numbers,
             _array,
-            lambda d, e, f, o: checks.check_transform_data(d, e, f, atol=_atol(o)),
-            True,
-            (4, 4),
+            lambda d, e, f, o: checks.check_transform_data(d, e, f, atol=o.atol),
+            _ARRAY_OPTIONS,
+            known=_known_arrays(False),
+            comparable=floats,
         ),
         Kind(
             "screw",
             "a tuple (axis, point, angle, translation)",
             _numbers,
             _screw,
-            lambda d, e, f, o: checks.check_screw_data(d, e, atol=_atol(o)),
+            lambda d, e, f, o: checks.check_screw_data(d, e, atol=o.atol),
+            _ARRAY_OPTIONS,
+            # the motion its numbers make (an angle in degrees read as radians)
+            comparable=lambda a: rk.screw_to_transform(
+                floats(a[0]), floats(a[1]), float(a[2]), float(a[3])
+            ),
         ),
         Kind(
             "symbolic",
             "a SymPy expression or matrix",
             lambda answer, spec=None: to_tree(answer),
             from_tree,
-            lambda d, e, f, o: check_symbolic_data(
-                d, e, o.get("symbols"), factors=f, frame=_frame(o)
-            ),
+            lambda d, e, f, o: check_symbolic_data(d, e, o.symbols, factors=f, frame=o.frame),
+            frozenset({"symbols", "frame"}),
         ),
         Kind(
             "number",
             "a single number",
             _numbers,
             _array,
-            lambda d, e, f, o: checks.check_number_data(
-                d, e, atol=_atol(o), angle=o.get("angle", False)
-            ),
-            True,
-            (),
+            lambda d, e, f, o: checks.check_number_data(d, e, atol=o.atol, angle=o.angle),
+            frozenset({"atol", "angle"}),
+            known=_known_arrays(False),
+            comparable=lambda a: np.atleast_1d(floats(a)),
         ),
         Kind(
             "vector",
             "an array of numbers (shape of the expected one)",
             _numbers,
             _array,
-            lambda d, e, f, o: checks.check_vector_data(d, e, atol=_atol(o)),
-            True,
+            lambda d, e, f, o: checks.check_vector_data(d, e, atol=o.atol),
+            frozenset({"atol", "rows"}),
+            known=_known_arrays(False),
+            comparable=lambda a: np.atleast_1d(floats(a)),
         ),
         Kind(
             "choice",
             "a set of names",
             lambda answer, spec=None: choice_plain(answer),
             _names,
-            lambda d, e, f, o: checks.check_choice_data(d, e, o.get("choices")),
+            lambda d, e, f, o: checks.check_choice_data(d, e, o.choices),
+            frozenset({"choices", "shuffled"}),
+            known=_known_names,
         ),
         Kind(
             "function",
@@ -173,6 +310,7 @@ TABLE: dict[str, Kind] = {
             lambda answer, spec: run_function(spec, answer),
             _records,
             lambda d, spec, f, o: check_function_data(spec, d),
+            other_variant=False,
         ),
     )
 }

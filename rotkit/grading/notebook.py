@@ -2,7 +2,8 @@
 
 - ``me(STUDENT_ID)`` (first cell, :mod:`rotkit.grading.student`): whose numbers to draw.
 - ``statement(id)`` shows the exercise with the student's numbers; ``params(id)`` gives them
-  (a dict, angles in radians) to compute with.
+  (a dict, angles in radians) to compute with; ``data(id)`` the question's own data (the
+  candidate frames of a choice, the options listed).
 - ``check(id, answer)`` returns the :class:`Feedback` (a green ✓ or red ✗ line), never raises.
 - ``grade(id, answer)`` publishes the payload (MIME :data:`~rotkit.grading.payload.MIME`, with
   the ✓/✗ line as its text and HTML forms) and raises ``AssertionError(message)`` if the
@@ -82,6 +83,14 @@ def params(exercise_id: str) -> dict:
     return values
 
 
+def data(exercise_id: str) -> dict:
+    """The question's own data for the student's numbers (e.g. ``"frames"``, the candidate
+    end frames of "predict the frame"; ``"options"``, the four sequences of the inverse
+    problem): what the notebook draws or lists, never the answer. Raises
+    :class:`NoIdentity` before ``me(...)``."""
+    return get(exercise_id).data_for(params(exercise_id))
+
+
 class Statement:
     """The exercise as the student reads it; displays as Markdown (LaTeX in ``$…$``)."""
 
@@ -131,7 +140,7 @@ def _kernel_forbidden(ex: Exercise) -> Feedback | None:
     return ex.forbidden(cells, len(cells) - 1) if cells else None
 
 
-def _others(ex: Exercise, values) -> list:
+def _others(ex: Exercise) -> list:
     return [(_(LECTURE), dict(ex.params))] if ex.draw is not None else []
 
 
@@ -145,9 +154,9 @@ def check(exercise_id: str, answer, *, params=None) -> Feedback:
         values, problem = (params, None) if params is not None else _params_or_problem(ex)
         if problem is not None:
             return problem.with_points(ex.points)
-        data = ex.serialize(answer, values)
+        answer_data = ex.serialize(answer)
         refused = _kernel_forbidden(ex)
-        feedback = refused if refused is not None else ex.judge(data, values, _others(ex, values))
+        feedback = refused if refused is not None else ex.judge(answer_data, values, _others(ex))
         return feedback.with_points(ex.points)
     except Exception as error:  # noqa: BLE001 - a checker bug must not look like the student's
         return fail("error", _checker_failed(error)).with_points(ex.points)
@@ -194,12 +203,12 @@ def grade(exercise_id: str, answer, *, params=None) -> None:
         if problem is not None:
             payload, feedback = blank_payload(ex), problem
         else:
-            payload = make_payload(ex, ex.serialize(answer, values))
+            payload = make_payload(ex, ex.serialize(answer))
             refused = _kernel_forbidden(ex)
             if refused is not None:
                 feedback = refused
             else:
-                feedback = ex.judge(payload["answer"], values, _others(ex, values))
+                feedback = ex.judge(payload["answer"], values, _others(ex))
         who = _student.current()
         payload["typed_student"] = who.typed  # information for the instructor, never trusted
         feedback = feedback.with_points(ex.points)
@@ -215,16 +224,18 @@ def grade(exercise_id: str, answer, *, params=None) -> None:
 
 
 class Practice:
-    """A practice variant: its own numbers (``.params``), statement and :meth:`check`;
+    """A practice variant: its own numbers (``.params``), the question's own data
+    (``.data``, as :func:`data` gives), statement and :meth:`check`;
     never graded, and never the student's graded variant."""
 
     def __init__(self, ex: Exercise, values: dict):
         self.exercise, self.params = ex, values
+        self.data = ex.data_for(values)
 
     def check(self, answer) -> Feedback:
         try:
-            data = self.exercise.serialize(answer, self.params)
-            feedback = self.exercise.check_data(data, self.params)
+            answer_data = self.exercise.serialize(answer)
+            feedback = self.exercise.check_data(answer_data, self.params)
         except Exception as error:  # noqa: BLE001
             return fail(
                 "error",

@@ -1,8 +1,9 @@
 """The registry of exercises: ids → :class:`~rotkit.grading.exercises.Exercise`, by assignment.
 
-Catalog modules (:mod:`rotkit.grading.catalog`) fill it as they are imported, each with the
-:func:`registrar` of its assignment; lookups go through :mod:`rotkit.grading.catalog`, which
-imports those modules first. This module imports no catalog, so nothing here is circular.
+The scenario modules of the catalog (:mod:`rotkit.grading.catalog`) fill it as they are
+imported, each with the :func:`registrar` of its assignment; lookups go through
+:mod:`rotkit.grading.catalog`, which imports those modules first. This module imports no
+catalog, so nothing here is circular.
 """
 
 from __future__ import annotations
@@ -53,8 +54,10 @@ def all_ids() -> list[str]:
 
 
 def assignment_ids(assignment: str) -> tuple[str, ...]:
-    """The ids of an assignment's exercises, in the order of its notebooks."""
-    return tuple(_BY_ASSIGNMENT.get(assignment, ()))
+    """The ids of an assignment's exercises, in the order of its notebooks: by
+    :attr:`~rotkit.grading.exercises.Exercise.notebook`, then in the order registered."""
+    ids = _BY_ASSIGNMENT.get(assignment, ())
+    return tuple(sorted(ids, key=lambda i: _REGISTRY[i].notebook))
 
 
 def assignments() -> tuple[str, ...]:

@@ -50,8 +50,8 @@ ROTATION_LIBRARIES = (
 #: What the notebook gives every answer cell: the student's numbers and the checks.
 NOTEBOOK_API = tuple(
     f"rotkit.grading.{name}"
-    for name in ("params", "check", "grade", "statement", "practice", "me", "preview",
-                 "how_it_works", "language")
+    for name in ("params", "data", "check", "grade", "statement", "practice", "me",
+                 "preview", "how_it_works", "language")
 )  # fmt: skip
 #: Refused in every answer, whatever the exercise allows: the grader itself (its catalog
 #: computes every expected answer) beyond the notebook's API.

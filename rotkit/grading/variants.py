@@ -17,6 +17,8 @@ import math
 import random
 import re
 
+import numpy as np
+
 from rotkit.grading.i18n import _
 
 #: The salt of a course that sets none (the release and the grader must agree on one).
@@ -70,6 +72,20 @@ def angle_deg(rng: random.Random, low: int = 20, high: int = 160, *, signed: boo
 
 def radians(degrees: float) -> float:
     return math.radians(degrees)
+
+
+def angle(rng: random.Random, low: int = 20, high: int = 160, *, signed: bool = True) -> float:
+    """:func:`angle_deg` in radians."""
+    return math.radians(angle_deg(rng, low, high, signed=signed))
+
+
+def plain(a):
+    """An array as nested tuples of floats (a float for a scalar): parameters stay plain,
+    hashable data that a student cannot alter in place by mistake."""
+    a = np.asarray(a, dtype=np.float64)
+    if a.ndim == 0:
+        return float(a)
+    return tuple(plain(x) for x in a)
 
 
 def two_axes(rng: random.Random) -> tuple[str, str]:

@@ -1,12 +1,23 @@
-"""The catalog of exercises: one module per nbgrader assignment, named like it.
+"""The catalog of exercises: one package per nbgrader assignment, one module per scenario.
 
-``catalog/rotations.py`` holds the exercises graded in ``solutions/rotations/*.ipynb``,
-``catalog/quaternions.py`` those of ``solutions/quaternions/*.ipynb``, registered in the
-order of the notebooks, each with the ``registrar`` of its assignment
-(:func:`rotkit.grading.registry.registrar`). An assignment's ids and total are computed from
-what is registered (:func:`assignment_ids`, :func:`total`), never typed; a test checks them
-against the notebooks' nbgrader metadata. To add an assignment, write its module here and add
-its name to :data:`MODULES`.
+``catalog/<assignment>/`` holds the exercises graded in ``solutions/<assignment>/*.ipynb``.
+Its ``SCENARIOS`` names its scenario modules, each one place a person opens
+(PrairieLearn's question folder, in Python):
+
+- ``<scenario>.py``, the **public part**: the :class:`~rotkit.grading.scenario.Scenario`
+  (the lecture's numbers, the draw), its exercises (id, kind, points, title, notebook,
+  statement, tools rules, the question's own data), registered with the assignment's
+  ``register``;
+- ``<scenario>_key.py``, the **key**: the expected answers, factors, known mistakes, function
+  specs and the draw's conditions that read the answer, attached with
+  :func:`~rotkit.grading.exercises.answer_key`. It imports the public part; nothing public
+  imports a key (``tests/test_architecture.py`` walks the imports). A copy of the course
+  without the keys still loads the public parts.
+
+Statements write their numbers with :mod:`rotkit.grading.formatting`. An assignment's ids
+and total are computed from what is registered (:func:`assignment_ids`, :func:`total`), never
+typed; a test checks them against the notebooks' nbgrader metadata. To add an assignment,
+make its package here and add its name to :data:`MODULES`.
 """
 
 from __future__ import annotations
@@ -16,19 +27,34 @@ from importlib import import_module
 from rotkit.grading import registry
 from rotkit.grading.exercises import Exercise
 
-#: Catalog modules (= assignments), in course order.
+#: Assignment packages, in course order.
 MODULES = ("rotations", "quaternions", "kinematics")
 
 _loaded = False
 
 
+def scenario_modules(assignment: str) -> tuple[str, ...]:
+    """The dotted names of an assignment's scenario modules (public parts), in order."""
+    package = import_module(f"{__name__}.{assignment}")
+    return tuple(f"{package.__name__}.{name}" for name in getattr(package, "SCENARIOS", ()))
+
+
 def load() -> None:
-    """Import every catalog module (registering its exercises); idempotent."""
+    """Import every scenario module (registering its exercises), then every key there is;
+    idempotent."""
     global _loaded
     if _loaded:
         return
-    for name in MODULES:
-        import_module(f"{__name__}.{name}")
+    for assignment in MODULES:
+        public = scenario_modules(assignment)
+        for name in public:
+            import_module(name)
+        for name in public:
+            try:
+                import_module(f"{name}_key")
+            except ModuleNotFoundError as error:
+                if error.name != f"{name}_key":
+                    raise
     _loaded = True
 
 

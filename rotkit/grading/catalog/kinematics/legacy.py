@@ -22,10 +22,10 @@ import numpy as np
 
 import rotkit as rk
 from rotkit.grading import registry, variants
+from rotkit.grading.catalog._legacy import legacy_exercise as Exercise
 from rotkit.grading.checks import ATOL
 from rotkit.grading.coerce import Invalid, as_array
 from rotkit.grading.diagnose import compose_factors, factor_candidates, normalize_factors
-from rotkit.grading.exercises import Exercise
 from rotkit.grading.feedback import Feedback, fail, ok
 from rotkit.grading.functions import FunctionSpec
 from rotkit.grading.i18n import N_, _, current

@@ -28,9 +28,9 @@ import numpy as np
 
 import rotkit as rk
 from rotkit.grading import registry, variants
+from rotkit.grading.catalog._legacy import legacy_exercise as Exercise
 from rotkit.grading.checks import ATOL
 from rotkit.grading.coerce import Invalid, as_array
-from rotkit.grading.exercises import Exercise
 from rotkit.grading.feedback import Feedback, fail, ok
 from rotkit.grading.functions import FunctionSpec, unit
 from rotkit.grading.i18n import N_, _
@@ -861,6 +861,7 @@ _registered(
     Exercise(
         id="ex_matrix_to_quat_half_turn",
         kind="quaternion",
+        generic=False,
         title=N_("Matrix → quaternion of a half turn (θ = 180°)"),
         params={"axis": HALF_TURN_AXIS, "R": _tuple(half_turn_matrix(HALF_TURN_AXIS))},
         expected=lambda axis, R: rk.quat_from_matrix(np.asarray(R, dtype=float)),
