@@ -114,13 +114,16 @@ def _in_gradebook(cd, assignment) -> bool:
 
 def release(cfg: Config, assignments=None) -> list[str]:
     """``nbgrader generate_assignment --force`` for each assignment: the student version in the
-    release folder, and the assignment's cells in the gradebook."""
+    release folder, and the assignment's cells in the gradebook; first, the points of the
+    source notebooks are made from the catalog (:func:`rotkit.classroom.points.sync_points`)."""
+    from .points import sync_points
     from .release import with_stamp
 
     cfg = with_stamp(cfg)
     cd = coursedir(cfg)
     done = []
     for a in assignments or source_assignments(cd):
+        sync_points(Path(cd.root, cd.source_directory), a)
         result = _api(cd, cfg).generate_assignment(a, force=True, create=True)
         if not result["success"]:
             raise RuntimeError(f"generate_assignment {a} failed:\n{result.get('error', '')}")

@@ -512,9 +512,7 @@ def _identity_free(factors, frame: str, rep: str, separation: float):
     return [text for key, text in actual.items() if key not in generic]
 
 
-def ambiguous_mistakes(
-    factors, frame: str, rep: str, separation: float
-) -> list[str]:
+def ambiguous_mistakes(factors, frame: str, rep: str, separation: float) -> list[str]:
     """Why these factors make a poor exercise: the diagnosable mistakes (of
     :func:`factor_candidates`) that give the right rotation, or the same rotation as another
     mistake with another message (the first would hide the second), at these angles but not

@@ -124,8 +124,12 @@ class Exercise:
     data: Callable[..., dict] | None = None
 
     def __post_init__(self):
-        if self.kind not in KINDS:
-            raise ValueError(f"{self.id}: kind must be one of {sorted(KINDS)}, got {self.kind!r}")
+        try:
+            kind(self.kind)
+        except ValueError:
+            raise ValueError(
+                f"{self.id}: kind must be one of {sorted(KINDS)}, got {self.kind!r}"
+            ) from None
         if isinstance(self.options, Mapping):
             object.__setattr__(self, "options", Options(**self.options))
         self.rule.check_options(self.options, self.id)

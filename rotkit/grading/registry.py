@@ -53,9 +53,19 @@ def all_ids() -> list[str]:
     return sorted(_REGISTRY)
 
 
+def set_order(assignment: str, ids) -> None:
+    """The order of an assignment's exercises within a notebook (the catalog's, by module
+    and definition), instead of the order they happened to be registered in."""
+    rank = {exercise_id: k for k, exercise_id in enumerate(ids)}
+    _BY_ASSIGNMENT[assignment] = sorted(
+        _BY_ASSIGNMENT.get(assignment, ()), key=lambda i: rank.get(i, len(rank))
+    )
+
+
 def assignment_ids(assignment: str) -> tuple[str, ...]:
     """The ids of an assignment's exercises, in the order of its notebooks: by
-    :attr:`~rotkit.grading.exercises.Exercise.notebook`, then in the order registered."""
+    :attr:`~rotkit.grading.exercises.Exercise.notebook`, then in the catalog's order
+    (:func:`set_order`)."""
     ids = _BY_ASSIGNMENT.get(assignment, ())
     return tuple(sorted(ids, key=lambda i: _REGISTRY[i].notebook))
 

@@ -46,16 +46,35 @@ def load() -> None:
     if _loaded:
         return
     for assignment in MODULES:
-        public = scenario_modules(assignment)
-        for name in public:
-            import_module(name)
-        for name in public:
+        public = [import_module(name) for name in scenario_modules(assignment)]
+        for module in public:
             try:
-                import_module(f"{name}_key")
+                import_module(f"{module.__name__}_key")
             except ModuleNotFoundError as error:
-                if error.name != f"{name}_key":
+                if error.name != f"{module.__name__}_key":
                     raise
+        registry.set_order(assignment, _defined_order(assignment, public))
     _loaded = True
+
+
+def _defined_order(assignment: str, modules) -> list[str]:
+    """The assignment's ids in the order of ``SCENARIOS``, then of definition in each module
+    (where the module binds the exercise to a name equal to its id, ``ex_x = register(…)``)."""
+    if [m.__name__.rpartition(".")[2] for m in modules] == ["legacy"]:  # transitional
+        return list(registry.assignment_ids(assignment))
+    order = [
+        name
+        for module in modules
+        for name, value in vars(module).items()
+        if isinstance(value, Exercise) and value.id == name
+    ]
+    missing = set(registry.assignment_ids(assignment)) - set(order)
+    if missing:
+        raise RuntimeError(
+            f"{assignment}: bind each exercise to its id in its scenario module "
+            f"(ex_x = register(Exercise(id='ex_x', …))): {sorted(missing)}"
+        )
+    return order
 
 
 def get(exercise_id: str) -> Exercise:
