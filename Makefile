@@ -9,6 +9,11 @@ LAB_DIR ?= notebooks
 PYTEST_ARGS ?=
 # nbgrader runs alembic, and the notebooks' kernel runs python, from the venv.
 export PATH := $(abspath $(BIN)):$(PATH)
+# Every command (the tests, Lab's kernels, the release, the grader) imports this course's
+# rotkit, whatever the venv has installed (e.g. rotkit installed from another checkout).
+export PYTHONPATH := $(CURDIR)$(if $(PYTHONPATH),:$(PYTHONPATH))
+# make test ASSIGNMENT=quaternions: the tests of one assignment (tests/conftest.py)
+ASSIGNMENT ?=
 
 .PHONY: lab test bench lint format release clean-venv i18n
 
@@ -34,7 +39,7 @@ lab: $(STAMP)
 
 test: $(STAMP)
 	$(BIN)/ruff check rotkit tests benchmarks
-	$(BIN)/python -m pytest $(PYTEST_ARGS)
+	$(BIN)/python -m pytest $(if $(ASSIGNMENT),--assignment=$(ASSIGNMENT)) $(PYTEST_ARGS)
 
 bench: $(STAMP)
 	$(BIN)/python -m benchmarks

@@ -4,6 +4,12 @@ import pytest
 from hypothesis import settings
 
 os.environ.setdefault("MPLBACKEND", "Agg")
+# Every kernel the tests start imports this repository's rotkit, whatever the venv has
+# installed (an editable install from another checkout would otherwise win).
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+os.environ["PYTHONPATH"] = os.pathsep.join(
+    [ROOT, *(p for p in os.environ.get("PYTHONPATH", "").split(os.pathsep) if p and p != ROOT)]
+)
 # The tests read the feedback in English, whatever language the course's nbgrader_config.py
 # sets for the class (tests/test_i18n.py switches it where it tests the switching).
 os.environ["ROTKIT_LANGUAGE"] = "en"
@@ -24,3 +30,29 @@ def lecture_numbers():
     student.preview()
     yield
     student.forget()
+
+
+def pytest_addoption(parser):
+    parser.addoption(
+        "--assignment",
+        default="",
+        help="only the tests of one assignment (make test ASSIGNMENT=quaternions): those whose "
+        "name or parameters name the assignment, one of its notebooks or one of its exercises",
+    )
+
+
+def pytest_collection_modifyitems(config, items):
+    assignment = config.getoption("--assignment")
+    if not assignment:
+        return
+    from rotkit.grading import catalog
+
+    if assignment not in catalog.MODULES:
+        raise pytest.UsageError(
+            f"--assignment: expected one of {', '.join(catalog.MODULES)}, got {assignment!r}"
+        )
+    words = {assignment, *catalog.assignment_ids(assignment)}
+    words |= {catalog.get(i).notebook for i in catalog.assignment_ids(assignment)} - {""}
+    kept = [item for item in items if any(word in item.nodeid for word in words)]
+    config.hook.pytest_deselected(items=[item for item in items if item not in kept])
+    items[:] = kept

@@ -33,7 +33,7 @@ from rotkit.grading import variants
 SEPARATION = 1e-3
 #: How many draws a scenario tries before it gives up (a draw generator that needs more is
 #: a catalog bug: it says so).
-MAX_DRAWS = 4096
+MAX_DRAWS = 1000
 #: How many students' numbers a scenario keeps (per salt), least recently used dropped.
 CACHE_SIZE = 4096
 
