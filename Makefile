@@ -15,7 +15,7 @@ export PYTHONPATH := $(CURDIR)$(if $(PYTHONPATH),:$(PYTHONPATH))
 # make test ASSIGNMENT=quaternions: the tests of one assignment (tests/conftest.py)
 ASSIGNMENT ?=
 
-.PHONY: lab test bench lint format release clean-venv i18n
+.PHONY: lab test bench lint format release clean-venv i18n new-exercise
 
 $(STAMP): environment.txt pyproject.toml
 	@command -v $(PYTHON) >/dev/null || { echo "$(PYTHON) not found: set PYTHON=/path/to/python3.11"; exit 1; }
@@ -54,6 +54,13 @@ format: $(STAMP)
 
 clean-venv:
 	rm -rf $(VENV)
+
+# make new-exercise ASSIGNMENT=quaternions NOTEBOOK=02-combined-rotations ID=ex_my_turns
+# [TITLE="…"]: the scenario module, its key and the six cells, ready to fill in
+# (solutions/README.md, "Adding an exercise").
+new-exercise: $(STAMP)
+	@test -n "$(ASSIGNMENT)" -a -n "$(NOTEBOOK)" -a -n "$(ID)" || { echo "usage: make new-exercise ASSIGNMENT=… NOTEBOOK=… ID=ex_… [TITLE=…]"; exit 1; }
+	$(BIN)/python -m rotkit.classroom.new_exercise "$(ASSIGNMENT)" "$(NOTEBOOK)" "$(ID)" --title "$(TITLE)"
 
 # The feedback's translations (rotkit/grading/i18n.py): extract every _()/ngettext()/N_()
 # message into rotkit.pot, merge it into each language's .po (translate what is new or
