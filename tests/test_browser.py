@@ -1,4 +1,4 @@
-"""The student's JupyterLab in a real browser (issue 7).
+"""The student's JupyterLab in a real browser.
 
 A private JupyterLab (free loopback port, random token, temporary config and runtime
 folders; tests/browser/lab.py) serves a copy of the course; headless Chromium, driven by

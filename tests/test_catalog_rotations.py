@@ -288,7 +288,7 @@ def test_exercise_3_1_angles_blank():
         ("ex3_3a", rk.rot_y(PI / 2) @ rk.rot_z(PI / 2), "wrong_order", "body"),
         ("ex3_3b", rk.rot_z(PI / 2) @ rk.rot_y(PI / 2), "wrong_order", "body"),
         # Exercise 3.4: the slide's R_z(−φ) R_x(θ) R_z(φ) read literally, as a product: the
-        # message explains the two conventions (issue 12 §1.1)
+        # message explains the two conventions
         ("ex3_4", rk.rot_z(-PI / 4) @ rk.rot_x(PI / 3) @ rk.rot_z(PI / 4), "wrong_order", "slide"),
         ("ex3_4", rk.rot_z(PI / 4) @ rk.rot_x(-PI / 3) @ rk.rot_z(-PI / 4), "inverse", ""),
         ("ex3_4", rk.rot_z(45) @ rk.rot_x(60) @ rk.rot_z(-45), "degrees", "radians"),

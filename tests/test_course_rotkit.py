@@ -1,5 +1,5 @@
 """The tests, their kernels and the Makefile's commands use this repository's rotkit,
-whatever the venv has installed (issue: a venv holding rotkit installed from another
+whatever the venv has installed (a venv holding rotkit installed from another
 checkout made the kernels load that checkout's catalog)."""
 
 from __future__ import annotations

@@ -274,10 +274,7 @@ def test_wrong_functions_are_diagnosed():
         return my_rodrigues(axis, -angle)
 
     assert check("ex_rodrigues", sign_error).code == "inverse"
-    assert check("ex_rodrigues", lambda a, t: my_rodrigues(a, np.degrees(t))).code in (
-        "degrees",
-        "wrong",
-    )
+    assert check("ex_rodrigues", lambda a, t: my_rodrigues(a, np.degrees(t))).code == "degrees"
     assert check("ex_quat_multiply", lambda m, l: my_quat_multiply(l, m)).code == "wrong_order"
 
     def raises(axis, angle):
@@ -360,14 +357,21 @@ def test_known_mistakes_of_one_exercise():
 
 
 def test_symbolic_checks_never_call_simplify(monkeypatch):
+    calls = []
+
     def forbidden(*args, **kwargs):
+        calls.append(args)
         raise AssertionError("simplify() called: a check must stay bounded in time")
 
     monkeypatch.setattr(sp, "simplify", forbidden)
     phi = sp.Symbol("phi")
     R_y = rk.sym.rot_y(phi)
-    for answer in (R_y, R_y.T, R_y.subs(phi, phi + 2 * sp.pi), sp.eye(3), R_y * 2):
-        check("ex3_1", answer)
+    codes = [
+        check("ex3_1", answer).code
+        for answer in (R_y, R_y.T, R_y.subs(phi, phi + 2 * sp.pi), sp.eye(3), R_y * 2)
+    ]
+    # check() turns a checker's exception into the code "error": none may have happened
+    assert calls == [] and "error" not in codes, codes
 
 
 def test_in_a_real_kernel_the_payload_is_in_the_outputs():

@@ -48,17 +48,12 @@ def test_equivalent(answer, expected):
         ("cos(phi)", sp.cos(phi), "not_numeric"),
         (sp.Function("f")(phi), sp.cos(phi), "not_numeric"),
         (sp.Integral(phi, phi), phi**2 / 2, "not_numeric"),
-        (1 / (phi - phi), 1, "not_numeric"),  # zoo: the answer is undefined
+        (1 / (phi - phi), 1, "not_finite"),  # zoo: the answer is undefined
     ],
 )
 def test_not_equivalent(answer, expected, code):
     feedback = check_symbolic(answer, expected)
     assert not feedback.passed
-    if code == "not_numeric" and feedback.code == "not_finite":
-        return
-    if code == "not_orthogonal":
-        assert feedback.code in ("not_equivalent", "not_orthogonal")
-        return
     assert feedback.code == code, feedback
 
 

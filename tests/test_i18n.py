@@ -101,6 +101,24 @@ def test_no_message_of_the_pot_is_untranslated_or_fuzzy_in_french():
     assert not stale, f"in fr/rotkit.po but no longer in the code (run make i18n): {stale}"
 
 
+def _prose(text: str) -> str:
+    """A message without its code spans, math and placeholders (typography is for prose)."""
+    return re.sub(r"`[^`]*`|\$[^$]*\$|\{[^{}]*\}", "", text)
+
+
+def test_french_punctuation_has_its_non_breaking_space():
+    """French typography: a non-breaking space (U+00A0) before « : », « ; », « ? », « ! » and
+    inside guillemets, never a plain one (which lets the line break before the sign)."""
+    bad = []
+    for m in _catalog(FR_PO):
+        if not m.id:
+            continue
+        for text in m.string if isinstance(m.string, tuple) else [m.string]:
+            if re.search(r" [:;?!»]|« ", _prose(text)):
+                bad.append(text)
+    assert bad == [], bad
+
+
 def test_the_placeholders_of_every_translation_are_those_of_its_message():
     wrong = []
     for m in _catalog(FR_PO):

@@ -87,8 +87,7 @@ def test_committed_clean_with_stable_ids(path):
 def test_release_is_exactly_what_nbgrader_generates(tmp_path):
     from tests.release import generate_release
 
-    if not LANDED:
-        pytest.skip("no assignment in solutions/ yet")
+    assert LANDED, "no assignment in solutions/"
     generated = generate_release(tmp_path)
     for assignment in LANDED:
         expected = sorted(p.name for p in (generated / assignment).glob("*.ipynb"))

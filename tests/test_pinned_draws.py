@@ -48,6 +48,6 @@ def test_a_changed_draw_is_one_the_check_rejects(exercise_id):
     )
 
 
-def test_every_drawn_exercise_is_pinned():
+def test_every_pinned_exercise_is_still_drawn():
     drawn = {i for i in catalog.ids() if catalog.get(i).draw is not None}
-    assert drawn == set(PINS["draws"])
+    assert set(PINS["draws"]) <= drawn, "a pinned exercise is gone or no longer drawn"

@@ -1,4 +1,4 @@
-"""Per-student variants of the `rotations` exercises (issue 11): over many student ids every
+"""Per-student variants of the `rotations` exercises: over many student ids every
 draw is well posed, students get different answers, the statement gives none away, every
 diagnosable mistake computed from the student's own numbers gets its own diagnosis, the
 lecture's answer is told ``other_variant``, and each tools rule refuses the shortcut."""
@@ -134,7 +134,7 @@ def test_exercise_3_4_recognises_the_slides_order_for_every_student():
         feedback = exercise("ex3_4").check(slide, p)
         assert feedback.code == "wrong_order" and "slide" in feedback.message
         assert "(cos φ, −sin φ, 0)" in feedback.message
-        # R_y instead of R_x (issue 12 §1.6): about another axis, never "every angle's sign"
+        # R_y instead of R_x: about another axis, never "every angle's sign"
         about_y = rk.rot_z(p["phi"]) @ rk.rot_y(p["theta"]) @ rk.rot_z(-p["phi"])
         feedback = exercise("ex3_4").check(about_y, p)
         assert feedback.code == "wrong_axis", (p, feedback)

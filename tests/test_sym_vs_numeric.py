@@ -17,10 +17,9 @@ TOL = 1e-12
 
 
 def kernel(name, module=rotkit):
-    """The numeric function ``name``, or skip while the lead has not written it yet."""
+    """The numeric function ``name`` (a rename fails here, never turns into a skip)."""
     function = getattr(module, name, None)
-    if function is None:
-        pytest.skip(f"numeric kernel {module.__name__}.{name} not available yet")
+    assert function is not None, f"numeric kernel {module.__name__}.{name} is missing"
     return function
 
 

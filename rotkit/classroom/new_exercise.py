@@ -107,7 +107,7 @@ def cells(exercise_id: str, title: str, points: int = 1) -> list[dict]:
     stem = exercise_id.removeprefix("ex_").replace("_", "-")
     worth = f"{points} point" + ("" if points == 1 else "s")
     return [
-        _cell("markdown", f"{stem}-prompt", f"### Exercise — {title} ({worth})\n\nWhat to do."),
+        _cell("markdown", f"{stem}-prompt", f"### Exercise — {title}\n\nWhat to do."),
         _cell("code", f"{stem}-statement", f'statement("{exercise_id}")'),
         _cell(
             "code",

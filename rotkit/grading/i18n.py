@@ -85,7 +85,10 @@ def _lenient(code, where: str) -> str | None:
         return None
 
 
-def _find_config(start: str) -> str | None:
+def nearest_config(start: str) -> str | None:
+    """The nearest ``nbgrader_config.py`` at or above the folder ``start`` (absolute), or
+    None: the one place the course's config file is looked for (also by
+    :mod:`rotkit.grading.student`)."""
     folder = start
     while True:
         path = os.path.join(folder, CONFIG_FILE)
@@ -122,7 +125,7 @@ def course_file_language(start: str | os.PathLike | None = None) -> str | None:
     if seen is not None and now - seen[0] < FIND_TTL:
         return seen[1]
     found = None
-    path = _find_config(os.path.abspath(folder))
+    path = nearest_config(os.path.abspath(folder))
     if path is not None:
         try:
             key = (path, os.stat(path).st_mtime_ns)

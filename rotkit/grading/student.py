@@ -32,7 +32,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from rotkit.grading import i18n, variants
-from rotkit.grading.i18n import N_, _
+from rotkit.grading.i18n import N_, _, nearest_config
 
 #: Where an identity may come from (``Identity.source``, shown translated).
 SOURCES = (N_("the grader"), N_("your JupyterHub account"), N_("typed"))
@@ -79,13 +79,9 @@ def _config_files(start: str | os.PathLike | None) -> list[Path]:
     from jupyter_core.paths import jupyter_config_path
 
     files = [Path(d, "nbgrader_config.py") for d in reversed(jupyter_config_path())]
-    folder = Path(start or os.getcwd()).resolve()
-    nearest = next(
-        (d / "nbgrader_config.py" for d in (folder, *folder.parents)
-         if (d / "nbgrader_config.py").is_file()),
-        None,
-    )  # fmt: skip
-    return [p for p in dict.fromkeys([*files, nearest]) if p is not None and p.is_file()]
+    nearest = nearest_config(str(Path(start or os.getcwd()).resolve()))
+    found = [*files, Path(nearest) if nearest else None]
+    return [p for p in dict.fromkeys(found) if p is not None and p.is_file()]
 
 
 def course_settings(start: str | os.PathLike | None = None) -> dict:

@@ -20,7 +20,7 @@ import numpy as np
 import sympy
 
 from rotkit.grading.coerce import Invalid
-from rotkit.grading.diagnose import diagnose_matrix
+from rotkit.grading.diagnose import diagnose_matrix, structure
 from rotkit.grading.exprtree import from_tree, to_tree
 from rotkit.grading.feedback import Feedback, fail, ok
 from rotkit.grading.i18n import _, ngettext
@@ -209,6 +209,10 @@ def _check_clean(answer, expected, symbols, factors, frame, probes, rtol, seed) 
         diagnosis = _diagnose_rotation(points, factors, frame, names)
         if diagnosis is not None:
             return diagnosis
+    if E.shape == (3, 3) and A.shape == (3, 3):
+        diagnosis = _diagnose_structure(points)
+        if diagnosis is not None:
+            return diagnosis
     message = _("Not equivalent to the expected expression.")
     if E.free_symbols and not A.free_symbols:
         names_e = ", ".join(sorted(str(s) for s in E.free_symbols))
@@ -236,6 +240,22 @@ def _check_clean(answer, expected, symbols, factors, frame, probes, rtol, seed) 
                 wrong,
             ).format(wrong=wrong, size=len(E))
     return fail("not_equivalent", message)
+
+
+def _diagnose_structure(points) -> Feedback | None:
+    """Not a rotation (not orthogonal, a reflection) at every probe point, when the expected
+    answer is one: that, rather than "not equivalent"."""
+    found = []
+    for _point, answer_values, expected_values in points[:3]:
+        if any(v is None for v in answer_values):
+            return None
+        E = np.array([v.real for v in expected_values]).reshape(3, 3)
+        if structure(E) is not None:
+            return None  # the expected matrix is no rotation: nothing to say of the answer's
+        found.append(structure(np.array([v.real for v in answer_values]).reshape(3, 3)))
+    if found and all(f is not None for f in found) and len({f.code for f in found}) == 1:
+        return found[0]
+    return None
 
 
 def _diagnose_rotation(points, factors, frame, names) -> Feedback | None:

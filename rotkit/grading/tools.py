@@ -376,11 +376,6 @@ def _parse_cell(source: str) -> _Cell:
 _cached_cell = lru_cache(maxsize=2048)(_parse_cell)
 
 
-def _statements(cells: list[str]) -> list[tuple[int, ast.stmt]]:
-    """Every top-level statement of the cells, in order, with its cell's index."""
-    return [(k, stmt) for k, source in enumerate(cells) for stmt in _read_cell(source).statements]
-
-
 def answer_statements(cells: list[str], current: int, exercise_id: str):
     """The statements that made the answer ``cells[current]`` checks: the latest statement
     before it that binds each name of the answer, then, for every name such a statement
