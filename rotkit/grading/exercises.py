@@ -42,14 +42,31 @@ from rotkit.grading.diagnose import (
 )
 from rotkit.grading.feedback import Feedback, fail
 from rotkit.grading.functions import FunctionSpec
-from rotkit.grading.i18n import _
+from rotkit.grading.i18n import N_, _
 from rotkit.grading.kinds import KINDS, Kind, Options, floats, kind
 from rotkit.grading.reading import to_plain
 from rotkit.grading.scenario import SEPARATION, Scenario, collisions
-from rotkit.grading.tools import GRADER, GRADER_WHY, NOTEBOOK_API, Tools, forbidden_in_answer
+from rotkit.grading.tools import (
+    GRADER,
+    GRADER_WHY,
+    NOTEBOOK_API,
+    Tools,
+    forbidden_in_answer,
+    typed_digits,
+    unreadable_in_answer,
+)
 
 #: How many answers per exercise are kept computed (least recently used dropped).
 CACHE_SIZE = 4096
+
+UNREADABLE = N_(
+    "The grader reads how an answer was made, and cannot read this one ({shown}: code built "
+    "or names bound at run time): write it as plain statements in the cell."
+)
+TYPED = N_(
+    "This answer has digits typed in ({shown}): compute it in the cell, the grader reads how "
+    "the answer was made."
+)
 
 
 class Mistake(NamedTuple):
@@ -122,6 +139,7 @@ class Exercise:
     tools: Tools | None = None
     options: Options = field(default_factory=Options)
     data: Callable[..., dict] | None = None
+    typed: bool = False
 
     def __post_init__(self):
         try:
@@ -295,20 +313,32 @@ class Exercise:
         return self.check_data(self.serialize(answer), params)
 
     def forbidden(self, cells: list[str], current: int) -> Feedback | None:
-        """The ``forbidden`` Feedback if the cells that made the answer checked in
-        ``cells[current]`` use a tool this exercise does not allow, or the grader itself
-        (every exercise refuses that: :data:`rotkit.grading.tools.GRADER`, beyond the
-        notebook's API and what ``tools.allow`` names); None otherwise."""
+        """The ``forbidden`` Feedback if the answer checked in ``cells[current]`` was made in
+        a way the grader cannot read (:func:`~rotkit.grading.tools.unreadable_in_answer`),
+        has digits typed in (unless ``typed``), or uses a tool this exercise does not allow,
+        or the grader itself (every exercise refuses that:
+        :data:`rotkit.grading.tools.GRADER`, beyond the notebook's API and what
+        ``tools.allow`` names); None otherwise."""
         given = self.tools.allow if self.tools is not None else NOTEBOOK_API
         rules = [(GRADER, given, _(GRADER_WHY))]
         if self.tools is not None:
             rules.insert(0, (self.tools.forbid, self.tools.allow, self.tools.reason()))
+        used = unreadable_in_answer(cells, current, self.id)
+        for forbid, allow, _why in rules:
+            used += [u for u in forbidden_in_answer(cells, current, self.id, forbid, allow)
+                     if u.startswith("<")]  # fmt: skip
+        if used:
+            return fail("forbidden", _(UNREADABLE).format(shown=_shown(dict.fromkeys(used))))
+        if not self.typed:
+            digits = typed_digits(cells, current, self.id)
+            if digits:
+                return fail("forbidden", _(TYPED).format(shown=_shown(dict.fromkeys(digits))))
         for forbid, allow, why in rules:
             used = forbidden_in_answer(cells, current, self.id, forbid, allow)
             if used:
-                shown = ", ".join(f"`{u.strip('<>')}`" for u in used[:3])
                 return fail(
-                    "forbidden", _("{why} (your answer uses {shown}.)").format(why=why, shown=shown)
+                    "forbidden",
+                    _("{why} (your answer uses {shown}.)").format(why=why, shown=_shown(used)),
                 )
         return None
 
@@ -335,6 +365,10 @@ class Exercise:
                     ).format(label=_(label)),
                 )
         return feedback
+
+
+def _shown(used) -> str:
+    return ", ".join(f"`{u.strip('<>')}`" for u in list(used)[:3])
 
 
 def answer_key(

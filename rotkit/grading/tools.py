@@ -14,7 +14,12 @@ uses. What it sees, with the imports of the earlier cells (the ``context``) to r
 - ``getattr(rk, "compose")`` with a literal name; ``__import__("scipy")``,
   ``importlib.import_module("scipy")`` with a literal module;
 - code built from strings at run time (``exec``, ``eval``, ``compile``, ``getattr`` or
-  ``__import__`` with a computed name): not readable, so refused in an answer with rules.
+  ``__import__`` with a computed name), names reached through ``globals()``, ``locals()``,
+  ``vars()`` or ``setattr``, a name bound only by ``from … import *``, and an answer that no
+  statement the reader sees binds while such code ran before it: not readable, so refused
+  (:func:`unreadable_in_answer`);
+- digits typed in: a decimal literal of six or more significant digits, as a number or in a
+  string, in the statements that made the answer (:func:`typed_digits`).
 
 What it cannot see: a forbidden function reached through an object the cell did not name
 (a variable set in an earlier cell to ``rk.compose``, or a function defined elsewhere that
@@ -26,13 +31,14 @@ re-implement at run time (:mod:`rotkit.grading.functions`). Layer 3 of :mod:`rot
 from __future__ import annotations
 
 import ast
+import re
 from dataclasses import dataclass
 from functools import lru_cache
 
 from rotkit.grading.i18n import N_, _
 
-#: Names that run code built from strings.
-_DYNAMIC = {"exec", "eval", "compile"}
+#: Names that run code built from strings, or bind and read names the source does not show.
+_DYNAMIC = {"exec", "eval", "compile", "globals", "locals", "vars", "setattr", "delattr"}
 
 #: The libraries that do a rotation's work for you (NumPy-only exercises refuse them all).
 ROTATION_LIBRARIES = (
@@ -172,7 +178,7 @@ def _uses(tree, names) -> set[str]:
     # in a chain a.b.c only the whole chain is a use, not a, nor a.b on their own
     inner = {id(n.value) for n in ast.walk(tree) if isinstance(n, ast.Attribute)}
     for node in ast.walk(tree):
-        if id(node) in inner:
+        if id(node) in inner and not isinstance(node, ast.Call):
             continue
         # an import alone does nothing: what counts is a use of what it bound
         if isinstance(node, (ast.Attribute, ast.Name)):
@@ -422,3 +428,81 @@ def forbidden_in_answer(
         module = ast.Module(body=[stmt], type_ignores=[])
         found.update(_forbidden(module, forbid, names, allow))
     return sorted(found)
+
+
+#: A decimal literal: digits with a point (and maybe an exponent); integers are ids and seeds.
+_DECIMAL = re.compile(r"(?<![\w.])(\d*\.\d+|\d+\.\d*)(?:[eE][-+]?\d+)?")
+#: Typed digits: this many significant digits or more.
+TYPED_DIGITS = 6
+
+
+def _significant(literal: str) -> int:
+    mantissa = re.split(r"[eE]", literal)[0].replace(".", "")
+    return len(mantissa.lstrip("0"))
+
+
+def _long_decimals(text: str) -> list[str]:
+    return [m.group(0) for m in _DECIMAL.finditer(text) if _significant(m.group(1)) >= TYPED_DIGITS]
+
+
+def typed_digits(cells: list[str], current: int, exercise_id: str) -> list[str]:
+    """The decimal literals of :data:`TYPED_DIGITS` or more significant digits (numbers, or
+    inside strings) in the statements that made the answer checked in ``cells[current]``:
+    an answer typed in from digits seen elsewhere rather than computed."""
+    found = []
+    for k, stmt in answer_statements(cells, current, exercise_id):
+        for node in ast.walk(stmt):
+            if isinstance(node, ast.Constant) and isinstance(node.value, float):
+                found += _long_decimals(ast.get_source_segment(cells[k], node) or "")
+            elif isinstance(node, ast.Constant) and isinstance(node.value, str):
+                found += _long_decimals(node.value)
+    return found
+
+
+def _star_imports(trees) -> list[str]:
+    return [
+        node.module or "."
+        for tree in trees
+        for node in tree
+        if isinstance(node, ast.ImportFrom) and any(a.name == "*" for a in node.names)
+    ]
+
+
+def _runs_unreadable(statements) -> bool:
+    """Whether these statements run code, or bind names, that the reader cannot follow."""
+    for stmt in statements:
+        for node in ast.walk(stmt):
+            if isinstance(node, ast.Name) and node.id in _DYNAMIC:
+                return True
+            if isinstance(node, ast.ImportFrom) and any(a.name == "*" for a in node.names):
+                return True
+    return False
+
+
+def unreadable_in_answer(cells: list[str], current: int, exercise_id: str) -> list[str]:
+    """What the reader cannot follow in how the answer checked in ``cells[current]`` was
+    made: a name of the answer that no statement before binds while code built or names
+    bound at run time ran before it (``exec``, ``globals()[…] = …``), or a name the answer's
+    statements read that only ``from … import *`` binds. Markers like ``<R_a made at run
+    time>``, ``<import * from rotkit>``; empty when everything is readable."""
+    import builtins
+
+    read = [_read_cell(source) for source in cells[:current]]
+    before = [stmt for cell in read for stmt in cell.statements]
+    bound = set().union(set(), *(b for cell in read for b in cell.bound))
+    aliases: dict[str, str] = {}
+    for cell in read:
+        _add_aliases(aliases, cell.aliases)
+    known = bound | set(aliases) | set(dir(builtins)) | {"In", "Out", "get_ipython", "display"}
+    found = []
+    dynamic = _runs_unreadable(before)
+    for name in sorted(answer_names(cells[current]).get(exercise_id, set())):
+        if name not in bound and dynamic:
+            found.append(f"<{name} made at run time>")
+    stars = _star_imports([cell.statements for cell in read])
+    if stars:
+        for _cell, stmt in answer_statements(cells, current, exercise_id):
+            if _read(stmt) - known:
+                found.append(f"<import * from {stars[0]}>")
+                break
+    return found
