@@ -4,6 +4,7 @@ answer cell."""
 
 from __future__ import annotations
 
+import json
 import re
 
 import numpy as np
@@ -154,3 +155,59 @@ def test_solutions_use_only_the_tools_their_exercises_allow(path):
         if (feedback := catalog.get(exercise_id).forbidden(sources, k)) is not None
     ]
     assert not refused, "; ".join(refused)
+
+
+#: Appended to a release run blank: every numeric value the kernel holds, by name.
+_NAMESPACE_DUMP = """
+import json as _json
+import numpy as _np
+_held = {}
+for _name, _value in list(globals().items()):
+    if _name.startswith("_") or callable(_value):
+        continue
+    try:
+        _array = _np.asarray(_value, dtype=float)
+    except Exception:
+        continue
+    if 3 <= _array.size <= 64 and _np.all(_np.isfinite(_array)):
+        _held[_name] = _array.ravel().tolist()
+print("NAMESPACE " + _json.dumps(_held))
+"""
+
+
+def assignment_forms(assignment: str, student: str) -> dict[str, list[np.ndarray]]:
+    return {i: answer_forms(i, student) for i in catalog.assignment_ids(assignment)}
+
+
+@pytest.mark.parametrize("path", RELEASED_NOTEBOOKS, ids=ids(RELEASED_NOTEBOOKS))
+def test_a_blank_release_gives_no_answer_of_its_assignment_away(path, tmp_path):
+    """Run as a student who answers nothing, the release shows none of that student's
+    answers of the whole assignment: in no output, in no cell's source, and in no value
+    the kernel holds at the end (a course cell that computes another exercise's answer)."""
+    import nbformat
+
+    student = STUDENTS[0]
+    nb = nbformat.read(path, as_version=4)
+    nb.cells.append(nbformat.v4.new_code_cell(_NAMESPACE_DUMP))
+    copy = path.parent / f".giveaway-{path.name}"
+    nbformat.write(nb, copy)
+    try:
+        ran, _ = execute(copy, allow_errors=True, student=student)
+    finally:
+        copy.unlink()
+    forms = assignment_forms(path.parent.name, student)
+    found = []
+    for cell in ran.cells[:-1]:
+        numbers = shown_numbers(cell)
+        if cell.cell_type == "code":
+            numbers += [float(x) for x in NUMBER.findall(cell.source)]
+        for exercise_id, runs in forms.items():
+            if any(contains_run(numbers, run) for run in runs):
+                found.append(f"{exercise_id}: shown by cell {cell.id!r}")
+    dump = "".join(o.get("text", "") for o in ran.cells[-1].outputs)
+    held = json.loads(dump.split("NAMESPACE ", 1)[1])
+    for name, values in held.items():
+        for exercise_id, runs in forms.items():
+            if any(contains_run(values, run) for run in runs):
+                found.append(f"{exercise_id}: held by the course in {name!r}")
+    assert not found, "; ".join(found)
