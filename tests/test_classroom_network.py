@@ -259,8 +259,8 @@ def test_honest_submissions_grade_as_before(graded):
 
 
 def test_root_without_bwrap_refuses_unless_asked(monkeypatch):
-    monkeypatch.setattr(sandbox.os, "geteuid", lambda: 0)
-    monkeypatch.setattr(sandbox.shutil, "which", lambda name: None)
+    monkeypatch.setattr(sandbox.cmdline.os, "geteuid", lambda: 0)
+    monkeypatch.setattr(sandbox.cmdline.shutil, "which", lambda name: None)
     monkeypatch.delenv(sandbox.WITHOUT_BWRAP, raising=False)
     with pytest.raises(sandbox.SandboxUnavailable, match="apt-get install bubblewrap"):
         sandbox.bwrap_path()

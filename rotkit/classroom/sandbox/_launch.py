@@ -5,8 +5,8 @@ Usage (what :class:`rotkit.classroom.sandbox.SandboxKernelManager` runs)::
     python -I _launch.py '<json spec>' -- python -m ipykernel_launcher -f CONNECTION_FILE
 
 The spec gives ``uid``, ``gid``, ``workdir``, the resource limits and ``bwrap``, bubblewrap's
-command line (see :func:`rotkit.classroom.sandbox.bwrap_args`) or null. The launcher copies the
-connection file (0600, owned by the grader) into the private work directory, owned by the
+command line (see :func:`rotkit.classroom.sandbox.cmdline.bwrap_args`) or null. The launcher
+copies the connection file (0600, owned by the grader) into the private work directory, owned by the
 student user. Without bwrap it then sets the resource limits, drops every privilege
 (supplementary groups, gid, uid: irreversibly) and replaces itself by the kernel, keeping its
 pid so that the grader can interrupt and kill it. With bwrap it replaces itself by bwrap, which

@@ -1,0 +1,58 @@
+"""The kernel manager of a student's kernel: started through ``_launch.py`` (as the student,
+under bubblewrap when root), its channels sealed once bound."""
+
+from __future__ import annotations
+
+import asyncio
+import json
+import os
+import sys
+import time
+from pathlib import Path
+
+from jupyter_client.manager import AsyncKernelManager
+from traitlets import Any as AnyTrait
+from traitlets import Dict
+
+LAUNCHER = str(Path(__file__).with_name("_launch.py"))
+
+
+class SandboxKernelManager(AsyncKernelManager):
+    """A kernel manager that starts the kernel through :mod:`rotkit.classroom.sandbox._launch`."""
+
+    sandbox_spec = AnyTrait(None, allow_none=True)
+    extra_env = Dict({}, help="variables added to the kernel's environment (whose variant)")
+
+    async def _async_pre_start_kernel(self, **kw):
+        spec = self.sandbox_spec
+        if spec and spec.get("bwrap"):
+            # no network in the sandbox: the channels are Unix sockets, in a folder of root's
+            self.transport = "ipc"
+            self.ip = os.path.join(spec["channels"], "kernel")
+        if self.extra_env:
+            kw["env"] = {**kw.get("env", os.environ), **self.extra_env}
+        return await super()._async_pre_start_kernel(**kw)
+
+    async def _async_post_start_kernel(self, **kw):
+        await super()._async_post_start_kernel(**kw)
+        spec = self.sandbox_spec
+        if spec and spec.get("bwrap"):
+            await self._seal(spec["channels"])
+
+    async def _seal(self, channels, timeout=120.0):
+        """Once the kernel has bound its sockets, close their folder to it (root's, 0750)."""
+        ports = (self.shell_port, self.iopub_port, self.stdin_port, self.control_port,
+                 self.hb_port)  # fmt: skip
+        paths = [f"{self.ip}-{port}" for port in ports]
+        deadline = time.monotonic() + timeout
+        while not all(os.path.exists(p) for p in paths):
+            if time.monotonic() > deadline or not await self._async_is_alive():
+                break  # the kernel will not come up: nbclient says so
+            await asyncio.sleep(0.02)
+        os.chmod(channels, 0o750)
+
+    def format_kernel_cmd(self, extra_arguments=None):
+        cmd = super().format_kernel_cmd(extra_arguments)
+        if self.sandbox_spec is None:
+            return cmd
+        return [sys.executable, "-I", LAUNCHER, json.dumps(self.sandbox_spec), "--", *cmd]
