@@ -53,11 +53,12 @@ clean-venv:
 # The feedback's translations (rotkit/grading/i18n.py): extract every _()/ngettext()/N_()
 # message into rotkit.pot, merge it into each language's .po (translate what is new or
 # fuzzy there), compile the .mo files (committed: nothing is compiled at install time).
+# rotkit/classroom holds the grader's own messages to the students (notes, why no answer).
 LOCALE := rotkit/grading/locale
 BABEL_EXTRACT := --mapping-file=babel.cfg --project=rotkit --version=0.1.0 \
 	--copyright-holder="the rotkit course" --add-location=file --sort-output --width=100
 i18n: $(STAMP)
-	$(BIN)/pybabel extract $(BABEL_EXTRACT) --output-file=$(LOCALE)/rotkit.pot rotkit/grading
+	$(BIN)/pybabel extract $(BABEL_EXTRACT) --output-file=$(LOCALE)/rotkit.pot rotkit/grading rotkit/classroom
 	$(BIN)/pybabel update --input-file=$(LOCALE)/rotkit.pot --output-dir=$(LOCALE) --domain=rotkit \
 		--ignore-obsolete --width=100
 	$(BIN)/pybabel compile --directory=$(LOCALE) --domain=rotkit --statistics

@@ -142,7 +142,7 @@ def test_the_committed_mo_is_the_compiled_po():
 def test_the_pot_holds_every_message_of_the_code(tmp_path):
     out = tmp_path / "rotkit.pot"
     argv = ["pybabel", "-q", "extract", f"--mapping-file={ROOT / 'babel.cfg'}"]
-    argv += [f"--output-file={out}", str(GRADING)]
+    argv += [f"--output-file={out}", str(GRADING), str(ROOT / "rotkit" / "classroom")]
     CommandLineInterface().run(argv)
     extracted, committed = set(_messages(_catalog(out))), set(_messages(_catalog(POT)))
     assert extracted - committed == set(), "messages not in rotkit.pot: run make i18n"

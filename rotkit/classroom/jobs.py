@@ -15,7 +15,10 @@ from pathlib import Path
 import nbformat
 from traitlets.config import Config
 
+from rotkit.grading.i18n import _
+
 from . import course, feedback_html, sandbox
+from .judge import stop_reason, stopped
 from .steps import GradingSteps
 
 
@@ -79,13 +82,17 @@ class FeedbackJob:
 
 
 def aborted_note(aborted) -> list[str]:
+    """The feedback's note on a run that stopped (:func:`rotkit.classroom.judge.stopped`), in
+    the current language."""
     if not aborted:
         return []
+    reason = stop_reason(aborted)
     if aborted["cell_index"] < 0:
-        return [f"Your notebook was not run: {aborted['reason']}."]
+        return [_("Your notebook was not run: {reason}.").format(reason=reason)]
     return [
-        f"Grading stopped at cell {aborted['cell_index'] + 1}: {aborted['reason']}. "
-        "Cells after it were not run."
+        _("Grading stopped at cell {cell}: {reason}. Cells after it were not run.").format(
+            cell=aborted["cell_index"] + 1, reason=reason
+        )
     ]
 
 
@@ -106,12 +113,13 @@ def _result(item: NotebookJob, nb, resources) -> NotebookResult:
     return NotebookResult(name=item.name, nb=nb, notes=item.notes, info=info)
 
 
-def fallback(job: ExecuteJob, cfg, reason: str) -> list[NotebookResult]:
-    """The results of a submission the grader could not run: every check scores zero."""
+def fallback(job: ExecuteJob, cfg, code: str) -> list[NotebookResult]:
+    """The results of a submission the grader could not run: every check scores zero.
+    ``code``: why, one of :data:`rotkit.classroom.judge.STOPS`."""
     steps = GradingSteps(config=cfg)
     out = []
     for item in job.notebooks:
-        resources = _resources(job, item, {"cell_index": -1, "reason": reason})
+        resources = _resources(job, item, stopped(code, -1))
         resources["nbgrader"] = {}
         nb, resources = steps.run("verdict", item.nb, resources, judge=lambda e, p, **context: None)
         out.append(_result(item, nb, resources))
@@ -134,20 +142,20 @@ class Worker:
         """Run the prepared notebooks of one submission; no gradebook access."""
         out = []
         for item in job.notebooks:
-            nb = item.nb
             if item.run:
-                resources = _resources(job, item)
-                nb, resources = self.steps.run(
-                    "autograde", nb, resources, sandbox=self.box, support_files=job.support
-                )
+                nb, resources = self._autograde(job, item)
             else:
-                resources = _resources(
-                    job, item,
-                    {"cell_index": -1, "reason": "there was no readable notebook to run"},
-                )  # fmt: skip
+                nb, resources = item.nb, _resources(job, item, stopped("unreadable", -1))
             nb, resources = self.steps.run("verdict", nb, resources)
             out.append(_result(item, nb, resources))
         return out
+
+    def _autograde(self, job: ExecuteJob, item: NotebookJob):
+        """One run of the autograde step."""
+        return self.steps.run(
+            "autograde", item.nb, _resources(job, item), sandbox=self.box,
+            support_files=job.support,
+        )  # fmt: skip
 
     def _feedback_exporter(self):
         """The feedback exporter, with the feedback preprocessors: made once per worker."""

@@ -33,8 +33,11 @@ from pathlib import Path
 
 from traitlets.config import Config
 
+from rotkit.grading import i18n
+
 from . import course, jobs, runlock, sandbox, submissions
 from .gradebook import GradebookUnavailable, GradebookWriter, unreachable
+from .judge import feedback_language
 from .progress import Progress, format_summary, summary
 
 __all__ = ["Options", "grade", "format_summary", "GradebookWriter", "Writer"]
@@ -131,7 +134,7 @@ class _Run:
 
     def _save(self, job: jobs.ExecuteJob, results, tb=None):
         if results is None:
-            results = jobs.fallback(job, self.writer.cfg, "the grader failed on this notebook")
+            results = jobs.fallback(job, self.writer.cfg, "grader_failed")
             self._error((job.assignment, job.student), tb)
         try:
             fjob = self.writer.save(job, results)
@@ -163,8 +166,7 @@ class _Run:
             if attempts < 2:
                 self.inflight[self.pool.submit(job)] = (job, attempts + 1)
             elif isinstance(job, jobs.ExecuteJob):
-                fjob = self.writer.save(job, jobs.fallback(job, self.writer.cfg,
-                                                           "the grader crashed"))  # fmt: skip
+                fjob = self.writer.save(job, jobs.fallback(job, self.writer.cfg, "grader_crashed"))
                 self.inflight[self.pool.submit(fjob)] = (fjob, 1)
             else:  # the feedback crashed its worker twice: reported, not retried for ever
                 self._error((job.assignment, job.student), "a worker crashed twice on the feedback")
@@ -194,7 +196,9 @@ class _Run:
 def grade(opts: Options) -> dict:
     """Autograde every submission (of the selected assignments), write feedback, export."""
     writer = GradebookWriter(opts.config())
-    with runlock.exclusive(writer.root):
+    # what this process writes for the students (the notes of a stopped run) in the
+    # course's language, as the workers' preprocessors do
+    with runlock.exclusive(writer.root), i18n.using(feedback_language(writer.cfg)):
         try:
             return _grade(opts, writer)
         except GradebookUnavailable:
