@@ -1,12 +1,14 @@
 """The worker jobs: what a worker process is sent, what it sends back, and what it does.
 
 A worker never touches the gradebook: it executes the prepared notebooks of one submission
-(:meth:`Worker.execute`) and renders the feedback of a saved one (:meth:`Worker.feedback`).
-The jobs are small dataclasses, pickled to the worker and back.
+(:meth:`Worker.execute`; a notebook that timed out is run once more, and only then graded as
+timed out) and renders the feedback of a saved one (:meth:`Worker.feedback`). The jobs are
+small dataclasses, pickled to the worker and back.
 """
 
 from __future__ import annotations
 
+import copy
 import os
 import shutil
 from dataclasses import dataclass, field
@@ -18,7 +20,7 @@ from traitlets.config import Config
 from rotkit.grading.i18n import _
 
 from . import course, feedback_html, sandbox
-from .judge import stop_reason, stopped
+from .judge import TIMEOUT_STOPS, stop_reason, stopped
 from .steps import GradingSteps
 
 
@@ -54,7 +56,7 @@ class NotebookResult:
     name: str
     nb: dict
     notes: list[str]
-    info: dict  # resources["rotkit"]: aborted, seconds, verdicts
+    info: dict  # resources["rotkit"]: aborted, seconds, timeouts, verdicts, retried
 
 
 @dataclass
@@ -94,6 +96,13 @@ def aborted_note(aborted) -> list[str]:
             cell=aborted["cell_index"] + 1, reason=reason
         )
     ]
+
+
+def timed_out(info: dict) -> bool:
+    """Whether an executed notebook reached a time limit: a cell's (interrupted, or not
+    stopping) or the whole notebook's."""
+    aborted = info.get("aborted") or {}
+    return bool(info.get("timeouts")) or aborted.get("code") in TIMEOUT_STOPS
 
 
 def _resources(job: ExecuteJob, item: NotebookJob, aborted=None) -> dict:
@@ -139,11 +148,21 @@ class Worker:
         self._exporter = None
 
     def execute(self, job: ExecuteJob) -> list[NotebookResult]:
-        """Run the prepared notebooks of one submission; no gradebook access."""
+        """Run the prepared notebooks of one submission; no gradebook access. A notebook
+        that reached a time limit is run once more (in a new kernel) before it is graded as
+        timed out: the second run is the one graded, ``info["retried"]`` says so."""
         out = []
         for item in job.notebooks:
             if item.run:
                 nb, resources = self._autograde(job, item)
+                if timed_out(resources["rotkit"]):
+                    first = resources["rotkit"]
+                    nb, resources = self._autograde(job, item)
+                    resources["rotkit"]["retried"] = {
+                        "timeouts": first.get("timeouts", []),
+                        "aborted": first.get("aborted"),
+                        "seconds": first.get("seconds"),
+                    }
             else:
                 nb, resources = item.nb, _resources(job, item, stopped("unreadable", -1))
             nb, resources = self.steps.run("verdict", nb, resources)
@@ -151,9 +170,9 @@ class Worker:
         return out
 
     def _autograde(self, job: ExecuteJob, item: NotebookJob):
-        """One run of the autograde step."""
+        """One run of the autograde step, on a copy of the prepared notebook."""
         return self.steps.run(
-            "autograde", item.nb, _resources(job, item), sandbox=self.box,
+            "autograde", copy.deepcopy(item.nb), _resources(job, item), sandbox=self.box,
             support_files=job.support,
         )  # fmt: skip
 

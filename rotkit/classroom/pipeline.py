@@ -8,7 +8,8 @@ The work of nbgrader's ``autograde`` is split at its two gradebook steps:
    notebook), and sanitize it (``GradingSteps.sanitize_preprocessors``).
 2. **execute** (a worker process, one more than the cores, :mod:`rotkit.classroom.jobs`): run
    it in the student's kernel, then recompute the verdicts (``autograde_preprocessors``,
-   ``verdict_preprocessors``); no gradebook access.
+   ``verdict_preprocessors``); no gradebook access. A notebook that timed out is run once
+   more before it is saved; the summary lists those submissions (``retried``).
 3. **save** (the writer): ``save_preprocessors``, the autograded notebook, ``GetGrades``.
 4. **feedback** (a worker): the HTML, by nbgrader's feedback template, sanitized.
 
@@ -112,6 +113,7 @@ class _Run:
         self.todo = deque(todo)
         self.inflight = {}  # future -> (job, attempts)
         self.errors = []
+        self.retried = []  # (assignment, student): a notebook timed out and was run again
 
     def _error(self, job_or_pair, tb):
         a, s = job_or_pair
@@ -136,6 +138,8 @@ class _Run:
         if results is None:
             results = jobs.fallback(job, self.writer.cfg, "grader_failed")
             self._error((job.assignment, job.student), tb)
+        if any(r.info.get("retried") for r in results):
+            self.retried.append((job.assignment, job.student))
         try:
             fjob = self.writer.save(job, results)
         except Exception as exc:  # noqa: BLE001
@@ -243,6 +247,8 @@ def _grade(opts: Options, writer: GradebookWriter) -> dict:
     to = opts.export_to or str(Path(cd.root) / "grades.csv")
     writer.export(to)
     rows = summary(cd, assignments)
+    for row in rows:
+        row["retried"] = sorted({s for a, s in run.retried if a == row["assignment"]})
     for a, s, tb in run.errors:
         print(f"ERROR grading {s}/{a}:\n{tb}", file=sys.stderr)
     return {

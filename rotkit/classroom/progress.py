@@ -103,6 +103,8 @@ def format_summary(rows) -> str:
                 f"  answer of another variant: {n} submission{'s' * (n != 1)} "
                 f"({', '.join(r['other_variant'])})"
             )
+        if r.get("retried"):
+            lines.append(f"  timed out, run once more (retried): {', '.join(r['retried'])}")
         for note in r.get("identity", []):
             lines.append(f"  identity: {note} (graded as the folder's student)")
         if r["students"]:

@@ -1,19 +1,23 @@
 """StudentExecute (autograde, in place of nbgrader's ``Execute``): the kernel run as the
-student (:mod:`rotkit.classroom.sandbox`), each cell's output capped, and the outputs of the
-cells that ran kept when the kernel dies, hangs or exits, with where it stopped."""
+student (:mod:`rotkit.classroom.sandbox`), time-outs counted in the kernel's CPU seconds, each
+cell's output capped, and the outputs of the cells that ran kept when the kernel dies, hangs or
+exits, with where it stopped."""
 
 from __future__ import annotations
 
+import asyncio
 import os
 import signal
 import threading
 import time
+from queue import Empty
 
 from nbclient.exceptions import CellTimeoutError, DeadKernelError
+from nbclient.util import ensure_async
 from nbformat.notebooknode import NotebookNode
 from nbgrader.preprocessors import Execute
 from traitlets import Any as AnyTrait
-from traitlets import Enum, Integer, List
+from traitlets import Enum, Float, Integer, List
 
 from rotkit.grading import i18n
 from rotkit.grading.i18n import _
@@ -22,6 +26,10 @@ from rotkit.grading.payload import MIME
 from .._kernel_client import SteadyKernelClient
 from ..judge import feedback_language, stopped
 from ..sandbox import SandboxKernelManager, kill_user_processes
+
+#: How often (seconds) a running cell's time is looked at, and the notebook's.
+POLL = 0.25
+WATCH = 1.0
 
 
 def variant_env(config, nbgrader_info: dict) -> dict:
@@ -37,9 +45,40 @@ def variant_env(config, nbgrader_info: dict) -> dict:
     return env
 
 
+class Budget:
+    """A time limit in the kernel's CPU seconds, with a wall-clock backstop.
+
+    ``clock()``: the kernel's CPU seconds so far (None when unknown: then the limit is
+    counted on the wall clock, as nbclient does). Spent once the kernel has computed
+    ``seconds`` since the budget began (``from_zero``: since the kernel started), or once
+    ``backstop`` times ``seconds`` have passed on the wall clock (a cell that waits without
+    computing: a sleep, a blocked read)."""
+
+    def __init__(self, seconds: float, backstop: float, clock, from_zero: bool = False):
+        self.seconds, self.wall, self.clock = seconds, seconds * backstop, clock
+        self.start = time.monotonic()
+        self.cpu0 = 0.0 if from_zero else clock()
+
+    def spent(self) -> bool:
+        elapsed = time.monotonic() - self.start
+        if elapsed >= self.wall:
+            return True
+        cpu = self.clock() if self.cpu0 is not None else None
+        if cpu is None:
+            return elapsed >= self.seconds
+        return cpu - self.cpu0 >= self.seconds
+
+
 class StudentExecute(SteadyKernelClient, Execute):
     """nbgrader's Execute, with the kernel started as the student and the run never lost
-    (and without nbclient's widget stall, see :mod:`rotkit.classroom._kernel_client`)."""
+    (and without nbclient's widget stall, see :mod:`rotkit.classroom._kernel_client`).
+
+    ``timeout`` (a cell, ``c.ExecutePreprocessor.timeout``) and :attr:`notebook_timeout` are
+    counted in the CPU seconds of the kernel and of every process under it
+    (:meth:`~rotkit.classroom.sandbox.SandboxKernelManager.cpu_seconds`), so that a grade
+    does not depend on the machine's load; the wall clock bounds them only as a backstop,
+    :attr:`wall_backstop` times as long. The cells that reached their time limit are
+    recorded (``resources["rotkit"]["timeouts"]``, their indices)."""
 
     kernel_manager_class = SandboxKernelManager
     sandbox = AnyTrait(None, allow_none=True, help="a rotkit.classroom.sandbox.Sandbox")
@@ -57,7 +96,13 @@ class StudentExecute(SteadyKernelClient, Execute):
         "notebook)",
     ).tag(config=True)
     notebook_timeout = Integer(
-        900, help="seconds for a whole notebook; past that the kernel is killed"
+        900,
+        help="CPU seconds of the kernel for a whole notebook; past that the kernel is killed",
+    ).tag(config=True)
+    wall_backstop = Float(
+        4.0,
+        help="the wall-clock bound of a cell and of the notebook, as a multiple of their time "
+        "limits (which count the kernel's CPU seconds): for code that waits without computing",
     ).tag(config=True)
 
     def create_kernel_manager(self):
@@ -66,6 +111,12 @@ class StudentExecute(SteadyKernelClient, Execute):
         if self.sandbox is not None and self.sandbox.isolated:
             km.sandbox_spec = self._spec
         return km
+
+    def _cpu_seconds(self):
+        """The kernel's CPU seconds so far, or None if unknown."""
+        km = self.km
+        read = getattr(km, "cpu_seconds", None)
+        return read() if read is not None else None
 
     def preprocess(self, nb, resources=None, km=None):
         with i18n.using(feedback_language(self.config)):
@@ -85,9 +136,10 @@ class StudentExecute(SteadyKernelClient, Execute):
         self._index = -1
         self._bytes = {}
         self._payloads = {}
+        self._timeouts = []
         self._out_of_time = False
-        watchdog = threading.Timer(self.notebook_timeout, self._kill, args=(box,))
-        watchdog.daemon = True
+        done = threading.Event()
+        watchdog = threading.Thread(target=self._watch, args=(box, done), daemon=True)
         watchdog.start()
         start = time.monotonic()
         try:
@@ -106,10 +158,20 @@ class StudentExecute(SteadyKernelClient, Execute):
             info["aborted"] = aborted
             self.log.warning("Execution stopped at cell %d: %s", self._index, aborted["reason"])
         finally:
-            watchdog.cancel()
+            done.set()
+            watchdog.join()
             box.cleanup(workdir)
         info["seconds"] = round(time.monotonic() - start, 3)
+        info["timeouts"] = sorted(set(self._timeouts))
         return nb, resources
+
+    def _watch(self, box, done):
+        """The notebook's time limit: the kernel is killed once it is spent."""
+        budget = Budget(self.notebook_timeout, self.wall_backstop, self._cpu_seconds, True)
+        while not done.wait(WATCH):
+            if self.km is not None and budget.spent():
+                self._kill(box)
+                return
 
     def _kill(self, box):
         self._out_of_time = True
@@ -126,6 +188,46 @@ class StudentExecute(SteadyKernelClient, Execute):
     def preprocess_cell(self, cell, resources, index):
         self._index = index
         return super().preprocess_cell(cell, resources, index)
+
+    async def _async_poll_for_reply(
+        self, msg_id, cell, timeout, task_poll_output_msg, task_poll_kernel_alive
+    ):
+        """nbclient's wait for a cell's reply (``NotebookClient._async_poll_for_reply``, the
+        same steps), with its time-out counted by a :class:`Budget`: the kernel's CPU seconds,
+        the wall clock as a backstop."""
+        budget = None if timeout is None else Budget(timeout, self.wall_backstop, self._cpu_seconds)
+        error_on_timeout_reply = None
+        while True:
+            try:
+                if error_on_timeout_reply:
+                    msg = error_on_timeout_reply
+                    msg["parent_header"] = {"msg_id": msg_id}
+                else:
+                    wait = None if budget is None else POLL
+                    msg = await ensure_async(self.kc.shell_channel.get_msg(timeout=wait))
+                if msg["parent_header"].get("msg_id") == msg_id:
+                    if self.record_timing:
+                        from nbclient.client import timestamp
+
+                        cell["metadata"]["execution"]["shell.execute_reply"] = timestamp(msg)
+                    try:
+                        await asyncio.wait_for(task_poll_output_msg, self.iopub_timeout)
+                    except (TimeoutError, Empty):
+                        if self.raise_on_iopub_timeout:
+                            task_poll_kernel_alive.cancel()
+                            raise CellTimeoutError.error_from_timeout_and_cell(
+                                "Timeout waiting for IOPub output", self.iopub_timeout, cell
+                            ) from None
+                        self.log.warning("Timeout waiting for IOPub output")
+                    task_poll_kernel_alive.cancel()
+                    return msg
+            except Empty:
+                if not budget.spent():
+                    continue
+                task_poll_kernel_alive.cancel()
+                await self._async_check_alive()
+                self._timeouts.append(self._index)
+                error_on_timeout_reply = await self._async_handle_timeout(timeout, cell)
 
     def output(self, outs, msg, display_id, cell_index):
         content = msg.get("content", {})

@@ -29,8 +29,9 @@ One module per job:
 - :mod:`.users` — the sandbox users and the slots that hold them, :func:`sandboxes`,
   :func:`status`, and without bubblewrap :func:`make_reachable`;
 - :mod:`.kernel` — :class:`SandboxKernelManager`, which starts the kernel through
-  ``_launch.py`` (the privilege drop, inside the sandbox);
-- :mod:`.processes` — the kernel's processes in ``/proc``: :func:`kill_user_processes`;
+  ``_launch.py`` (the privilege drop, inside the sandbox) and reads its CPU time;
+- :mod:`.processes` — the kernel's processes in ``/proc``: their CPU time
+  (:class:`ProcessTree`), :func:`kill_user_processes`;
 - :mod:`.probe` — the course's private paths, the chmod fallback, :func:`probe`.
 """
 
@@ -46,7 +47,7 @@ from .cmdline import (
 )
 from .kernel import LAUNCHER, SandboxKernelManager
 from .probe import PROBE_OK, lock_down, private_paths, probe
-from .processes import kill_user_processes
+from .processes import ProcessTree, kill_user_processes
 from .users import USER_PREFIX, make_reachable, release_all, sandboxes, status
 
 __all__ = [
@@ -58,6 +59,7 @@ __all__ = [
     "TMPFS_SIZE",
     "USER_PREFIX",
     "WITHOUT_BWRAP",
+    "ProcessTree",
     "Sandbox",
     "SandboxKernelManager",
     "SandboxUnavailable",

@@ -1,5 +1,6 @@
 """The kernel manager of a student's kernel: started through ``_launch.py`` (as the student,
-under bubblewrap when root), its channels sealed once bound."""
+under bubblewrap when root), its channels sealed once bound, its CPU time read from
+``/proc`` (:meth:`SandboxKernelManager.cpu_seconds`)."""
 
 from __future__ import annotations
 
@@ -14,6 +15,8 @@ from jupyter_client.manager import AsyncKernelManager
 from traitlets import Any as AnyTrait
 from traitlets import Dict
 
+from .processes import ProcessTree
+
 LAUNCHER = str(Path(__file__).with_name("_launch.py"))
 
 
@@ -22,6 +25,7 @@ class SandboxKernelManager(AsyncKernelManager):
 
     sandbox_spec = AnyTrait(None, allow_none=True)
     extra_env = Dict({}, help="variables added to the kernel's environment (whose variant)")
+    _tree = None
 
     async def _async_pre_start_kernel(self, **kw):
         spec = self.sandbox_spec
@@ -56,3 +60,16 @@ class SandboxKernelManager(AsyncKernelManager):
         if self.sandbox_spec is None:
             return cmd
         return [sys.executable, "-I", LAUNCHER, json.dumps(self.sandbox_spec), "--", *cmd]
+
+    def cpu_seconds(self) -> float | None:
+        """The CPU seconds the kernel has spent since it started: the process this manager
+        started (the kernel, or bubblewrap around it) and every process under it, the
+        student's code's own children included. None before it starts and after it ends."""
+        process = getattr(getattr(self, "provisioner", None), "process", None)
+        pid = getattr(process, "pid", None)
+        if pid is None:
+            return None
+        tree = self._tree
+        if tree is None or tree.pid != pid:
+            tree = self._tree = ProcessTree(pid)
+        return tree.cpu_seconds()

@@ -1,11 +1,88 @@
-"""The kernel's processes, read from ``/proc``: the end of every process of a sandbox user
-(:func:`kill_user_processes`)."""
+"""The kernel's processes, read from ``/proc``: the CPU seconds of a process and every
+process under it (:class:`ProcessTree`, what the time-outs count), and the end of every
+process of a sandbox user (:func:`kill_user_processes`)."""
 
 from __future__ import annotations
 
 import os
 import signal
+import threading
 import time
+
+#: Clock ticks per second of ``/proc/<pid>/stat``'s times.
+TICKS = os.sysconf("SC_CLK_TCK")
+
+
+def _stat(pid: int) -> tuple[int, int] | None:
+    """``(parent pid, CPU ticks)`` of a process: its user and system time and those of its
+    children it has waited for (utime, stime, cutime, cstime; ``man 5 proc``); None if gone."""
+    try:
+        with open(f"/proc/{pid}/stat", "rb") as f:
+            data = f.read()
+    except OSError:
+        return None
+    # the command name, in parentheses, may hold spaces and parentheses: the fields follow
+    # the last ")", from field 3 (state) on
+    fields = data[data.rindex(b")") + 2 :].split()
+    try:
+        return int(fields[1]), sum(int(x) for x in fields[11:15])
+    except (IndexError, ValueError):
+        return None
+
+
+def _pids() -> list[int]:
+    return [int(e) for e in os.listdir("/proc") if e.isdigit()]
+
+
+class ProcessTree:
+    """The CPU time of process ``pid`` and of every process under it.
+
+    A child's time is its own while it runs and its parent's (cutime, cstime) once reaped, so
+    the sum over the tree keeps what every process of it spent, the ended ones included.
+    Under bubblewrap the kernel is a grandchild of ``pid`` (bwrap, then bwrap's init of the
+    sandbox's PID namespace, which adopts whatever the student's code leaves orphaned). The
+    tree is found by a scan of ``/proc`` at most every ``rescan`` seconds; between scans
+    only its known processes are read (a child started since then counts from the next scan;
+    a scan costs some 20 ms with 150 processes, a read of the known ones 0.1 ms). Safe to use
+    from several threads.
+    """
+
+    def __init__(self, pid: int, rescan: float = 5.0):
+        self.pid, self.rescan = pid, rescan
+        self._known: set[int] = {pid}
+        self._scanned = float("-inf")
+        self._lock = threading.Lock()
+
+    def _scan(self) -> None:
+        children: dict[int, list[int]] = {}
+        for pid in _pids():
+            st = _stat(pid)
+            if st is not None:
+                children.setdefault(st[0], []).append(pid)
+        found, todo = {self.pid}, [self.pid]
+        while todo:
+            for child in children.get(todo.pop(), ()):
+                if child not in found:
+                    found.add(child)
+                    todo.append(child)
+        self._known = found
+
+    def cpu_seconds(self) -> float | None:
+        """CPU seconds spent so far by the tree; None once its root process is gone."""
+        with self._lock:
+            now = time.monotonic()
+            if now - self._scanned >= self.rescan:
+                self._scan()
+                self._scanned = now
+            total, alive = 0, False
+            for pid in list(self._known):
+                st = _stat(pid)
+                if st is None:
+                    self._known.discard(pid)
+                    continue
+                alive = alive or pid == self.pid
+                total += st[1]
+            return total / TICKS if alive else None
 
 
 def kill_user_processes(uid: int) -> int:
