@@ -228,6 +228,8 @@ class StudentExecute(SteadyKernelClient, Execute):
                 await self._async_check_alive()
                 self._timeouts.append(self._index)
                 error_on_timeout_reply = await self._async_handle_timeout(timeout, cell)
+                if error_on_timeout_reply is None:  # interrupted: a new period, as nbclient
+                    budget = Budget(timeout, self.wall_backstop, self._cpu_seconds)
 
     def output(self, outs, msg, display_id, cell_index):
         content = msg.get("content", {})
