@@ -1,12 +1,14 @@
 """The worker jobs: what a worker process is sent, what it sends back, and what it does.
 
 A worker never touches the gradebook: it executes the prepared notebooks of one submission
-(:meth:`Worker.execute`) and renders the feedback of a saved one (:meth:`Worker.feedback`).
-The jobs are small dataclasses, pickled to the worker and back.
+(:meth:`Worker.execute`; a notebook that timed out is run once more, and only then graded as
+timed out) and renders the feedback of a saved one (:meth:`Worker.feedback`). The jobs are
+small dataclasses, pickled to the worker and back.
 """
 
 from __future__ import annotations
 
+import copy
 import os
 import shutil
 from dataclasses import dataclass, field
@@ -15,7 +17,10 @@ from pathlib import Path
 import nbformat
 from traitlets.config import Config
 
+from rotkit.grading.i18n import _
+
 from . import course, feedback_html, sandbox
+from .judge import TIMEOUT_STOPS, stop_reason, stopped
 from .steps import GradingSteps
 
 
@@ -51,7 +56,7 @@ class NotebookResult:
     name: str
     nb: dict
     notes: list[str]
-    info: dict  # resources["rotkit"]: aborted, seconds, verdicts
+    info: dict  # resources["rotkit"]: aborted, seconds, timeouts, verdicts, retried
 
 
 @dataclass
@@ -79,14 +84,25 @@ class FeedbackJob:
 
 
 def aborted_note(aborted) -> list[str]:
+    """The feedback's note on a run that stopped (:func:`rotkit.classroom.judge.stopped`), in
+    the current language."""
     if not aborted:
         return []
+    reason = stop_reason(aborted)
     if aborted["cell_index"] < 0:
-        return [f"Your notebook was not run: {aborted['reason']}."]
+        return [_("Your notebook was not run: {reason}.").format(reason=reason)]
     return [
-        f"Grading stopped at cell {aborted['cell_index'] + 1}: {aborted['reason']}. "
-        "Cells after it were not run."
+        _("Grading stopped at cell {cell}: {reason}. Cells after it were not run.").format(
+            cell=aborted["cell_index"] + 1, reason=reason
+        )
     ]
+
+
+def timed_out(info: dict) -> bool:
+    """Whether an executed notebook reached a time limit: a cell's (interrupted, or not
+    stopping) or the whole notebook's."""
+    aborted = info.get("aborted") or {}
+    return bool(info.get("timeouts")) or aborted.get("code") in TIMEOUT_STOPS
 
 
 def _resources(job: ExecuteJob, item: NotebookJob, aborted=None) -> dict:
@@ -106,12 +122,13 @@ def _result(item: NotebookJob, nb, resources) -> NotebookResult:
     return NotebookResult(name=item.name, nb=nb, notes=item.notes, info=info)
 
 
-def fallback(job: ExecuteJob, cfg, reason: str) -> list[NotebookResult]:
-    """The results of a submission the grader could not run: every check scores zero."""
+def fallback(job: ExecuteJob, cfg, code: str) -> list[NotebookResult]:
+    """The results of a submission the grader could not run: every check scores zero.
+    ``code``: why, one of :data:`rotkit.classroom.judge.STOPS`."""
     steps = GradingSteps(config=cfg)
     out = []
     for item in job.notebooks:
-        resources = _resources(job, item, {"cell_index": -1, "reason": reason})
+        resources = _resources(job, item, stopped(code, -1))
         resources["nbgrader"] = {}
         nb, resources = steps.run("verdict", item.nb, resources, judge=lambda e, p, **context: None)
         out.append(_result(item, nb, resources))
@@ -131,23 +148,33 @@ class Worker:
         self._exporter = None
 
     def execute(self, job: ExecuteJob) -> list[NotebookResult]:
-        """Run the prepared notebooks of one submission; no gradebook access."""
+        """Run the prepared notebooks of one submission; no gradebook access. A notebook
+        that reached a time limit is run once more (in a new kernel) before it is graded as
+        timed out: the second run is the one graded, ``info["retried"]`` says so."""
         out = []
         for item in job.notebooks:
-            nb = item.nb
             if item.run:
-                resources = _resources(job, item)
-                nb, resources = self.steps.run(
-                    "autograde", nb, resources, sandbox=self.box, support_files=job.support
-                )
+                nb, resources = self._autograde(job, item)
+                if timed_out(resources["rotkit"]):
+                    first = resources["rotkit"]
+                    nb, resources = self._autograde(job, item)
+                    resources["rotkit"]["retried"] = {
+                        "timeouts": first.get("timeouts", []),
+                        "aborted": first.get("aborted"),
+                        "seconds": first.get("seconds"),
+                    }
             else:
-                resources = _resources(
-                    job, item,
-                    {"cell_index": -1, "reason": "there was no readable notebook to run"},
-                )  # fmt: skip
+                nb, resources = item.nb, _resources(job, item, stopped("unreadable", -1))
             nb, resources = self.steps.run("verdict", nb, resources)
             out.append(_result(item, nb, resources))
         return out
+
+    def _autograde(self, job: ExecuteJob, item: NotebookJob):
+        """One run of the autograde step, on a copy of the prepared notebook."""
+        return self.steps.run(
+            "autograde", copy.deepcopy(item.nb), _resources(job, item), sandbox=self.box,
+            support_files=job.support,
+        )  # fmt: skip
 
     def _feedback_exporter(self):
         """The feedback exporter, with the feedback preprocessors: made once per worker."""

@@ -8,7 +8,8 @@ The work of nbgrader's ``autograde`` is split at its two gradebook steps:
    notebook), and sanitize it (``GradingSteps.sanitize_preprocessors``).
 2. **execute** (a worker process, one more than the cores, :mod:`rotkit.classroom.jobs`): run
    it in the student's kernel, then recompute the verdicts (``autograde_preprocessors``,
-   ``verdict_preprocessors``); no gradebook access.
+   ``verdict_preprocessors``); no gradebook access. A notebook that timed out is run once
+   more before it is saved; the summary lists those submissions (``retried``).
 3. **save** (the writer): ``save_preprocessors``, the autograded notebook, ``GetGrades``.
 4. **feedback** (a worker): the HTML, by nbgrader's feedback template, sanitized.
 
@@ -33,8 +34,11 @@ from pathlib import Path
 
 from traitlets.config import Config
 
+from rotkit.grading import i18n
+
 from . import course, jobs, runlock, sandbox, submissions
 from .gradebook import GradebookUnavailable, GradebookWriter, unreachable
+from .judge import feedback_language
 from .progress import Progress, format_summary, summary
 
 __all__ = ["Options", "grade", "format_summary", "GradebookWriter", "Writer"]
@@ -109,6 +113,7 @@ class _Run:
         self.todo = deque(todo)
         self.inflight = {}  # future -> (job, attempts)
         self.errors = []
+        self.retried = []  # (assignment, student): a notebook timed out and was run again
 
     def _error(self, job_or_pair, tb):
         a, s = job_or_pair
@@ -131,8 +136,10 @@ class _Run:
 
     def _save(self, job: jobs.ExecuteJob, results, tb=None):
         if results is None:
-            results = jobs.fallback(job, self.writer.cfg, "the grader failed on this notebook")
+            results = jobs.fallback(job, self.writer.cfg, "grader_failed")
             self._error((job.assignment, job.student), tb)
+        if any(r.info.get("retried") for r in results):
+            self.retried.append((job.assignment, job.student))
         try:
             fjob = self.writer.save(job, results)
         except Exception as exc:  # noqa: BLE001
@@ -163,8 +170,7 @@ class _Run:
             if attempts < 2:
                 self.inflight[self.pool.submit(job)] = (job, attempts + 1)
             elif isinstance(job, jobs.ExecuteJob):
-                fjob = self.writer.save(job, jobs.fallback(job, self.writer.cfg,
-                                                           "the grader crashed"))  # fmt: skip
+                fjob = self.writer.save(job, jobs.fallback(job, self.writer.cfg, "grader_crashed"))
                 self.inflight[self.pool.submit(fjob)] = (fjob, 1)
             else:  # the feedback crashed its worker twice: reported, not retried for ever
                 self._error((job.assignment, job.student), "a worker crashed twice on the feedback")
@@ -194,7 +200,9 @@ class _Run:
 def grade(opts: Options) -> dict:
     """Autograde every submission (of the selected assignments), write feedback, export."""
     writer = GradebookWriter(opts.config())
-    with runlock.exclusive(writer.root):
+    # what this process writes for the students (the notes of a stopped run) in the
+    # course's language, as the workers' preprocessors do
+    with runlock.exclusive(writer.root), i18n.using(feedback_language(writer.cfg)):
         try:
             return _grade(opts, writer)
         except GradebookUnavailable:
@@ -239,6 +247,8 @@ def _grade(opts: Options, writer: GradebookWriter) -> dict:
     to = opts.export_to or str(Path(cd.root) / "grades.csv")
     writer.export(to)
     rows = summary(cd, assignments)
+    for row in rows:
+        row["retried"] = sorted({s for a, s in run.retried if a == row["assignment"]})
     for a, s, tb in run.errors:
         print(f"ERROR grading {s}/{a}:\n{tb}", file=sys.stderr)
     return {
