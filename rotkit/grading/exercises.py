@@ -387,8 +387,8 @@ def answer_key(
     if not isinstance(exercise, Exercise):
         raise TypeError(f"answer_key() takes an Exercise, got {type(exercise).__name__}")
     rule = exercise.rule
-    if exercise.kind == "function" or function is not None:
-        if exercise.kind != "function" or function is None:
+    if rule.runs_spec or function is not None:
+        if not rule.runs_spec or function is None:
             raise ValueError(f"{exercise.id}: function= goes with kind 'function', and back")
     elif expected is None and not (factors is not None and rule.from_rotation is not None):
         raise ValueError(

@@ -27,6 +27,8 @@ on the kind lives in its :class:`Kind`, never in ``if kind == …`` elsewhere:
   entries within ``atol``, ±q when ``sign_free``, and a vector's wrong rows by name when
   ``options.rows`` names them; a choice: the same set of names); None for kinds whose
   mistakes the check names alone;
+- ``runs_spec``: the answer is a function, run on the inputs of the exercise's
+  :class:`~rotkit.grading.functions.FunctionSpec` (its key's ``function``);
 - ``other_variant``: whether a wrong answer may be recognised as another variant's right one
   (not for a function, which is run on inputs of its own).
 
@@ -188,6 +190,7 @@ class Kind:
     comparable: Callable[[Any], np.ndarray] | None = None
     generic: Callable[[Any], list] = field(default=_no_generic)
     known: Callable[[Any, Any, list, Options], Feedback | None] | None = None
+    runs_spec: bool = False
     other_variant: bool = True
 
     def check_options(self, options: Options, where: str) -> None:
@@ -310,6 +313,7 @@ TABLE: dict[str, Kind] = {
             lambda answer, spec: run_function(spec, answer),
             _records,
             lambda d, spec, f, o: check_function_data(spec, d),
+            runs_spec=True,
             other_variant=False,
         ),
     )
