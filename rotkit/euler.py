@@ -34,7 +34,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from rotkit._validate import as_rotation_matrix, as_vectors
+from rotkit._validate import as_vectors
 from rotkit.elementary import AXIS_NAMES, FRAMES, rotation_from_factors, successive_frames
 from rotkit.quaternions import quat_from_matrix
 
@@ -108,7 +108,7 @@ def matrix_to_euler(R, convention: str = "ZYX") -> np.ndarray:
     trip there.
     """
     axes, intrinsic = _parse(convention)
-    q = quat_from_matrix(as_rotation_matrix(R))
+    q = quat_from_matrix(R)  # checks that R is a rotation
     # The algorithm is stated for extrinsic sequences: an intrinsic one is the reversed
     # extrinsic one with reversed angles.
     i, j, k = axes[::-1] if intrinsic else axes
