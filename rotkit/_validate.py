@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from rotkit._blocks import blockwise
+from rotkit._blocks import blockwise, columns
 
 #: The course's one tolerance (absolute): what float64 hand work reaches, and what rounding
 #: to three decimals does not. Every other module imports it from here.
@@ -90,11 +90,19 @@ def as_rotation_matrix(matrix, name: str = "R", tol: float = ORTHOGONALITY_TOL) 
     return array
 
 
-def _rotation_defects(R: np.ndarray) -> np.ndarray:
-    """Rows (n, 3, 3) → (n, 2): max |RᵀR − I| and det R."""
-    gram = np.abs(np.swapaxes(R, -1, -2) @ R - np.eye(3)).max(axis=(-1, -2))
-    det = np.einsum("ni,ni->n", R[:, 0], np.cross(R[:, 1], R[:, 2]))
-    return np.stack([gram, det], axis=-1)
+def _rotation_defects(R: np.ndarray, out: np.ndarray) -> None:
+    """Rows (m, 3, 3) → ``out`` (m, 2): max |RᵀR − I| and det R."""
+    r = columns(R)  # r[i, j] is the entry (i, j) of every matrix of the block
+    # (RᵀR)_jk = column j · column k: the three norms, then the three products off the diagonal.
+    c0, c1, c2 = r[:, 0], r[:, 1], r[:, 2]
+    gram = np.empty((6, len(R)))
+    for row, (a, b) in enumerate([(c0, c0), (c1, c1), (c2, c2), (c0, c1), (c0, c2), (c1, c2)]):
+        np.einsum("in,in->n", a, b, out=gram[row])
+    gram[:3] -= 1.0
+    np.abs(gram).max(axis=0, out=out[:, 0])
+    (r11, r12, r13), (r21, r22, r23), (r31, r32, r33) = r
+    out[:, 1] = r11 * (r22 * r33 - r23 * r32) - r12 * (r21 * r33 - r23 * r31)
+    out[:, 1] += r13 * (r21 * r32 - r22 * r31)
 
 
 def as_quaternion(q, name: str = "q", unit: bool = True, tol: float = UNIT_TOL) -> np.ndarray:
@@ -105,15 +113,42 @@ def as_quaternion(q, name: str = "q", unit: bool = True, tol: float = UNIT_TOL) 
     """
     array = as_vectors(q, 4, name)
     if unit:
-        norm = np.sqrt(np.einsum("...i,...i->...", array, array))[..., None]
-        worst = float(np.abs(norm - 1.0).max(initial=0.0))
-        if worst > tol:
+        norm2 = np.einsum("...i,...i->...", array, array)
+        if not unit_norms(norm2, tol):
+            worst = float(np.abs(np.sqrt(norm2) - 1.0).max())
             raise ValueError(
                 f"{name}: expected a unit quaternion (‖q‖ = 1 within {tol:g}, eq. 11c), "
                 f"got ‖q‖ off by {worst:.3g}"
             )
-        array = array / norm
+        array = array / np.sqrt(norm2)[..., None]
     return array
+
+
+def unit_norms(norm2: np.ndarray, tol: float = UNIT_TOL) -> bool:
+    """Whether every ‖q‖ = √``norm2`` is 1 within ``tol`` (False if one is NaN).
+
+    Compared on the squares, (1 − tol)² ≤ ‖q‖² ≤ (1 + tol)²: two reductions and no square
+    root over the batch. The one criterion of :func:`as_quaternion` and of the kernels that
+    check their blocks themselves (:class:`Refused`).
+    """
+    return bool(
+        norm2.min(initial=1.0) >= (1.0 - tol) ** 2 and norm2.max(initial=1.0) <= (1.0 + tol) ** 2
+    )
+
+
+class Refused(Exception):
+    """Raised by a block kernel whose block fails the check it makes in passing.
+
+    A kernel that needs ‖q‖² anyway (to renormalise) checks it block by block instead of in
+    a pass of its own before; on a refusal its caller runs the full check over the whole
+    batch, which raises the error the user reads (the same as if it had run first).
+    """
+
+
+def require_unit_norms(norm2: np.ndarray) -> None:
+    """Raise :class:`Refused` unless :func:`unit_norms` accepts ``norm2`` (within ``UNIT_TOL``)."""
+    if not unit_norms(norm2):
+        raise Refused
 
 
 def as_transform(matrix, name: str = "T", tol: float = ORTHOGONALITY_TOL) -> np.ndarray:

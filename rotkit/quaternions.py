@@ -13,8 +13,16 @@ from __future__ import annotations
 
 import numpy as np
 
-from rotkit._blocks import blockwise
-from rotkit._validate import as_angle, as_axis, as_quaternion, as_rotation_matrix, as_vectors
+from rotkit._blocks import blockwise, columns
+from rotkit._validate import (
+    Refused,
+    as_angle,
+    as_axis,
+    as_quaternion,
+    as_rotation_matrix,
+    as_vectors,
+    require_unit_norms,
+)
 
 #: Axis returned where the angle is 0 and the axis is undefined.
 DEFAULT_AXIS = np.array([1.0, 0.0, 0.0])
@@ -75,18 +83,13 @@ def quat_multiply(q_m, q_l) -> np.ndarray:
     return blockwise(_multiply_rows, [(m, 1), (l, 1)], (4,))
 
 
-def _multiply_rows(m: np.ndarray, l: np.ndarray) -> np.ndarray:
+def _multiply_rows(m: np.ndarray, l: np.ndarray, out: np.ndarray) -> None:
     m0, m1, m2, m3 = m.T
     l0, l1, l2, l3 = l.T
-    return np.stack(
-        [
-            m0 * l0 - m1 * l1 - m2 * l2 - m3 * l3,
-            m0 * l1 + l0 * m1 + m2 * l3 - m3 * l2,
-            m0 * l2 + l0 * m2 + m3 * l1 - m1 * l3,
-            m0 * l3 + l0 * m3 + m1 * l2 - m2 * l1,
-        ],
-        axis=-1,
-    )
+    out[:, 0] = m0 * l0 - m1 * l1 - m2 * l2 - m3 * l3
+    out[:, 1] = m0 * l1 + l0 * m1 + m2 * l3 - m3 * l2
+    out[:, 2] = m0 * l2 + l0 * m2 + m3 * l1 - m1 * l3
+    out[:, 3] = m0 * l3 + l0 * m3 + m1 * l2 - m2 * l1
 
 
 def quat_conjugate(q) -> np.ndarray:
@@ -102,20 +105,35 @@ def quat_to_matrix(q) -> np.ndarray:
          [2(λ1λ2+λ0λ3), 2(λ0²+λ2²)−1, 2(λ2λ3−λ0λ1)],
          [2(λ1λ3−λ0λ2), 2(λ2λ3+λ0λ1), 2(λ0²+λ3²)−1]],  (..., 4) → (..., 3, 3).
     """
-    return blockwise(_matrix_rows, [(as_quaternion(q), 1)], (3, 3))
+    q = as_vectors(q, 4, "q")
+    try:
+        return blockwise(_matrix_rows, [(q, 1)], (3, 3))
+    except Refused:
+        as_quaternion(q)  # raises the error of the full check, over the whole batch
+        raise
 
 
-def _matrix_rows(q: np.ndarray) -> np.ndarray:
-    w, x, y, z = q.T
-    ww, xx, yy, zz = w * w, x * x, y * y, z * z
-    xy, xz, yz, wx, wy, wz = x * y, x * z, y * z, w * x, w * y, w * z
-    # 2(λ0² + λ1²) − 1 = λ0² + λ1² − λ2² − λ3² on the unit sphere (11c).
-    entries = [
-        [ww + xx - yy - zz, 2.0 * (xy - wz), 2.0 * (xz + wy)],
-        [2.0 * (xy + wz), ww - xx + yy - zz, 2.0 * (yz - wx)],
-        [2.0 * (xz - wy), 2.0 * (yz + wx), ww - xx - yy + zz],
-    ]
-    return np.stack([np.stack(row, axis=-1) for row in entries], axis=-2)
+def _matrix_rows(q: np.ndarray, out: np.ndarray) -> None:
+    # The unit check is made here, on the ‖q‖² that renormalises (no pass of its own).
+    norm2 = np.einsum("ni,ni->n", q, q)
+    require_unit_norms(norm2)
+    w, x, y, z = columns(q)
+    # 2(λ0² + λ1²) − 1 = 1 − 2(λ2² + λ3²) on the unit sphere (11c); with the factor 2/‖q‖²
+    # folded into one side of every product, the matrix is that of q/‖q‖.
+    scale = 2.0 / norm2
+    x2, y2, z2 = x * scale, y * scale, z * scale
+    xx, yy, zz, xy, xz, yz = x * x2, y * y2, z * z2, x * y2, x * z2, y * z2
+    wx, wy, wz = w * x2, w * y2, w * z2
+    R = out.reshape(-1, 9)
+    np.subtract(1.0, yy + zz, out=R[:, 0])
+    np.subtract(xy, wz, out=R[:, 1])
+    np.add(xz, wy, out=R[:, 2])
+    np.add(xy, wz, out=R[:, 3])
+    np.subtract(1.0, xx + zz, out=R[:, 4])
+    np.subtract(yz, wx, out=R[:, 5])
+    np.subtract(xz, wy, out=R[:, 6])
+    np.add(yz, wx, out=R[:, 7])
+    np.subtract(1.0, xx + yy, out=R[:, 8])
 
 
 def quat_from_matrix(R) -> np.ndarray:
@@ -127,31 +145,34 @@ def quat_from_matrix(R) -> np.ndarray:
     and the three others from the off-diagonal sums and differences divided by 4λi
     (the branches of :func:`rotkit.sym.quaternions.quat_from_matrix_branches`).
     """
-    return _canonical(blockwise(_from_matrix_rows, [(as_rotation_matrix(R), 2)], (4,)))
+    return blockwise(_from_matrix_rows, [(as_rotation_matrix(R), 2)], (4,))
 
 
-def _from_matrix_rows(R: np.ndarray) -> np.ndarray:
-    r11, r12, r13, r21, r22, r23, r31, r32, r33 = R.reshape(-1, 9).T
-    # 4λi², for i = 0..3; the largest is at least 1 (they sum to 4) and so a safe divisor.
-    squares = np.stack(
-        [1 + r11 + r22 + r33, 1 + r11 - r22 - r33, 1 - r11 + r22 - r33, 1 - r11 - r22 + r33],
-        axis=-1,
-    )
-    # Row i of each block: 4λiλ0, 4λiλ1, 4λiλ2, 4λiλ3 (its own entry i is 4λi²).
+def _from_matrix_rows(R: np.ndarray, out: np.ndarray) -> None:
+    out[:] = _canonical(_scaled_quaternions(R))
+    out /= np.sqrt(np.einsum("ni,ni->n", out, out))[:, None]
+
+
+def _scaled_quaternions(R: np.ndarray) -> np.ndarray:
+    """Rows (m, 3, 3) of rotations → (m, 4): 4λi·q for the i of largest |λi|, so ±q scaled.
+
+    A multiple of the quaternion by 4λi, of either sign and of magnitude ≥ 1 (the branch of
+    :func:`quat_from_matrix`): what a caller that normalises, or needs q only up to its
+    scale, takes.
+    """
+    (r11, r12, r13), (r21, r22, r23), (r31, r32, r33) = columns(R)
+    # Row i: 4λiλ0, 4λiλ1, 4λiλ2, 4λiλ3 (its own entry i is 4λi² = 1 ± r11 ± r22 ± r33).
+    branches = np.empty((4, 4, len(R)))
     d32, d13, d21 = r32 - r23, r13 - r31, r21 - r12
     s12, s13, s23 = r12 + r21, r13 + r31, r23 + r32
-    branches = np.stack(
-        [
-            np.stack([squares[:, 0], d32, d13, d21], axis=-1),
-            np.stack([d32, squares[:, 1], s12, s13], axis=-1),
-            np.stack([d13, s12, squares[:, 2], s23], axis=-1),
-            np.stack([d21, s13, s23, squares[:, 3]], axis=-1),
-        ],
-        axis=-2,
-    )
-    best = np.argmax(squares, axis=-1)
-    q = branches[np.arange(len(best)), best]
-    return q / np.sqrt(np.einsum("ni,ni->n", q, q))[:, None]
+    plus, minus = 1.0 + r33, 1.0 - r33
+    branches[0] = (plus + (r11 + r22), d32, d13, d21)
+    branches[1] = (d32, minus + (r11 - r22), s12, s13)
+    branches[2] = (d13, s12, minus - (r11 - r22), s23)
+    branches[3] = (d21, s13, s23, plus - (r11 + r22))
+    # The largest 4λi² is at least 1 (the four sum to 4), and so a safe divisor.
+    best = np.argmax(np.einsum("iin->in", branches), axis=0)
+    return np.take_along_axis(branches, best[None, None, :], axis=0)[0].T
 
 
 def quat_rotate(q, v) -> np.ndarray:
@@ -160,21 +181,26 @@ def quat_rotate(q, v) -> np.ndarray:
     Computed as v + 2λ0 (λ × v) + 2 λ × (λ × v), the expansion of Q v Q* for ‖q‖ = 1;
     q (..., 4) and v (..., 3) broadcast.
     """
-    return blockwise(_rotate_rows, [(as_quaternion(q), 1), (as_vectors(v, 3, "v"), 1)], (3,))
+    q = as_vectors(q, 4, "q")
+    v = as_vectors(v, 3, "v")
+    try:
+        return blockwise(_rotate_rows, [(q, 1), (v, 1)], (3,))
+    except Refused:
+        as_quaternion(q)  # raises the error of the full check, over the whole batch
+        raise
 
 
-def _rotate_rows(q: np.ndarray, v: np.ndarray) -> np.ndarray:
-    w, x, y, z = q.T
-    a, b, c = v.T
-    tx, ty, tz = 2.0 * (y * c - z * b), 2.0 * (z * a - x * c), 2.0 * (x * b - y * a)  # 2 λ × v
-    return np.stack(
-        [
-            a + w * tx + (y * tz - z * ty),
-            b + w * ty + (z * tx - x * tz),
-            c + w * tz + (x * ty - y * tx),
-        ],
-        axis=-1,
-    )
+def _rotate_rows(q: np.ndarray, v: np.ndarray, out: np.ndarray) -> None:
+    norm2 = np.einsum("ni,ni->n", q, q)
+    require_unit_norms(norm2)
+    w, x, y, z = columns(q)
+    a, b, c = columns(v)
+    # t = 2 λ × v / ‖q‖²: the factor 2/‖q‖² makes it the rotation by q/‖q‖.
+    scale = 2.0 / norm2
+    tx, ty, tz = (y * c - z * b) * scale, (z * a - x * c) * scale, (x * b - y * a) * scale
+    out[:, 0] = a + w * tx + (y * tz - z * ty)
+    out[:, 1] = b + w * ty + (z * tx - x * tz)
+    out[:, 2] = c + w * tz + (x * ty - y * tx)
 
 
 def slerp(q0, q1, t) -> np.ndarray:
