@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from rotkit._blocks import blockwise
+from rotkit._blocks import blockwise, columns
 from rotkit._validate import MIN_AXIS_NORM, as_float_array, as_quaternion, as_vectors
 from rotkit.axis_angle import axis_angle
 
@@ -31,20 +31,25 @@ SERIES_ANGLE = 1e-4
 def _exp_coefficients(theta: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """A = sin θ/θ, B = (1 − cos θ)/θ² and cos θ, exact to rounding at every θ ≥ 0, even 0.
 
-    From the half angle only (two transcendental calls): sin θ = 2 sin(θ/2) cos(θ/2),
-    1 − cos θ = 2 sin²(θ/2) (no cancellation at small θ), cos θ = 1 − 2 sin²(θ/2).
+    From the tangent of the half angle, τ = tan(θ/2), and p = cos²(θ/2) = 1/(1 + τ²):
+    sin θ = 2τp, 1 − cos θ = 2τ²p (no cancellation at small θ), cos θ = (1 − τ²)p. One
+    transcendental call, not the two of sin and cos: they are most of the time of
+    :func:`so3_exp`. No pole is met: θ/2 is never a float exactly at π/2 + kπ, and at θ = π
+    itself τ = 1.6e16, p = 4e-33 give sin θ = 1.2e-16, cos θ = −1 (as np.sin, np.cos do).
     """
+    tau = np.tan(0.5 * theta)
+    tau2 = tau * tau
+    p = 1.0 / (1.0 + tau2)
+    # Below SERIES_ANGLE the quotients are replaced by the series; the floor keeps them finite.
+    safe = np.maximum(theta, SERIES_ANGLE)
+    a = 2.0 * tau * p / safe
+    b = a * tau / safe
     small = theta < SERIES_ANGLE
-    safe = np.where(small, 1.0, theta)
-    s, c = np.sin(0.5 * theta), np.cos(0.5 * theta)
-    half = s / safe
-    a = 2.0 * c * half
-    b = 2.0 * half * half
     if small.any():
         t2 = theta[small] ** 2
         a[small] = 1.0 - t2 / 6.0 + t2 * t2 / 120.0
         b[small] = 0.5 - t2 / 24.0 + t2 * t2 / 720.0
-    return a, b, 1.0 - 2.0 * s * s
+    return a, b, (1.0 - tau2) * p
 
 
 def so3_exp(rotvec) -> np.ndarray:
@@ -59,18 +64,27 @@ def so3_exp(rotvec) -> np.ndarray:
     return blockwise(_exp_rows, [(as_vectors(rotvec, 3, "rotvec"), 1)], (3, 3))
 
 
-def _exp_rows(v: np.ndarray) -> np.ndarray:
+def _exp_rows(v: np.ndarray, out: np.ndarray) -> None:
     # [v]×² = v vᵀ − θ² I, so R = cos θ I + B v vᵀ + A [v]× entry by entry (no 3×3 products).
-    x, y, z = v.T
+    x, y, z = columns(v)
     theta = np.sqrt(x * x + y * y + z * z)
     a, b, c = _exp_coefficients(theta)
     ax, ay, az = a * x, a * y, a * z
-    bxy, bxz, byz = b * x * y, b * x * z, b * y * z
-    R = np.empty((len(x), 3, 3))
-    R[:, 0, 0], R[:, 0, 1], R[:, 0, 2] = c + b * x * x, bxy - az, bxz + ay
-    R[:, 1, 0], R[:, 1, 1], R[:, 1, 2] = bxy + az, c + b * y * y, byz - ax
-    R[:, 2, 0], R[:, 2, 1], R[:, 2, 2] = bxz - ay, byz + ax, c + b * z * z
-    return R
+    bx, by = b * x, b * y
+    bxy, bxz, byz = bx * y, bx * z, by * z
+    # The nine entries are made as contiguous rows, then written out in one transposing copy
+    # (faster than nine strided writes into the (m, 3, 3) block).
+    R = np.empty((9, len(v)))
+    np.add(c, bx * x, out=R[0])
+    np.subtract(bxy, az, out=R[1])
+    np.add(bxz, ay, out=R[2])
+    np.add(bxy, az, out=R[3])
+    np.add(c, by * y, out=R[4])
+    np.subtract(byz, ax, out=R[5])
+    np.subtract(bxz, ay, out=R[6])
+    np.add(byz, ax, out=R[7])
+    np.add(c, b * z * z, out=R[8])
+    out.reshape(-1, 9)[:] = R.T
 
 
 def so3_log(R) -> np.ndarray:
