@@ -23,8 +23,13 @@ UNIT_TOL = TOL
 MIN_AXIS_NORM = 1e-12
 
 
-def as_float_array(value, name: str) -> np.ndarray:
-    """``value`` as a float64 array, refusing what is not real-valued or not finite."""
+def as_float_array(value, name: str, *, finite: bool = True) -> np.ndarray:
+    """``value`` as a float64 array, refusing what is not real-valued or not finite.
+
+    ``finite=False`` leaves NaN and ∞ to the caller, for a kernel whose own check of the
+    batch already fails on them (the unit norm of a quaternion), so that the batch is not
+    read once more only for them.
+    """
     if isinstance(value, (str, bytes)) or value is None:
         raise TypeError(f"{name}: expected real numbers, got {type(value).__name__} {value!r:.60}")
     try:
@@ -34,7 +39,7 @@ def as_float_array(value, name: str) -> np.ndarray:
             f"{name}: expected real numbers (a number, list or array), "
             f"got {type(value).__name__} that cannot be read as float ({error})"
         ) from None
-    if not np.all(np.isfinite(array)):
+    if finite and not np.all(np.isfinite(array)):
         raise ValueError(f"{name}: expected finite numbers, got NaN or infinity in {array!r:.80}")
     return array
 
@@ -44,9 +49,9 @@ def as_angle(angle, name: str = "angle") -> np.ndarray:
     return as_float_array(angle, name)
 
 
-def as_vectors(value, size: int = 3, name: str = "vector") -> np.ndarray:
-    """An array of shape ``(..., size)``."""
-    array = as_float_array(value, name)
+def as_vectors(value, size: int = 3, name: str = "vector", *, finite: bool = True) -> np.ndarray:
+    """An array of shape ``(..., size)`` (``finite`` as in :func:`as_float_array`)."""
+    array = as_float_array(value, name, finite=finite)
     if array.ndim == 0 or array.shape[-1] != size:
         raise ValueError(f"{name}: expected shape (..., {size}), got shape {array.shape}")
     return array

@@ -105,7 +105,7 @@ def quat_to_matrix(q) -> np.ndarray:
          [2(λ1λ2+λ0λ3), 2(λ0²+λ2²)−1, 2(λ2λ3−λ0λ1)],
          [2(λ1λ3−λ0λ2), 2(λ2λ3+λ0λ1), 2(λ0²+λ3²)−1]],  (..., 4) → (..., 3, 3).
     """
-    q = as_vectors(q, 4, "q")
+    q = as_vectors(q, 4, "q", finite=False)  # NaN and ∞ fail the unit check of the blocks
     try:
         return blockwise(_matrix_rows, [(q, 1)], (3, 3))
     except Refused:
@@ -114,26 +114,29 @@ def quat_to_matrix(q) -> np.ndarray:
 
 
 def _matrix_rows(q: np.ndarray, out: np.ndarray) -> None:
-    # The unit check is made here, on the ‖q‖² that renormalises (no pass of its own).
-    norm2 = np.einsum("ni,ni->n", q, q)
-    require_unit_norms(norm2)
     w, x, y, z = columns(q)
+    # The unit check is made here, on the ‖q‖² that renormalises (no pass of its own).
+    norm2 = w * w + x * x + y * y + z * z
+    require_unit_norms(norm2)
     # 2(λ0² + λ1²) − 1 = 1 − 2(λ2² + λ3²) on the unit sphere (11c); with the factor 2/‖q‖²
     # folded into one side of every product, the matrix is that of q/‖q‖.
     scale = 2.0 / norm2
     x2, y2, z2 = x * scale, y * scale, z * scale
     xx, yy, zz, xy, xz, yz = x * x2, y * y2, z * z2, x * y2, x * z2, y * z2
     wx, wy, wz = w * x2, w * y2, w * z2
-    R = out.reshape(-1, 9)
-    np.subtract(1.0, yy + zz, out=R[:, 0])
-    np.subtract(xy, wz, out=R[:, 1])
-    np.add(xz, wy, out=R[:, 2])
-    np.add(xy, wz, out=R[:, 3])
-    np.subtract(1.0, xx + zz, out=R[:, 4])
-    np.subtract(yz, wx, out=R[:, 5])
-    np.subtract(xz, wy, out=R[:, 6])
-    np.add(yz, wx, out=R[:, 7])
-    np.subtract(1.0, xx + yy, out=R[:, 8])
+    # The nine entries are made as contiguous rows, then written out in one transposing copy
+    # (faster than nine strided writes into the (m, 3, 3) block).
+    R = np.empty((9, len(q)))
+    np.subtract(1.0, yy + zz, out=R[0])
+    np.subtract(xy, wz, out=R[1])
+    np.add(xz, wy, out=R[2])
+    np.add(xy, wz, out=R[3])
+    np.subtract(1.0, xx + zz, out=R[4])
+    np.subtract(yz, wx, out=R[5])
+    np.subtract(xz, wy, out=R[6])
+    np.add(yz, wx, out=R[7])
+    np.subtract(1.0, xx + yy, out=R[8])
+    out.reshape(-1, 9)[:] = R.T
 
 
 def quat_from_matrix(R) -> np.ndarray:
@@ -181,7 +184,7 @@ def quat_rotate(q, v) -> np.ndarray:
     Computed as v + 2λ0 (λ × v) + 2 λ × (λ × v), the expansion of Q v Q* for ‖q‖ = 1;
     q (..., 4) and v (..., 3) broadcast.
     """
-    q = as_vectors(q, 4, "q")
+    q = as_vectors(q, 4, "q", finite=False)  # NaN and ∞ fail the unit check of the blocks
     v = as_vectors(v, 3, "v")
     try:
         return blockwise(_rotate_rows, [(q, 1), (v, 1)], (3,))
