@@ -22,6 +22,7 @@ import numpy as np
 from rotkit._blocks import blockwise, columns
 from rotkit._validate import MIN_AXIS_NORM, as_float_array, as_quaternion, as_vectors
 from rotkit.axis_angle import axis_angle
+from rotkit.quaternions import _matrix_rows
 
 #: Below this angle, sin θ/θ and (1 − cos θ)/θ² are taken from their Taylor series
 #: (the first omitted term, θ⁶/5040, is below 1e-28 there).
@@ -120,21 +121,40 @@ def vee(W) -> np.ndarray:
 def project_to_so3(M) -> np.ndarray:
     """The rotation nearest to M (Frobenius norm), (..., 3, 3) → (..., 3, 3) (beyond the slides).
 
-    With the SVD M = U S Vᵀ, R = U diag(1, 1, d) Vᵀ where d = det(U Vᵀ) = ±1: for det M > 0
-    this is the orthogonal polar factor M (MᵀM)^(−1/2); for det M < 0 (a reflection) the
-    direction of the smallest singular value is flipped, which makes det R = +1. Idempotent,
-    and the identity (to rounding) on rotations. Used to re-orthonormalise a matrix that has
-    drifted off SO(3), e.g. after explicit Euler steps. Any finite 3×3 is accepted; for a
-    matrix of rank < 2 the nearest rotation is not unique and one of them is returned.
+    The rotation R maximising tr(Rᵀ M): with the SVD M = U S Vᵀ, R = U diag(1, 1, d) Vᵀ where
+    d = det(U Vᵀ) = ±1: for det M > 0 this is the orthogonal polar factor M (MᵀM)^(−1/2); for
+    det M < 0 (a reflection) the direction of the smallest singular value is flipped, which
+    makes det R = +1. Idempotent, and the identity (to rounding) on rotations. Used to
+    re-orthonormalise a matrix that has drifted off SO(3), e.g. after explicit Euler steps.
+    Any finite 3×3 is accepted; for a matrix of rank < 2 the nearest rotation is not unique
+    and one of them is returned.
+
+    Computed without the SVD (Horn 1987, Bar-Itzhack 2000): for R = R(q), tr(Rᵀ M) = qᵀ K q
+    with the symmetric 4×4 K = [[tr M, kᵀ], [k, M + Mᵀ − tr M I]],
+    k = (m32 − m23, m13 − m31, m21 − m12); its eigenvector of largest eigenvalue is the
+    quaternion of R. A 4×4 symmetric eigenproblem costs a quarter of a 3×3 SVD, and the
+    rotation comes out with det +1 by construction (no sign to correct).
     """
     M = as_float_array(M, "M")
     if M.ndim < 2 or M.shape[-2:] != (3, 3):
         raise ValueError(f"M: expected a matrix of shape (..., 3, 3), got shape {M.shape}")
-    U, _, Vt = np.linalg.svd(M)
-    d = np.sign(np.linalg.det(U @ Vt))
-    d = np.where(d == 0.0, 1.0, d)
-    U = np.concatenate([U[..., :2], U[..., 2:] * d[..., None, None]], axis=-1)
-    return U @ Vt
+    return blockwise(_project_rows, [(M, 2)], (3, 3))
+
+
+def _project_rows(M: np.ndarray, out: np.ndarray) -> None:
+    # The nearest rotation of c·M (c > 0) is that of M: scaled to entries of order 1 first,
+    # so that K neither overflows nor underflows whatever the size of M.
+    scale = np.abs(M).max(axis=(1, 2))
+    M = M / np.where(scale > 0.0, scale, 1.0)[:, None, None]
+    (m11, m12, m13), (m21, m22, m23), (m31, m32, m33) = columns(M)
+    trace = m11 + m22 + m33
+    K = np.empty((len(M), 4, 4))
+    K[:, 0, 0] = trace
+    K[:, 1, 1], K[:, 2, 2], K[:, 3, 3] = 2.0 * m11 - trace, 2.0 * m22 - trace, 2.0 * m33 - trace
+    K[:, 1, 0], K[:, 2, 0], K[:, 3, 0] = m32 - m23, m13 - m31, m21 - m12
+    K[:, 2, 1], K[:, 3, 1], K[:, 3, 2] = m12 + m21, m13 + m31, m23 + m32
+    _, vectors = np.linalg.eigh(K, UPLO="L")  # eigenvalues ascending: the last is the largest
+    _matrix_rows(vectors[:, :, -1], out)
 
 
 def quat_normalize(q) -> np.ndarray:

@@ -136,3 +136,34 @@ def test_quat_normalize():
 def test_refusals(call, error, words):
     with pytest.raises(error, match=words):
         call()
+
+
+def svd_projection(M):
+    """The SVD formula of the docstring, U diag(1, 1, det(U Vᵀ)) Vᵀ: the oracle."""
+    U, _, Vt = np.linalg.svd(M)
+    d = np.sign(np.linalg.det(U @ Vt))
+    U = np.concatenate([U[..., :2], U[..., 2:] * d[..., None, None]], axis=-1)
+    return U @ Vt
+
+
+def test_project_to_so3_is_the_svd_projection():
+    """Horn's eigenvector method gives the SVD's rotation wherever the nearest one is unique
+    (rank ≥ 2): drifted rotations, any matrix of either determinant sign, rank 2, any scale."""
+    rng = np.random.default_rng(11)
+    n = 3000
+    R = so3_exp(rng.normal(size=(n, 3)) * 2)
+    cases = [
+        R + 1e-3 * rng.normal(size=(n, 3, 3)),  # drifted
+        rng.normal(size=(n, 3, 3)),  # anything, half of them with det < 0
+        R @ np.diag([2.0, 1.0, -0.5]) @ so3_exp(rng.normal(size=(n, 3))),  # reflections
+        R @ np.diag([2.0, 0.5, 0.0]) @ so3_exp(rng.normal(size=(n, 3))),  # rank 2
+    ]
+    for M in cases:
+        expected = svd_projection(M)
+        # ill-conditioned only where the two smallest singular values nearly tie (for det < 0)
+        assert np.quantile(np.abs(project_to_so3(M) - expected).max(axis=(1, 2)), 0.99) < 1e-12
+        assert np.abs(project_to_so3(M) - expected).max() < 1e-6
+    M = cases[0]
+    for factor in (1e-300, 1e300):
+        assert np.abs(project_to_so3(factor * M) - project_to_so3(M)).max() < 1e-14
+    assert is_rotation(project_to_so3(np.zeros((3, 3))))
