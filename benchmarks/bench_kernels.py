@@ -4,7 +4,7 @@ Batches of N = 1,000,000 (set BENCH_N to change). Each operation starts from pla
 and ends with plain arrays on both sides, so SciPy's conversions are counted as a user
 would pay them; quaternions are scalar first for rotkit, converted at the edge for SciPy.
 Ratio = SciPy's time / rotkit's time (above 1: rotkit is faster).
-Targets: quaternion composition ≥ 5×; none of the others below 0.5×.
+Targets: quaternion composition ≥ 5×; every other kernel at least as fast as SciPy (≥ 1×).
 """
 
 import os
@@ -57,79 +57,79 @@ def cases():
             "quaternion → matrix",
             lambda: rotkit.quat_to_matrix(qa),
             lambda: Rotation.from_quat(sa).as_matrix(),
-            0.5,
+            1.0,
         ),
         (
             "matrix → quaternion",
             lambda: rotkit.quat_from_matrix(R),
             lambda: Rotation.from_matrix(R).as_quat(),
-            0.5,
+            1.0,
         ),
         (
             "rotate vectors (quaternion)",
             lambda: rotkit.quat_rotate(qa, v),
             lambda: ra.apply(v),
-            0.5,
+            1.0,
         ),
         (
             "rotate vectors (matrix)",
             lambda: np.einsum("nij,nj->ni", R, v),
             lambda: ra.apply(v),
-            0.5,
+            1.0,
         ),
         (
             "axis_angle",
             lambda: rotkit.axis_angle(R),
             lambda: Rotation.from_matrix(R).as_rotvec(),
-            0.5,
+            1.0,
         ),
         (
             "euler ZYX → matrix",
             lambda: rotkit.euler_to_matrix(e, "ZYX"),
             lambda: Rotation.from_euler("ZYX", e).as_matrix(),
-            0.5,
+            1.0,
         ),
         (
             "matrix → euler ZYX",
             lambda: rotkit.matrix_to_euler(R, "ZYX"),
             lambda: Rotation.from_matrix(R).as_euler("ZYX"),
-            0.5,
+            1.0,
         ),
         (
             "so3_exp (rotvec → matrix)",
             lambda: rotkit.so3_exp(rv),
             lambda: Rotation.from_rotvec(rv).as_matrix(),
-            0.5,
+            1.0,
         ),
         (
             "so3_log (matrix → rotvec)",
             lambda: rotkit.so3_log(R),
             lambda: Rotation.from_matrix(R).as_rotvec(),
-            0.5,
+            1.0,
         ),
         (
             "project_to_so3 (SciPy: from_matrix)",
             lambda: rotkit.project_to_so3(M),
             lambda: Rotation.from_matrix(M).as_matrix(),
-            0.5,
+            1.0,
         ),
         (
             "quat_derivative (SciPy: ω ⊗ q)",
             lambda: rotkit.quat_derivative(qa, v),
             lambda: pure_times(v, sa),
-            0.5,
+            1.0,
         ),
         (
             "exact step, quaternion",
             lambda: rotkit.integrate_step(qa, v, 0.01, "exact"),
             lambda: (Rotation.from_rotvec(0.01 * v) * Rotation.from_quat(sa)).as_quat(),
-            0.5,
+            1.0,
         ),
         (
             "exact step, matrix",
             lambda: rotkit.integrate_step(R, v, 0.01, "exact"),
             lambda: (Rotation.from_rotvec(0.01 * v) * Rotation.from_matrix(R)).as_matrix(),
-            0.5,
+            1.0,
         ),
     ]
 
