@@ -157,12 +157,9 @@ def _from_matrix_rows(R: np.ndarray, out: np.ndarray) -> None:
 
 
 def _scaled_quaternions(R: np.ndarray) -> np.ndarray:
-    """Rows (m, 3, 3) of rotations → (m, 4): 4λi·q for the i of largest |λi|, so ±q scaled.
-
-    A multiple of the quaternion by 4λi, of either sign and of magnitude ≥ 1 (the branch of
-    :func:`quat_from_matrix`): what a caller that normalises, or needs q only up to its
-    scale, takes.
-    """
+    """Rows (m, 3, 3) of rotations → (m, 4): 4λi·q for the i of largest |λi| (the branch of
+    :func:`quat_from_matrix`), a multiple of the quaternion of either sign, still to be
+    normalised."""
     (r11, r12, r13), (r21, r22, r23), (r31, r32, r33) = columns(R)
     # Row i: 4λiλ0, 4λiλ1, 4λiλ2, 4λiλ3 (its own entry i is 4λi² = 1 ± r11 ± r22 ± r33).
     branches = np.empty((4, 4, len(R)))

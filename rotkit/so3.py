@@ -132,8 +132,9 @@ def project_to_so3(M) -> np.ndarray:
     Computed without the SVD (Horn 1987, Bar-Itzhack 2000): for R = R(q), tr(Rᵀ M) = qᵀ K q
     with the symmetric 4×4 K = [[tr M, kᵀ], [k, M + Mᵀ − tr M I]],
     k = (m32 − m23, m13 − m31, m21 − m12); its eigenvector of largest eigenvalue is the
-    quaternion of R. A 4×4 symmetric eigenproblem costs a quarter of a 3×3 SVD, and the
-    rotation comes out with det +1 by construction (no sign to correct).
+    quaternion of R. The rotation comes out with det +1 by construction (no determinant to
+    compute and correct), and LAPACK's 4×4 symmetric eigensolver is faster than its 3×3 SVD
+    (2.7 s against 3.7 s per million, benchmarks/bench_kernels.py).
     """
     M = as_float_array(M, "M")
     if M.ndim < 2 or M.shape[-2:] != (3, 3):
