@@ -8,13 +8,8 @@ why, where the PostgreSQL server binaries or psycopg2 are not installed.
 
 from __future__ import annotations
 
-import glob
-import os
 import pwd
-import shutil
-import subprocess
 import sys
-import tempfile
 import time
 from pathlib import Path
 
@@ -22,81 +17,27 @@ import pytest
 
 sys.path.insert(0, str(Path(__file__).parent / "fixtures" / "classroom"))
 import classroom_helpers as h  # noqa: E402
+import postgres_server as pg  # noqa: E402
 
 from rotkit.classroom import pipeline  # noqa: E402
 
 
-def _pg_bin():
-    found = sorted(glob.glob("/usr/lib/postgresql/*/bin/initdb"))
-    if found:
-        return Path(found[-1]).parent
-    initdb = shutil.which("initdb")
-    return Path(initdb).parent if initdb else None
-
-
-def _run_as(user, cmd, **kw):
-    if os.geteuid() == 0:
-        cmd = ["runuser", "-u", user, "--", *cmd]
-    return subprocess.run(cmd, check=True, capture_output=True, text=True, **kw)
-
-
-class _Server:
-    def __init__(self, bindir, user, data, sock, log):
-        self.bindir, self.user, self.data, self.sock, self.log = bindir, user, data, sock, log
-        self.url = f"postgresql+psycopg2://postgres@/gradebook?host={sock}"
-
-    def _ctl(self, *args):
-        return _run_as(self.user, [str(self.bindir / "pg_ctl"), "-D", str(self.data), *args])
-
-    def start(self):
-        self._ctl("-w", "-l", str(self.log), "-o",
-                  f"-c listen_addresses='' -c unix_socket_directories={self.sock} -c fsync=off",
-                  "start")  # fmt: skip
-        for _ in range(50):
-            ok = subprocess.run(
-                [str(self.bindir / "pg_isready"), "-h", str(self.sock)], capture_output=True
-            )
-            if ok.returncode == 0:
-                break
-            time.sleep(0.2)
-
-    def stop(self):
-        subprocess.run(
-            ["runuser", "-u", self.user, "--"] * (os.geteuid() == 0)
-            + [str(self.bindir / "pg_ctl"), "-D", str(self.data), "-m", "immediate", "stop"],
-            capture_output=True,
-        )
-
-
 @pytest.fixture(scope="module")
 def postgres_server():
-    bindir = _pg_bin()
+    bindir = pg.pg_bin()
     if bindir is None:
         pytest.skip("PostgreSQL server not installed (apt-get install postgresql)")
     pytest.importorskip("psycopg2", reason="psycopg2-binary not installed")
-    user = "postgres" if os.geteuid() == 0 else pwd.getpwuid(os.getuid()).pw_name
+    user = pg.server_user()
     try:
         pwd.getpwnam(user)
     except KeyError:
         pytest.skip(f"no user {user!r} to run the PostgreSQL server as")
-    base = Path(tempfile.mkdtemp(prefix="rotkit-pg-"))
-    data, sock = base / "data", base / "sock"
-    sock.mkdir()
-    if os.geteuid() == 0:
-        shutil.chown(base, user)
-        shutil.chown(sock, user)
-    os.chmod(base, 0o700)
-    os.chmod(sock, 0o700)
-    _run_as(user, [str(bindir / "initdb"), "-D", str(data), "--auth=trust", "-U", "postgres",
-                   "--no-sync"])  # fmt: skip
-    server = _Server(bindir, user, data, sock, base / "log")
-    server.start()
+    server = pg.start_server(bindir, user)
     try:
-        _run_as(user, [str(bindir / "createdb"), "-h", str(sock), "-U", "postgres", "gradebook"])
         yield server
     finally:
-        server.stop()
-        shutil.rmtree(base, ignore_errors=True)
+        server.remove()
 
 
 @pytest.fixture(scope="module")
