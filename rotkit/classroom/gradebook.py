@@ -4,11 +4,25 @@ SQLite takes one writer, so the main process does every gradebook step and the w
 none: :meth:`GradebookWriter.prepare` (student, submission, the trusted manifests, the
 sanitized notebooks) before a submission runs, :meth:`GradebookWriter.save` (the scores,
 the autograded notebook, nbgrader's ``GetGrades`` for the feedback) after, and
-:meth:`GradebookWriter.export` (nbgrader's CSV export).
+:meth:`GradebookWriter.export` (nbgrader's CSV export, its bytes, in one query).
+
+At class size (issue 19 §2) two things of nbgrader's make a submission cost more than it
+must, and the writer goes around both:
+
+- every ``Gradebook(url)``, and nbgrader's preprocessors open one each (about twelve per
+  submission of three notebooks), makes a new SQLAlchemy engine: a new connection (on
+  PostgreSQL a new server process), the tables inspected again, and every query compiled
+  again, its compiled cache being the engine's. :func:`shared_engines` gives them one
+  engine per database for the writer's life;
+- nbgrader's scores (``SubmittedAssignment.score``, ``late_submission_penalty``, …) are
+  subqueries on foreign keys that nbgrader does not index, so each reads the whole grade
+  table: the cost per submission grew with the class. :func:`ensure_indexes` adds the four
+  missing indexes (``CREATE INDEX IF NOT EXISTS``; nbgrader's schema is otherwise untouched).
 """
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import shutil
@@ -18,7 +32,6 @@ from pathlib import Path
 import nbformat
 from nbformat.v4 import new_notebook
 from nbgrader.api import MissingEntry
-from nbgrader.plugins import CsvExportPlugin
 from nbgrader.preprocessors import GetGrades
 
 from . import course, submissions
@@ -31,6 +44,70 @@ SECRET = "submission_secret.txt"
 
 # nbgrader's update_or_create_submission trips a harmless SQLAlchemy autoflush warning
 warnings.filterwarnings("ignore", message=".*not in session.*")
+
+
+#: The indexes nbgrader's score subqueries need: (name, table, columns).
+INDEXES = (
+    ("ix_rotkit_grade_notebook_id", "grade", ("notebook_id",)),
+    ("ix_rotkit_comment_notebook_id", "comment", ("notebook_id",)),
+    ("ix_rotkit_submitted_notebook_assignment_id", "submitted_notebook", ("assignment_id",)),
+    ("ix_rotkit_submitted_assignment_student_id", "submitted_assignment", ("student_id",)),
+)
+
+
+def ensure_indexes(db_url: str) -> bool:
+    """Create the :data:`INDEXES` the gradebook at ``db_url`` lacks; False (and nothing
+    done) when it has no nbgrader tables yet."""
+    from sqlalchemy import create_engine, inspect, text
+
+    if db_url.startswith("sqlite:///") and not Path(db_url[len("sqlite:///") :]).exists():
+        return False  # (connecting would create an empty file)
+    engine = create_engine(db_url)
+    try:
+        if "grade" not in inspect(engine).get_table_names():
+            return False
+        with engine.begin() as con:
+            for name, table, columns in INDEXES:
+                # plain DDL: an Index object would join nbgrader's own metadata
+                con.execute(text(f"CREATE INDEX IF NOT EXISTS {name} ON {table} "
+                                 f"({', '.join(columns)})"))  # fmt: skip
+    finally:
+        engine.dispose()
+    return True
+
+
+@contextlib.contextmanager
+def shared_engines(engines: dict):
+    """While inside, every ``nbgrader.api.Gradebook`` of this process takes its engine from
+    ``engines`` (one per URL, made on first use) instead of making a new one, and closing
+    it leaves the engine's pool and compiled queries for the next. ``engines`` outlives the
+    block: :func:`dispose` them when done."""
+    import nbgrader.api as nbapi
+    from sqlalchemy import create_engine
+
+    def shared(url, **kwargs):
+        key = (str(url), tuple(sorted(kwargs.items())))
+        engine = engines.get(key)
+        if engine is None:
+            engine = engines[key] = create_engine(url, **kwargs)
+            engine.dispose = lambda *args, **kw: None  # Gradebook.close disposes its engine
+        return engine
+
+    before = nbapi.create_engine
+    nbapi.create_engine = shared
+    try:
+        yield
+    finally:
+        nbapi.create_engine = before
+
+
+def dispose(engines: dict) -> None:
+    """Close the connections of engines made by :func:`shared_engines`."""
+    from sqlalchemy.engine import Engine
+
+    for engine in engines.values():
+        Engine.dispose(engine)
+    engines.clear()
 
 
 class GradebookUnavailable(SystemExit):
@@ -67,6 +144,19 @@ class GradebookWriter:
         self.cd = course.coursedir(cfg)
         self.root = Path(self.cd.root)
         self.steps = GradingSteps(config=cfg)
+        self._engines = {}  # shared_engines: one per database for this writer's life
+        self._indexed = False
+
+    @contextlib.contextmanager
+    def _gradebook(self):
+        with shared_engines(self._engines), course.gradebook(self.cd) as gb:
+            if not self._indexed:
+                self._indexed = ensure_indexes(self.cd.db_url)
+            yield gb
+
+    def close(self) -> None:
+        """Close the writer's connections to the gradebook."""
+        dispose(self._engines)
 
     def unavailable(self, exc: BaseException, where: str) -> GradebookUnavailable:
         """The error that stops the run when the gradebook is unreachable."""
@@ -96,7 +186,7 @@ class GradebookWriter:
     def _manifests(self, a, s, timestamp) -> dict:
         """Create the student and the submission; per notebook, the exercises each graded
         test cell checks, read from the instructor's source."""
-        with course.gradebook(self.cd) as gb:
+        with self._gradebook() as gb:
             gb.update_or_create_student(s)
             if timestamp:
                 gb.update_or_create_submission(a, s, timestamp=timestamp)
@@ -114,6 +204,11 @@ class GradebookWriter:
         return manifests
 
     def prepare(self, a, s) -> ExecuteJob:
+        """Student, submission and the sanitized notebooks of ``s``'s ``a``, to execute."""
+        with shared_engines(self._engines):
+            return self._prepare(a, s)
+
+    def _prepare(self, a, s) -> ExecuteJob:
         cd = self.cd
         sub = submissions.submission_dir(cd, s, a)
         dest = submissions.autograded_dir(cd, s, a)
@@ -154,7 +249,7 @@ class GradebookWriter:
 
     def _zero_missing_cells(self, a, s, name):
         """An autograded cell absent from the notebook still gets its zero."""
-        with course.gradebook(self.cd) as gb:
+        with self._gradebook() as gb:
             snb = gb.find_submission_notebook(name, a, s)
             for grade in snb.grades:
                 if grade.auto_score is None and grade.cell.cell_type == "code":
@@ -166,6 +261,12 @@ class GradebookWriter:
             gb.db.commit()
 
     def save(self, job: ExecuteJob, results) -> FeedbackJob:
+        """The scores and the autograded notebooks of an executed submission; its feedback
+        job (nbgrader's ``GetGrades`` annotations) for a worker."""
+        with shared_engines(self._engines):
+            return self._save(job, results)
+
+    def _save(self, job: ExecuteJob, results) -> FeedbackJob:
         a, s = job.assignment, job.student
         dest = submissions.autograded_dir(self.cd, s, a)
         fb = []
@@ -226,6 +327,50 @@ class GradebookWriter:
         )
 
     def export(self, to: str) -> str:
-        with course.gradebook(self.cd) as gb:
-            CsvExportPlugin(to=to).export(gb)
+        """``grades.csv``: nbgrader's ``CsvExportPlugin`` file, byte for byte, read in one
+        query per table instead of three per student and assignment."""
+        with self._gradebook() as gb:
+            export_csv(gb, to)
         return to
+
+
+#: The columns of nbgrader's CSV export, in its order.
+CSV_KEYS = ("assignment", "duedate", "timestamp", "student_id", "last_name", "first_name",
+            "email", "raw_score", "late_submission_penalty", "score", "max_score")  # fmt: skip
+
+
+def export_csv(gb, to: str) -> None:
+    """What ``CsvExportPlugin(to=to).export(gb)`` writes (every assignment × every student,
+    in nbgrader's order, a row of zeros without a submission), from the submissions' scores
+    read at once."""
+    from nbgrader.api import SubmittedAssignment as Sub
+
+    found = {
+        (a, s): (ts, score, penalty)
+        for a, s, ts, score, penalty in gb.db.query(
+            Sub.assignment_id, Sub.student_id, Sub.timestamp, Sub.score,
+            Sub.late_submission_penalty,
+        )
+    }  # fmt: skip
+    students = gb.students
+    fmt = ",".join("{" + k + "}" for k in CSV_KEYS) + "\n"
+    with open(to, "w") as fh:
+        fh.write(",".join(CSV_KEYS) + "\n")
+        for assignment in gb.assignments:
+            max_score = assignment.max_score
+            for student in students:
+                row = {
+                    "assignment": assignment.name, "duedate": assignment.duedate,
+                    "student_id": student.id, "last_name": student.last_name,
+                    "first_name": student.first_name, "email": student.email,
+                    "max_score": max_score,
+                }  # fmt: skip
+                sub = found.get((assignment.id, student.id))
+                if sub is None:
+                    row.update(timestamp="", raw_score=0.0, late_submission_penalty=0.0,
+                               score=0.0)  # fmt: skip
+                else:
+                    ts, score, penalty = sub
+                    row.update(timestamp=ts, raw_score=score, late_submission_penalty=penalty,
+                               score=max(0.0, score - penalty))  # fmt: skip
+                fh.write(fmt.format(**{k: "" if v is None else str(v) for k, v in row.items()}))
