@@ -306,24 +306,17 @@ class Grade:
 
 
 def read_grades(cfg, assignment: str) -> dict[str, Grade]:
-    """Per student, the assignment's score in the gradebook (nbgrader's ``Gradebook`` API)."""
-    from nbgrader.api import MissingEntry
+    """Per student, the assignment's score in the gradebook (nbgrader's scores, the whole
+    class read at once by :func:`rotkit.classroom.records.read`)."""
+    from . import course, records
 
-    from . import course
-
-    out = {}
-    with course.gradebook(course.coursedir(cfg)) as gb:
-        try:
-            submissions = gb.assignment_submissions(assignment)
-        except MissingEntry:  # never graded in this gradebook: no grades yet
-            return out
-        for sub in submissions:
-            out[sub.student_id] = Grade(
-                float(sub.score),
-                float(sub.max_score),
-                {nb.name: (float(nb.score), float(nb.max_score)) for nb in sub.notebooks},
-            )
-    return out
+    found = records.read(course.coursedir(cfg), assignment, grades=False, states=False)
+    if found is None:  # never graded in this gradebook: no grades yet
+        return {}
+    return {
+        sub.student: Grade(sub.score, sub.max_score, dict(sub.notebooks))
+        for sub in found.submissions
+    }
 
 
 def feedback_comment(assignment: str, g: Grade) -> str:

@@ -1,15 +1,13 @@
-"""What the instructor sees: progress lines while grading, the summary table at the end."""
+"""What the instructor sees: progress lines while grading, the summary table at the end
+(read from the grading records by :mod:`rotkit.classroom.records`, as ``make report`` is)."""
 
 from __future__ import annotations
 
-import json
 import statistics
 import sys
 import time
 
-from nbgrader.api import MissingEntry
-
-from . import course, submissions
+from .records import read as read_records
 
 
 class Progress:
@@ -46,42 +44,40 @@ def _failed(state: dict) -> bool:
 
 def summary(cd, assignments) -> list[dict]:
     """Per assignment: students, mean, median, max, and the submissions that could not be
-    run to the end (read from the gradebook and the grading records)."""
+    run to the end (the gradebook's scores and the grading records, through
+    :func:`rotkit.classroom.records.read`)."""
     rows = []
-    with course.gradebook(cd) as gb:
-        for a in assignments:
-            try:
-                assignment = gb.find_assignment(a)
-            except MissingEntry:
+    for a in assignments:
+        records = read_records(cd, a, grades=False)
+        if records is None:
+            continue
+        scores, problems, copied, identity = [], [], [], []
+        for sub in records.submissions:
+            scores.append(sub.final)
+            state = sub.state
+            if state is None:
                 continue
-            scores, problems, copied, identity = [], [], [], []
-            for sub in assignment.submissions:
-                scores.append(max(0.0, sub.score - (sub.late_submission_penalty or 0)))
-                path = submissions.autograded_dir(cd, sub.student.id, a) / submissions.STATE
-                state = json.loads(path.read_text()) if path.exists() else None
-                if state is None:
-                    continue
-                if _failed(state):
-                    problems.append(sub.student.id)
-                notebooks = state["notebooks"].values()
-                if any("other_variant" in n.get("codes", {}).values() for n in notebooks):
-                    copied.append(sub.student.id)
-                identity += [
-                    f"{sub.student.id}: {note}" for n in notebooks for note in n.get("identity", [])
-                ]
-            rows.append(
-                {
-                    "assignment": a,
-                    "students": len(scores),
-                    "max_score": assignment.max_score,
-                    "mean": statistics.fmean(scores) if scores else 0.0,
-                    "median": statistics.median(scores) if scores else 0.0,
-                    "failures": len(problems),
-                    "failed": sorted(problems),
-                    "other_variant": sorted(copied),
-                    "identity": sorted(set(identity)),
-                }
-            )
+            if _failed(state):
+                problems.append(sub.student)
+            notebooks = state["notebooks"].values()
+            if any("other_variant" in n.get("codes", {}).values() for n in notebooks):
+                copied.append(sub.student)
+            identity += [
+                f"{sub.student}: {note}" for n in notebooks for note in n.get("identity", [])
+            ]
+        rows.append(
+            {
+                "assignment": a,
+                "students": len(scores),
+                "max_score": records.max_score,
+                "mean": statistics.fmean(scores) if scores else 0.0,
+                "median": statistics.median(scores) if scores else 0.0,
+                "failures": len(problems),
+                "failed": sorted(problems),
+                "other_variant": sorted(copied),
+                "identity": sorted(set(identity)),
+            }
+        )
     return rows
 
 

@@ -4,7 +4,8 @@
 (the score of every graded cell of every submission) and the verdicts the grader recorded
 (``metadata.rotkit.verdicts`` of each graded cell of the autograded notebook, each with its
 ``code`` beside its message; the grading record ``.rotkit-grading.json`` when a notebook is
-missing), and writes
+missing), through :mod:`rotkit.classroom.records` (the whole class in a few queries), and
+writes
 
 - ``reports/<assignment>.html``, self-contained: per exercise the points distribution, the
   shares of full, zero and blank answers, the count and share of each diagnosis code with a
@@ -25,18 +26,16 @@ import base64
 import csv
 import html
 import io
-import json
 import statistics
 from collections import Counter
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import nbformat
-from nbgrader.api import MissingEntry
-
 from rotkit.grading.feedback import CODES
 
 from . import course, submissions
+from .records import read as read_records
+from .records import recorded_verdicts
 
 #: Codes the grader itself gives beside the checks' :data:`CODES`.
 GRADER_CODES = {
@@ -152,24 +151,6 @@ def _catalog_order(assignment: str) -> list[str]:
         return []
 
 
-def _verdicts_of(path: Path) -> dict[str, tuple[int, list[dict]]]:
-    """grade id -> (the cell's index, the verdicts recorded in it), for an autograded
-    notebook's graded cells, in the notebook's order."""
-    if not path.exists():
-        return {}
-    try:
-        nb = nbformat.read(str(path), as_version=4)
-    except Exception:  # noqa: BLE001 - the grader wrote it; a damaged file reads as none
-        return {}
-    found = {}
-    for index, cell in enumerate(nb.cells):
-        gid = cell.get("metadata", {}).get("nbgrader", {}).get("grade_id")
-        verdicts = cell.get("metadata", {}).get("rotkit", {}).get("verdicts")
-        if gid and isinstance(verdicts, list):
-            found[gid] = (index, [v for v in verdicts if isinstance(v, dict) and "exercise" in v])
-    return found
-
-
 def _split(cell_max, cell_score, verdicts):
     """Per exercise of one graded cell: (points, max). The cell's points are split by the
     catalog's points of its exercises (evenly when unknown); the cell scores only when every
@@ -192,74 +173,62 @@ def _split(cell_max, cell_score, verdicts):
 
 def collect(cd, assignment: str) -> Report | None:
     """The report's data for one assignment (``None`` if the gradebook does not know it)."""
+    records = read_records(cd, assignment)
+    if records is None:
+        return None
     results: dict[tuple[str, str], Result] = {}
     scores, stopped, first_seen = {}, {}, []
-    with course.gradebook(cd) as gb:
-        try:
-            a = gb.find_assignment(assignment)
-        except MissingEntry:
-            return None
-        max_score = float(a.max_score)
-        notebooks = sorted(nb.name for nb in a.notebooks)
-        subs = sorted(a.submissions, key=lambda s: s.student.id)
-        for sub in subs:
-            s = sub.student.id
-            scores[s] = max(0.0, float(sub.score) - float(sub.late_submission_penalty or 0))
-            folder = submissions.autograded_dir(cd, s, assignment)
-            state_path = folder / submissions.STATE
-            state = json.loads(state_path.read_text()) if state_path.exists() else {}
-            for name in notebooks:
-                nstate = state.get("notebooks", {}).get(name, {})
-                aborted = nstate.get("aborted") or None
-                if aborted:
-                    stopped[s] = f"{name}: {aborted.get('reason', 'stopped')}"
-                recorded = _verdicts_of(folder / f"{name}.ipynb")
-                codes = nstate.get("codes", {})
-                try:
-                    snb = gb.find_submission_notebook(name, assignment, s)
-                except MissingEntry:
+    notebooks = records.notebooks
+    for sub in records.submissions:
+        s = sub.student
+        scores[s] = sub.final
+        folder = submissions.autograded_dir(cd, s, assignment)
+        state = sub.state or {}
+        for name in notebooks:
+            nstate = state.get("notebooks", {}).get(name, {})
+            aborted = nstate.get("aborted") or None
+            if aborted:
+                stopped[s] = f"{name}: {aborted.get('reason', 'stopped')}"
+            if name not in sub.grades:
+                continue  # no such notebook in the gradebook's submission
+            recorded = recorded_verdicts(folder / f"{name}.ipynb")
+            codes = nstate.get("codes", {})
+            where = {gid: i for i, gid in enumerate(recorded)}  # the notebook's order
+            for g in sorted(sub.grades[name], key=lambda g: (where.get(g.name, 1 << 30), g.name)):
+                cell_max, cell_score = g.max_score, g.score
+                index, verdicts = recorded.get(g.name, (-1, None))
+                if not verdicts and not recorded and codes:
+                    continue  # no readable autograded notebook: the record's codes, below
+                if not verdicts:
+                    cell = g.name if len(notebooks) == 1 else f"{name}/{g.name}"
+                    results[(s, cell)] = Result(s, cell, cell_score, cell_max, "manual")
+                    first_seen.append(cell)
                     continue
-                where = {gid: i for i, gid in enumerate(recorded)}  # the notebook's order
-                for g in sorted(snb.grades, key=lambda g: (where.get(g.name, len(where)), g.name)):
-                    cell_max = float(g.max_score or 0)
-                    cell_score = float(g.score or 0)
-                    index, verdicts = recorded.get(g.name, (-1, None))
-                    if not verdicts and not recorded and codes:
-                        continue  # no readable autograded notebook: the record's codes, below
-                    if not verdicts:
-                        cell = g.name if len(notebooks) == 1 else f"{name}/{g.name}"
-                        results[(s, cell)] = Result(s, cell, cell_score, cell_max, "manual")
-                        first_seen.append(cell)
-                        continue
-                    split = _split(cell_max, cell_score, verdicts)
-                    for v, (pts, mx) in zip(verdicts, split, strict=True):
-                        ex = str(v["exercise"])
-                        code = str(v.get("code") or ("ok" if v.get("passed") else "wrong"))
-                        msg = str(v.get("message") or "")
-                        r = Result(s, ex, round(pts, 6), round(mx, 6), code, msg)
-                        # no answer from a cell at or after the one where the run stopped
-                        if (
-                            aborted
-                            and code == "no_answer"
-                            and index >= aborted.get("cell_index", -1)
-                        ):
-                            r.stopped = _stop_kind(aborted.get("reason", ""))
-                        results[(s, ex)] = r
-                        first_seen.append(ex)
-            # exercises only in the record (the autograded notebook is missing)
-            for name in notebooks:
-                for ex, code in state.get("notebooks", {}).get(name, {}).get("codes", {}).items():
-                    if (s, ex) not in results:
-                        mx = _catalog_points(ex) or 0.0
-                        results[(s, ex)] = Result(s, ex, mx if code == "ok" else 0.0, mx, code)
-                        first_seen.append(ex)
+                split = _split(cell_max, cell_score, verdicts)
+                for v, (pts, mx) in zip(verdicts, split, strict=True):
+                    ex = str(v["exercise"])
+                    code = str(v.get("code") or ("ok" if v.get("passed") else "wrong"))
+                    msg = str(v.get("message") or "")
+                    r = Result(s, ex, round(pts, 6), round(mx, 6), code, msg)
+                    # no answer from a cell at or after the one where the run stopped
+                    if aborted and code == "no_answer" and index >= aborted.get("cell_index", -1):
+                        r.stopped = _stop_kind(aborted.get("reason", ""))
+                    results[(s, ex)] = r
+                    first_seen.append(ex)
+        # exercises only in the record (the autograded notebook is missing)
+        for name in notebooks:
+            for ex, code in state.get("notebooks", {}).get(name, {}).get("codes", {}).items():
+                if (s, ex) not in results:
+                    mx = _catalog_points(ex) or 0.0
+                    results[(s, ex)] = Result(s, ex, mx if code == "ok" else 0.0, mx, code)
+                    first_seen.append(ex)
     order = _catalog_order(assignment)
     seen = list(dict.fromkeys(first_seen))
     exercises = [e for e in order if e in seen] + [e for e in seen if e not in order]
     rep = Report(
         assignment=assignment,
-        max_score=max_score,
-        students=[s.student.id for s in subs],
+        max_score=records.max_score,
+        students=[sub.student for sub in records.submissions],
         scores=scores,
         exercises=exercises,
         results=results,
@@ -334,9 +303,10 @@ def heatmap_png(rep: Report) -> str:
     ex = rep.exercises
     n = max(len(rep.students), 1)
 
+    counts = Counter((e, r.code) for (_, e), r in rep.results.items())
+
     def share(e, c):
-        return sum((r := rep.results.get((s, e))) is not None and r.code == c
-                   for s in rep.students) / n  # fmt: skip
+        return counts[(e, c)] / n
 
     grid = [[share(e, c) for c in codes] for e in ex] or [[0.0]]
     labels = [f"{e} ({round(100 * share(e, 'ok'))} % right)" for e in ex]
