@@ -15,6 +15,11 @@ The second case is the course itself (issue 13 §6): its own assignments (``solu
 released in ``notebooks/``), ``ROTKIT_BENCH_STUDENTS`` students (default 6), half of them
 handing in the instructor's solution, half the blank release; ``--course`` runs only it,
 ``--fixture`` only the first.
+
+The third is a class at size (issue 19 §7, :mod:`benchmarks.class_stages`): N students with
+distinct ids (right, wrong, blank, another variant's answers), the cost per submission of
+each stage (kernel, verdict, tools rule, feedback page, gradebook writer, export, report) at
+N = 10, 100 and 1,000; ``--class`` runs only it (``--class 10,100`` for other sizes).
 """
 
 from __future__ import annotations
@@ -114,10 +119,18 @@ def main_course(students: int | None = None) -> dict:
 
 
 def main(n: int | None = None) -> dict:
-    """Both cases (``python -m benchmarks`` calls this)."""
+    """The three cases (``python -m benchmarks`` calls this)."""
     result = main_fixture(n)
     result["course"] = main_course()
+    result["class"] = main_class()
     return result
+
+
+def main_class(sizes=None) -> dict:
+    sys.path.insert(0, str(HERE.parent))  # the workers import benchmarks.class_stages
+    from benchmarks import class_stages
+
+    return class_stages.main(sizes)
 
 
 def main_fixture(n: int | None = None) -> dict:
@@ -149,7 +162,10 @@ def main_fixture(n: int | None = None) -> dict:
 
 if __name__ == "__main__":
     args = [a for a in sys.argv[1:] if not a.startswith("--")]
-    if "--course" not in sys.argv:
-        main_fixture(int(args[0]) if args else None)
-    if "--fixture" not in sys.argv:
-        main_course()
+    if "--class" in sys.argv:
+        main_class([int(x) for a in args for x in a.split(",")] or None)
+    else:
+        if "--course" not in sys.argv:
+            main_fixture(int(args[0]) if args else None)
+        if "--fixture" not in sys.argv:
+            main_course()

@@ -16,6 +16,7 @@ from pathlib import Path
 import pytest
 
 sys.path.insert(0, str(Path(__file__).parent / "fixtures" / "classroom"))
+import class_gradebook as cg  # noqa: E402
 import classroom_helpers as h  # noqa: E402
 import postgres_server as pg  # noqa: E402
 
@@ -124,3 +125,42 @@ def test_gradebook_gone_mid_run_clear_error_and_rerun_finishes(tmp_path, postgre
     assert {s: grades[s] for s in expected} == expected
     for s in expected:
         assert (root / "feedback" / s / "rot1" / "rot1.html").exists()
+
+
+def test_class_records_on_postgresql(tmp_path, postgres_server):
+    """A class of 30 on PostgreSQL (bulk-inserted, two submissions written by the writer):
+    the indexes are made, grades.csv is nbgrader's file, the report and the summary read
+    the whole class."""
+    import sqlalchemy
+    from nbgrader.plugins import CsvExportPlugin
+
+    from rotkit.classroom import course, gradebook, progress, report
+
+    url = postgres_server.createdb("records")
+    root = h.make_course(tmp_path / "course")
+    cfg = course.load_config(root, url)
+    course.register(cfg, [h.ASSIGNMENT])
+    cd = course.coursedir(cfg)
+    cg.fill(cd, 30, 2, h.ASSIGNMENT)
+    cg.write_submissions(cd, [cg.student_id(0), cg.student_id(1)], h.ASSIGNMENT)
+    writer = gradebook.GradebookWriter(cfg)
+    for i in (0, 1):
+        job = writer.prepare(h.ASSIGNMENT, cg.student_id(i))
+        writer.mark_done(writer.save(job, cg.synthetic_results(job, cfg, cg.kind_of(i))))
+    cg.copy_records(cd, {"right": cg.student_id(0), "wrong": cg.student_id(1),
+                         "blank": cg.student_id(1), "other_variant": cg.student_id(1)},
+                    [(i, cg.student_id(i)) for i in range(2, 30)], h.ASSIGNMENT)  # fmt: skip
+    ours = writer.export(str(tmp_path / "ours.csv"))
+    writer.close()
+    with course.gradebook(cd) as gb:
+        CsvExportPlugin(to=str(tmp_path / "nbgrader.csv")).export(gb)
+    assert Path(ours).read_bytes() == (tmp_path / "nbgrader.csv").read_bytes()
+    rep = report.collect(cd, h.ASSIGNMENT)
+    assert len(rep.students) == 30
+    assert rep.scores[cg.student_id(0)] == h.MAX_SCORE and rep.scores[cg.student_id(1)] == 0
+    assert progress.summary(cd, [h.ASSIGNMENT])[0]["students"] == 30
+    engine = sqlalchemy.create_engine(url)
+    with engine.connect() as con:
+        names = set(con.execute(sqlalchemy.text("select indexname from pg_indexes")).scalars())
+    engine.dispose()
+    assert {name for name, _, _ in gradebook.INDEXES} <= names
