@@ -83,9 +83,11 @@ def build_course(root: Path, db_url: str | None):
 
 
 def _timed(counter, fn):
-    q0, t0 = counter.n, time.perf_counter()
+    """(wall seconds, CPU seconds, statements, value) of ``fn()``. The CPU seconds are this
+    process's: on a loaded machine the steadier measure, but blind to PostgreSQL's server."""
+    q0, t0, c0 = counter.n, time.perf_counter(), time.process_time()
     value = fn()
-    return time.perf_counter() - t0, counter.n - q0, value
+    return time.perf_counter() - t0, time.process_time() - c0, counter.n - q0, value
 
 
 def run_case(backend: str, n: int, db_url: str | None, base: Path) -> dict:
@@ -104,35 +106,36 @@ def run_case(backend: str, n: int, db_url: str | None, base: Path) -> dict:
     setup = time.perf_counter() - t0
 
     writer = GradebookWriter(cfg)
-    seconds = queries = 0.0
+    total = [0.0, 0.0, 0]
     done = {}
     for i in range(keep):
         s = cg.student_id(i)
-        dt, dq, job = _timed(counter, lambda s=s: writer.prepare(TARGET, s))
-        results = cg.synthetic_results(job, cfg, cg.kind_of(i))  # a worker's part: not timed
-        dt2, dq2, fjob = _timed(counter, lambda job=job, results=results: writer.save(job, results))
-        dt3, dq3, _ = _timed(counter, lambda fjob=fjob: writer.mark_done(fjob))
-        seconds += dt + dt2 + dt3
-        queries += dq + dq2 + dq3
+        m1 = _timed(counter, lambda s=s: writer.prepare(TARGET, s))
+        results = cg.synthetic_results(m1[3], cfg, cg.kind_of(i))  # a worker's part: not timed
+        m2 = _timed(counter, lambda job=m1[3], results=results: writer.save(job, results))
+        m3 = _timed(counter, lambda fjob=m2[3]: writer.mark_done(fjob))
+        for m in (m1, m2, m3):
+            total = [total[k] + m[k] for k in range(3)]
         done.setdefault(cg.kind_of(i), s)
     cg.copy_records(cd, done, [(i, cg.student_id(i)) for i in range(keep, n)], TARGET)
-    rows = {"writer": (seconds / keep, queries / keep)}
+    stages = {"writer": [x / keep for x in total]}
 
-    n_assignments = len(course.source_assignments(cd))
-    dt, dq, _ = _timed(counter, lambda: writer.export(str(root / "grades.csv")))
-    rows["export"] = (dt / (n * n_assignments), dq / (n * n_assignments))
-    dt, dq, grades = _timed(counter, lambda: lms.read_grades(cfg, TARGET))
+    rows = n * len(course.source_assignments(cd))  # grades.csv: every student × assignment
+    *m, _ = _timed(counter, lambda: writer.export(str(root / "grades.csv")))
+    stages["export"] = [x / rows for x in m]
+    *m, grades = _timed(counter, lambda: lms.read_grades(cfg, TARGET))
     assert len(grades) == n, (len(grades), n)
-    rows["lms"] = (dt / n, dq / n)
-    dt, dq, written = _timed(counter, lambda: report.report(cfg, [TARGET]))
+    stages["lms"] = [x / n for x in m]
+    *m, written = _timed(counter, lambda: report.report(cfg, [TARGET]))
     assert written, "no report written"
-    rows["report"] = (dt / n, dq / n)
-    dt, dq, summary = _timed(counter, lambda: progress.summary(cd, [TARGET]))
+    stages["report"] = [x / n for x in m]
+    *m, summary = _timed(counter, lambda: progress.summary(cd, [TARGET]))
     assert summary[0]["students"] == n, summary
-    rows["summary"] = (dt / n, dq / n)
+    stages["summary"] = [x / n for x in m]
+    getattr(writer, "close", lambda: None)()
     peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024  # MB (Linux: KB)
-    return {"backend": backend, "n": n, "setup_s": setup, "peak_mb": peak,
-            "stages": {k: {"s": v[0], "queries": v[1]} for k, v in rows.items()}}  # fmt: skip
+    stages = {k: {"s": s, "cpu": c, "queries": q} for k, (s, c, q) in stages.items()}
+    return {"backend": backend, "n": n, "setup_s": setup, "peak_mb": peak, "stages": stages}
 
 
 # --- driving the cases, each in a process of its own --------------------------------------
@@ -191,14 +194,17 @@ def table(results: list[dict]) -> str:
     lines = []
     for backend in dict.fromkeys(r["backend"] for r in results):
         rs = sorted((r for r in results if r["backend"] == backend), key=lambda r: r["n"])
-        head = f"{backend:<10} {'stage':<8}" + "".join(f" {'N=' + str(r['n']):>17}" for r in rs)
+        head = f"{backend:<10} {'stage':<8}" + "".join(f" {'N=' + str(r['n']):>24}" for r in rs)
         head += f" {'ratio':>7}"
         lines += [head, "-" * len(head)]
         for stage in STAGES:
             cells = [r["stages"][stage] for r in rs]
             lines.append(
                 f"{'':<10} {stage:<8}"
-                + "".join(f" {c['s'] * 1e3:>8.2f} ms {c['queries']:>5.1f}q" for c in cells)
+                + "".join(
+                    f" {c['s'] * 1e3:>8.2f} ({c['cpu'] * 1e3:>7.2f}) {c['queries']:>5.1f}q"
+                    for c in cells
+                )
                 + f" {cells[-1]['s'] / cells[0]['s']:>6.2f}x"
             )
         lines.append(f"{'':<10} {'peak':<8}" + "".join(f" {r['peak_mb']:>14.0f} MB" for r in rs))
@@ -210,7 +216,7 @@ def main(sizes=None, backends=None) -> list[dict]:
                            if x) or SIZES  # fmt: skip
     backends = backends or ("sqlite", "postgresql")
     results = measure(sizes, backends)
-    print("\nThe gradebook per submission (ms, and SQL statements), by class size N")
+    print("\nThe gradebook per submission: wall ms (CPU ms of this process) and SQL statements")
     print("writer: one more submission of a 3-notebook assignment; export: per row of "
           "grades.csv;\nlms: per student of read_grades; report/summary: per student")  # fmt: skip
     print(table(results))

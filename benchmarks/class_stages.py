@@ -34,12 +34,13 @@ import time
 from pathlib import Path
 
 from nbconvert.preprocessors import Preprocessor
-from traitlets import Unicode
+from traitlets import Bool, Unicode
 
 HERE = Path(__file__).resolve().parent
 REPO = HERE.parent
 SIZES = (10, 100, 1000)
 KINDS = ("right", "wrong", "blank", "other_variant")
+RIGHT, BLANK = "300001", "300002"  # the sample's students: the solutions, the blank release
 STAGES = ("kernel", "verdict", "tools rule", "feedback page", "gradebook writer", "export",
           "report")  # fmt: skip
 
@@ -49,6 +50,7 @@ class KeepPayloads(Preprocessor):
     ``<folder>/<student>-<assignment>-<notebook>.json`` before the verdicts replace them."""
 
     folder = Unicode("").tag(config=True)
+    enabled = Bool(True)  # nbconvert's default is off
 
     def preprocess(self, nb, resources):
         from rotkit.grading.payload import MIME
@@ -85,7 +87,7 @@ def sample_course(base: Path) -> dict:
     shutil.copytree(REPO / "solutions", root / "solutions")
     shutil.copytree(REPO / "notebooks", root / "notebooks")
     assignments = sorted(p.name for p in (root / "solutions").iterdir() if p.is_dir())
-    right, blank = "300001", "300002"
+    right, blank = RIGHT, BLANK
     for student, src in ((right, "solutions"), (blank, "notebooks")):
         for a in assignments:
             dest = root / "submitted" / student / a
@@ -133,8 +135,11 @@ def _answers(sample, student, a):
         yield data["cells"], {int(k): v for k, v in data["answers"].items()}
 
 
-def verdict_seconds(sample, n: int) -> dict:
-    """Seconds of verdicts per submission with ``n`` classmates, per kind; cold and warm."""
+def verdict_seconds(sample, n: int, limit: int | None = None) -> dict:
+    """Seconds of verdicts per submission with ``n`` classmates, per kind; cold and warm.
+    ``limit``: judge only the first ``limit`` answers of each assignment and scale by the
+    number of answers (a wrong answer is tried against every classmate: at N = 1,000 each
+    one takes long enough for a sample to tell)."""
     from rotkit.classroom.settings import RotkitCourse
     from rotkit.grading import registry, verdict
 
@@ -147,20 +152,25 @@ def verdict_seconds(sample, n: int) -> dict:
         "other_variant": (classmates[0], [*classmates[: n // 2], x, *classmates[n // 2 :]]),
     }
     out = {}
-    for warm in (False, True):
+    # past 256 students an exercise's cache of drawn numbers is cleared as it fills
+    # (Exercise._cached): warm is cold again
+    for warm in (False, True) if n <= 256 else (False,):
         if not warm:  # a fresh worker: no classmate's numbers drawn yet
             for ex in registry._REGISTRY.values():
                 ex._cache.clear()
         for kind, (student, others) in cases.items():
             per = []
             for a in sample["assignments"]:
+                answers = [p for _, found in _answers(sample, x, a) for ps in found.values()
+                           for p in ps]  # fmt: skip
+                judged = answers[:limit] if limit else answers
                 t = time.perf_counter()
-                for _, answers in _answers(sample, x, a):
-                    for payloads in answers.values():
-                        for p in payloads:
-                            verdict(p["exercise"], p, student=student, salt=salt, others=others)
-                per.append(time.perf_counter() - t)
+                for p in judged:
+                    verdict(p["exercise"], p, student=student, salt=salt, others=others)
+                per.append((time.perf_counter() - t) * len(answers) / max(len(judged), 1))
             out[(kind, "warm" if warm else "cold")] = statistics.fmean(per)
+    for kind in cases:
+        out.setdefault((kind, "warm"), out[(kind, "cold")])
     for temp in ("cold", "warm"):
         out[("blank", temp)] = 0.0  # no answer reached the grader: nothing to judge
     return out
@@ -216,25 +226,41 @@ def feedback_seconds(sample) -> float:
     return statistics.fmean(per)
 
 
-def measure(sizes=SIZES) -> dict:
+def measure(sizes=SIZES, sample_dir: str | None = None) -> dict:
+    """Every stage at each size; ``sample_dir``: a sample course already graded (the folder
+    a previous run kept with ``ROTKIT_BENCH_KEEP=1``), not graded again."""
     from benchmarks import bench_gradebook
+    from rotkit.classroom import course
 
-    base = Path(tempfile.mkdtemp(prefix="rotkit-bench-class-"))
+    base = Path(sample_dir or tempfile.mkdtemp(prefix="rotkit-bench-class-"))
     try:
         t = time.perf_counter()
-        sample = sample_course(base)
+        if sample_dir:
+            root = base / "course"
+            names = sorted(p.name for p in (root / "solutions").iterdir())
+            sample = {"root": root, "cfg": course.load_config(root), "right": RIGHT,
+                      "blank": BLANK, "kept": base / "payloads", "assignments": names}  # fmt: skip
+        else:
+            sample = sample_course(base)
         sample_s = time.perf_counter() - t
         fixed = {
             "kernel": kernel_seconds(sample),
             "tools rule": tools_seconds(sample),
             "feedback page": feedback_seconds(sample),
         }
-        verdicts = {n: verdict_seconds(sample, n) for n in sizes}
+        verdicts = {n: verdict_seconds(sample, n, None if n < 100 else 2 if n < 1000 else 1)
+                    for n in sizes}  # fmt: skip
     finally:
-        shutil.rmtree(base, ignore_errors=True)
-    gradebook = {r["n"]: r for r in bench_gradebook.measure(sizes, ("sqlite",))}
+        if not sample_dir and not os.environ.get("ROTKIT_BENCH_KEEP"):
+            shutil.rmtree(base, ignore_errors=True)
+    # the gradebook stages: measured here, or read from bench_gradebook's --json of this run
+    done = os.environ.get("ROTKIT_BENCH_GRADEBOOK_JSON")
+    found = json.loads(Path(done).read_text()) if done else None
+    if found is None:
+        found = bench_gradebook.measure(sizes, ("sqlite",))
+    gradebook = {r["n"]: r for r in found if r["backend"] == "sqlite"}
     return {"sizes": list(sizes), "fixed": fixed, "verdicts": verdicts,
-            "gradebook": gradebook, "sample_s": sample_s}  # fmt: skip
+            "gradebook": gradebook, "sample_s": sample_s, "sample": str(base)}  # fmt: skip
 
 
 def rows(m: dict) -> dict[str, list[float]]:
@@ -273,16 +299,17 @@ def table(m: dict) -> str:
     return "\n".join(lines)
 
 
-def main(sizes=None) -> dict:
+def main(sizes=None, sample_dir=None) -> dict:
     sizes = tuple(sizes or SIZES)
-    m = measure(sizes)
+    m = measure(sizes, sample_dir or os.environ.get("ROTKIT_BENCH_SAMPLE"))
     print(
         "\nA class of N students (right, wrong, blank, another variant's answers in turn), "
         f"per stage, per submission (one assignment of 3 notebooks), {os.cpu_count()} cores"
     )
     print(
         "kernel, tools rule, feedback page: sampled on the course (right and blank "
-        "submissions); export: grades.csv rows + LMS grades; report: make report + summary"
+        "submissions); export: grades.csv rows + LMS grades; report: make report + summary;"
+        "\nverdict: at N = 100 two answers per assignment judged, at 1,000 one, scaled to all"
     )
     print(table(m))
     return m
