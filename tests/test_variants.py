@@ -9,6 +9,7 @@ import pytest
 
 import rotkit as rk
 from rotkit.grading import check, grade, me, params, practice, statement, student, variants, verdict
+from rotkit.grading.exercises import Mistake
 from rotkit.grading.notebook import NoIdentity
 from rotkit.grading.payload import make_payload
 from rotkit.grading.registry import register
@@ -88,6 +89,22 @@ def test_draws_are_well_posed_for_many_students():
 
 def test_the_quarter_turns_of_the_lecture_are_ambiguous_and_so_never_drawn():
     assert TURNS.ambiguities(dict(TURNS.params)), "at 90°, two mistakes give the same matrix"
+
+
+def test_two_known_mistakes_of_one_code_with_other_messages_are_kept_apart():
+    """The first listed would hide the second, whose message tells another story; with the
+    same message, nothing is hidden."""
+    told = define(
+        id="test_same_code", kind="number", params={"a": 2.0}, expected=lambda a: a,
+        mistakes=lambda a: [Mistake(2 * a, "wrong", "doubled"), Mistake(a * a, "wrong", "squared")],
+    )  # fmt: skip
+    assert told.ambiguities({"a": 2.0}), "2a and a² are both 4"
+    assert told.ambiguities({"a": 3.0}) == []
+    alike = define(
+        id="test_same_story", kind="number", params={"a": 2.0}, expected=lambda a: a,
+        mistakes=lambda a: [Mistake(2 * a, "wrong", "off"), Mistake(a * a, "wrong", "off")],
+    )  # fmt: skip
+    assert alike.ambiguities({"a": 2.0}) == []
 
 
 def test_a_draw_that_is_never_well_posed_is_the_authors_error():

@@ -197,8 +197,9 @@ class Exercise:
         """Why these parameters make a poor variant of this exercise (empty when they are
         fine): two answers its check tells apart are within
         :data:`~rotkit.grading.scenario.SEPARATION` (the right one, the factors' mistakes,
-        the kind's generic mistakes, the known mistakes; ±q for a quaternion), or the key's
-        condition fails (:mod:`rotkit.grading.scenario`)."""
+        the kind's generic mistakes, the known mistakes, two known mistakes of one code with
+        other messages; ±q for a quaternion), or the key's condition fails
+        (:mod:`rotkit.grading.scenario`)."""
         key, rule = self.key, self.rule
         p = self._resolve(params)
         if key.condition is not None and not key.condition(**p):
@@ -213,9 +214,15 @@ class Exercise:
         named = [(rule.comparable(expected), "ok")]
         if factors is None and key.generic:
             named += [(rule.comparable(a), code) for a, code in rule.generic(expected)]
-        mistakes = [(rule.comparable(m.answer), m.code) for m in self.mistakes_for(p)]
+        known = self.mistakes_for(p)
+        mistakes = [(rule.comparable(m.answer), m.code) for m in known]
         named += mistakes
         found += collisions(named, sign_free=rule.sign_free)
+        # two known mistakes of one code with other messages: the first would hide the second
+        told = [m for m in known if m.message is not None]
+        for code in dict.fromkeys(m.code for m in told):
+            same = [(rule.comparable(m.answer), m.message) for m in told if m.code == code]
+            found += [f"{code}: {why}" for why in collisions(same, sign_free=rule.sign_free)]
         if mistakes and factors is not None and rule.from_rotation is not None:
             candidates = [
                 (rule.comparable(rule.from_rotation(M)), code)
