@@ -14,12 +14,14 @@ import pytest
 
 import rotkit as rk
 from rotkit.grading import exercise
-from rotkit.grading.catalog import kinematics as catalog
+from rotkit.grading.catalog import assignment_ids, total
+from rotkit.grading.diagnose import factor_candidates, normalize_factors
 from rotkit.grading.exercises import to_numbers
 from rotkit.grading.functions import run_function
 
 STUDENTS = [f"{100000 + 7919 * k % 900000:06d}" for k in range(200)]
-DRAWN = [i for i in catalog.IDS if exercise(i).draw is not None]
+IDS = assignment_ids("kinematics")
+DRAWN = [i for i in IDS if exercise(i).draw is not None]
 LECTURE = "the lecture's numbers"
 
 
@@ -30,7 +32,7 @@ def drawn(exercise_id: str, student: str) -> dict:
 
 
 def test_ids_in_notebook_order_and_20_points():
-    assert catalog.IDS == (
+    assert IDS == (
         "ex_euler_zyx",
         "ex_euler_zyz",
         "ex_gimbal_lock",
@@ -45,8 +47,8 @@ def test_ids_in_notebook_order_and_20_points():
         "ex_exact_step",
         "ex_project",
     )
-    assert catalog.TOTAL_POINTS == 20
-    assert set(DRAWN) == set(catalog.IDS) - {"ex_matrix_to_euler"}
+    assert total("kinematics") == 20
+    assert set(DRAWN) == set(IDS) - {"ex_matrix_to_euler"}
 
 
 # --- draws -------------------------------------------------------------------------------------
@@ -135,15 +137,32 @@ def test_statements_render_with_the_numbers_but_without_the_answer(exercise_id):
 # --- diagnoses ----------------------------------------------------------------------------------
 
 
-@pytest.mark.parametrize("exercise_id", [i for i in DRAWN if exercise(i).key.mistakes])
+def _diagnosable(ex, p) -> list:
+    """What ``ex`` names for these numbers: its known mistakes, and for an exercise defined
+    by its factors each distinct rotation its factors' mistakes make (the first explanation
+    of one, the one its check names)."""
+    out = list(ex.mistakes_for(p))
+    factors = ex.factors_for(p)
+    if factors is not None:
+        seen = []
+        for code, message, M in factor_candidates(normalize_factors(factors), ex.options.frame):
+            if not any(np.abs(M - S).max() <= 1e-9 for S in seen):
+                seen.append(M)
+                out.append((M, code, message))
+    return out
+
+
+@pytest.mark.parametrize("exercise_id", [i for i in DRAWN if _diagnosable(exercise(i), None)])
 def test_each_known_mistake_gets_its_own_code_and_message(exercise_id):
     ex = exercise(exercise_id)
     codes = set()
     for student in STUDENTS:
         p = drawn(exercise_id, student)
-        for wrong, code, message in ex.mistakes_for(p):
+        for wrong, code, message in _diagnosable(ex, p):
             feedback = ex.check(wrong, p)
-            assert (feedback.code, feedback.message) == (code, message), (student, code)
+            assert feedback.code == code, (student, code)
+            if message is not None:
+                assert feedback.message == message, (student, code)
             codes.add(code)
     assert codes - {"wrong"} or exercise_id in ("ex_drift_det", "ex_project")
 
@@ -262,7 +281,7 @@ SHORTCUTS = {
 
 
 def test_every_exercise_with_tools_is_in_the_table():
-    with_tools = {i for i in catalog.IDS if exercise(i).tools is not None}
+    with_tools = {i for i in IDS if exercise(i).tools is not None}
     assert with_tools == set(SHORTCUTS)
 
 
@@ -287,7 +306,7 @@ def _pitch_distance_to_lock(R) -> float:
 
 
 def test_function_cases_include_the_lock_and_within_1e9_of_it():
-    cases = catalog.euler_cases()
+    cases = exercise("ex_matrix_to_euler").key.function.cases()
     distances = [_pitch_distance_to_lock(args[0]) for _, args in cases]
     assert any(d == 0.0 for d in distances)
     near = [d for d in distances if 0 < d <= 1.5e-9]

@@ -22,6 +22,7 @@ import rotkit.grading as grading
 from rotkit.grading import CODES, check_matrix, check_quaternion, functions, i18n, student
 from rotkit.grading import catalog as catalog_modules
 from rotkit.grading.catalog import get
+from rotkit.grading.diagnose import factor_candidates, normalize_factors
 from rotkit.grading.exercises import to_numbers
 from rotkit.grading.i18n import _
 from rotkit.grading.payload import make_payload
@@ -384,6 +385,7 @@ def _answer_data(exercise, wrong):
 def _rendered(exercise, params) -> dict[str, str]:
     """What the student reads of this variant, in the current language: title, statement,
     the tools rule, each known mistake (its message, and the feedback it gets when answered),
+    the feedback each mistake of its factors gets,
     a wrong row of a vector's, the labels of a function exercise's inputs and its categories."""
     out = {"title": exercise.shown_title(), "statement": exercise.statement_for(params)}
     if exercise.tools is not None:
@@ -394,6 +396,16 @@ def _rendered(exercise, params) -> dict[str, str]:
             feedback = exercise.check_data(_answer_data(exercise, wrong), params)
             if not feedback.passed:  # (the lecture's numbers may make a mistake right)
                 out[f"feedback {k} ({code})"] = feedback.message
+    if exercise.key.factors is not None and exercise.rule.from_rotation is not None:
+        factors = normalize_factors(exercise.factors_for(params))
+        for k, (code, _m, M) in enumerate(factor_candidates(factors, exercise.options.frame)):
+            try:
+                answer = to_numbers(exercise.rule.from_rotation(M))
+            except ValueError:  # a quaternion exercise's unnormalised axis: no rotation
+                continue
+            feedback = exercise.check_data(answer, params)
+            if not feedback.passed:
+                out[f"diagnosis {k} ({code})"] = feedback.message
     rows = exercise.options.rows
     if rows:
         wrong = np.array(to_numbers(exercise.expected_for(params)), dtype=float)
@@ -474,9 +486,10 @@ def test_a_constant_marked_at_import_is_translated_when_it_is_shown():
 
 
 def test_the_cached_diagnosis_of_a_catalog_follows_the_language():
-    """kinematics caches its factor mistakes: the cache is per language."""
+    """An exercise caches its factors, not their diagnoses: the messages are the language's."""
     exercise = get("ex_euler_zyx")
-    wrong, code, _message = exercise.mistakes_for(exercise.params)[0]
+    factors = normalize_factors(exercise.factors_for())
+    code, _message, wrong = next(factor_candidates(factors, exercise.options.frame))
     data = to_numbers(wrong)
     with i18n.using("en"):
         english = exercise.check_data(data).message
@@ -532,7 +545,8 @@ def test_partial_credit_feedback_reads_in_french(exercise_id, function, english,
 
 def test_the_comparisons_of_the_function_exercises_read_in_french():
     """The messages made by the catalog's own comparisons (ok/fail in compare_…)."""
-    from rotkit.grading.catalog import kinematics, quaternions
+    from rotkit.grading.catalog import quaternions
+    from rotkit.grading.catalog.kinematics import matrix_to_euler_key as kinematics
 
     q_m, q_l = rk.quat_from_axis_angle([1, 2, 3], 0.7), rk.quat_from_axis_angle([0, 1, 1], 2.0)
     product = rk.quat_multiply(q_m, q_l)

@@ -1,0 +1,69 @@
+"""ω in the fixed frame from R and Ṙ, [ω]× = Ṙ Rᵀ (02-angular-velocity); the motion (R, Ṙ)
+and its statement are shared with :mod:`.omega_body` (which draws its own)."""
+
+from __future__ import annotations
+
+import random
+
+import numpy as np
+
+import rotkit as rk
+from rotkit.grading import variants
+from rotkit.grading.catalog.kinematics import register
+from rotkit.grading.catalog.kinematics.common import omega
+from rotkit.grading.exercises import Exercise
+from rotkit.grading.formatting import bmatrix
+from rotkit.grading.i18n import N_, _
+from rotkit.grading.scenario import Scenario
+from rotkit.grading.tools import Tools
+
+rad = variants.radians
+
+
+def draw_motion(rng: random.Random) -> dict:
+    """R (a rotation by a drawn angle about a drawn axis) and Ṙ = [ω]× R for a drawn ω."""
+    axis = variants.unit_axis(rng)
+    R = rk.rodrigues(axis, variants.angle(rng, 20, 160, signed=False))
+    w = np.array(omega(rng))
+    return {"R": variants.plain(R), "R_dot": variants.plain(rk.skew(w) @ R)}
+
+
+_R_EXAMPLE = rk.euler_to_matrix([rad(30), rad(20), rad(10)], "ZYX")
+#: The worked example: the ZYX turn of 01, ω = (0.5, −1, 2) rad/s in the fixed frame.
+OMEGA_EXAMPLE = {
+    "R": variants.plain(_R_EXAMPLE),
+    "R_dot": variants.plain(rk.skew([0.5, -1.0, 2.0]) @ _R_EXAMPLE),
+}
+
+
+def motion_statement(R, R_dot) -> str:
+    return _("$R = {R}$, $\\dot R = {R_dot}$ (in 1/s; exact values in `p`).").format(
+        R=bmatrix(R), R_dot=bmatrix(R_dot)
+    )
+
+
+OMEGA_TOOLS = Tools(
+    ("rotkit.angular_velocity", "rotkit.sym.angular_velocity", "scipy"),
+    N_(
+        "ω is asked from the skew matrix you form and read yourself: not rk.angular_velocity, "
+        "the converter being practised."
+    ),
+)
+
+SCENARIO = Scenario("ex_omega_fixed", OMEGA_EXAMPLE, draw_motion)
+
+ex_omega_fixed = register(
+    Exercise(
+        id="ex_omega_fixed",
+        kind="vector",
+        title=N_("ω in the fixed frame from R and Ṙ: [ω]× = Ṙ Rᵀ"),
+        notebook="02-angular-velocity",
+        scenario=SCENARIO,
+        statement=lambda R, R_dot: _(
+            "{given} Give `omega_fixed`, the angular velocity in the fixed frame (repère fixe), "
+            "rad/s."
+        ).format(given=motion_statement(R, R_dot)),
+        tools=OMEGA_TOOLS,
+        points=2,
+    )
+)
