@@ -318,7 +318,7 @@ def test_function_cases_include_the_lock_and_within_1e9_of_it():
 def _robust(R):
     c = np.hypot(R[0, 0], R[1, 0])
     theta = np.arctan2(-R[2, 0], c)
-    if c < 1e-12:
+    if c < 1e-8:  # √ε: below it r11, r21 of a rounded matrix are noise
         return np.array([np.arctan2(-R[0, 1], R[1, 1]), theta, 0.0])
     return np.array([np.arctan2(R[1, 0], R[0, 0]), theta, np.arctan2(R[2, 1], R[2, 2])])
 
@@ -346,3 +346,45 @@ def test_robust_function_passes_and_the_usual_mistakes_are_named():
 
     assert _verdict(extrinsic).code == "wrong_order"
     assert _verdict(lambda R: rk.matrix_to_euler(R)).code == "forbidden"
+
+
+def _zyx(lock_below, naive=False):
+    """A student's matrix → ZYX angles: the lock branch below |cos θ| = ``lock_below``, or the
+    textbook's (θ = −asin r31, a lock branch only on exact zeros) when ``naive``."""
+
+    def extract(R):
+        R = np.asarray(R, dtype=float)
+        if naive:
+            theta = -np.arcsin(np.clip(R[2, 0], -1.0, 1.0))
+            locked = R[0, 0] == 0.0 and R[1, 0] == 0.0
+        else:
+            cos_theta = np.hypot(R[0, 0], R[1, 0])
+            theta, locked = np.arctan2(-R[2, 0], cos_theta), cos_theta < lock_below
+        if locked:
+            return np.array([np.arctan2(-R[0, 1], R[1, 1]), theta, 0.0])
+        return np.array([np.arctan2(R[1, 0], R[0, 0]), theta, np.arctan2(R[2, 1], R[2, 2])])
+
+    return extract
+
+
+def test_matrix_to_euler_measures_robustness_on_rounded_matrices():
+    """Near the lock the inputs are rounded through a quaternion, so the textbook formula
+    (and a lock threshold at 1e-12) loses the "near the lock" share; a threshold near √ε
+    passes every input."""
+    ex = exercise("ex_matrix_to_euler")
+    spec = ex.key.function
+    for _attempt in range(3):
+        assert ex.check_data(run_function(spec, _zyx(1e-8))).passed
+    for weak in (_zyx(0.0, naive=True), _zyx(1e-12)):
+        feedback = ex.check_data(run_function(spec, weak))
+        assert not feedback.passed and "pitch 1e-12 below +90°" in feedback.message
+
+
+def test_the_lock_category_measures_cos_theta_not_one_minus_sin():
+    from rotkit.grading.catalog.kinematics.matrix_to_euler_key import _lock_category, euler_cases
+
+    cases = dict(euler_cases())
+    assert _lock_category("", cases["pitch 1e-9 below +90°"]) == "near the lock"
+    assert _lock_category("", cases["pitch 1e-7 below +90°"]) == "near the lock"
+    assert _lock_category("", cases["pitch exactly +90°, yaw 40°, roll 0°"]) == "at the lock"
+    assert _lock_category("", cases["yaw 30°, pitch 20°, roll 10°"]) == "generic"

@@ -179,10 +179,13 @@ def run_function(spec: FunctionSpec, fn) -> dict:
         ).as_data()
     objects = _forbidden_objects(spec)
     records = []
+    # the inputs are made before the tripwires are set: making them may use rotkit's own
+    # functions (a matrix rounded through a quaternion), which are not the student's calls
+    cases = spec.run_cases()
     wires = _Tripwires(fn, objects)
     with wires, warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        for label, args in spec.run_cases():
+        for label, args in cases:
             record = {"label": label, "args": args}
             try:
                 output = fn(*[_argument(a) for a in args])

@@ -21,9 +21,15 @@ from rotkit.grading.functions import FunctionSpec
 from rotkit.grading.i18n import N_, _
 
 rad = variants.radians
-#: 1 − |r31| below which a matrix counts as "near the lock" for partial credit (a pitch
-#: within about 2.6° of ±90°; not the separation of a draw's answers).
-NEAR_LOCK = 10.0**-3
+#: |cos θ| = hypot(r11, r21) below which a matrix counts as "near the lock" for partial
+#: credit (a pitch within about 2.6° of ±90°), and "at the lock" (exact zeros, rounded).
+NEAR_LOCK = 0.045
+AT_LOCK = 1e-14
+
+
+def _rounded(psi: float, theta: float, phi: float) -> np.ndarray:
+    """R_z(ψ) R_y(θ) R_x(φ) rounded through its quaternion (R → q → R)."""
+    return rk.quat_to_matrix(rk.quat_from_matrix(rk.euler_to_matrix([psi, theta, phi], "ZYX")))
 
 
 def _locked_matrix(psi: float, theta: float, phi: float) -> np.ndarray:
@@ -53,41 +59,44 @@ def _euler_cases() -> tuple:
             N_("pitch exactly −90°, yaw −30°, roll 60°"),
             _locked_matrix(rad(-30), -math.pi / 2, rad(60)),
         ),
-        (N_("pitch 1e-9 below +90°"), rk.euler_to_matrix([rad(50), math.pi / 2 - 1e-9, rad(-20)])),
-        (
-            N_("pitch 1e-9 above −90°"),
-            rk.euler_to_matrix([rad(-110), -math.pi / 2 + 1e-9, rad(35)]),
-        ),
-        (N_("pitch 1e-7 below +90°"), rk.euler_to_matrix([rad(-80), math.pi / 2 - 1e-7, rad(15)])),
-        (
-            N_("pitch 1e-4 above −90°"),
-            rk.euler_to_matrix([rad(130), -math.pi / 2 + 1e-4, rad(-75)]),
-        ),
+        # near the lock the matrices are rounded through a quaternion, as a matrix computed
+        # in floating point is: r11, r21 (≈ d) keep only their absolute accuracy (~1e-16), and
+        # atan2 of them is noise below d ≈ 1e-8 (the textbook formula's ψ, φ drift by 1e-16/d)
+        (N_("pitch 1e-12 below +90°"), _rounded(rad(50), math.pi / 2 - 1e-12, rad(-20))),
+        (N_("pitch 1e-10 above −90°"), _rounded(rad(-110), -math.pi / 2 + 1e-10, rad(35))),
+        (N_("pitch 1e-9 below +90°"), _rounded(rad(25), math.pi / 2 - 1e-9, rad(-65))),
+        (N_("pitch 1e-9 above −90°"), _rounded(rad(-140), -math.pi / 2 + 1e-9, rad(10))),
+        (N_("pitch 1e-7 below +90°"), _rounded(rad(-80), math.pi / 2 - 1e-7, rad(15))),
+        (N_("pitch 1e-4 above −90°"), _rounded(rad(130), -math.pi / 2 + 1e-4, rad(-75))),
     ]
     return tuple((label, variants.plain(R)) for label, R in out)
 
 
 def euler_cases() -> list:
     """Inputs R for a student's matrix → ZYX angles: general angles, quarter and half turns,
-    at gimbal lock exactly (θ = ±90°, with exact zeros) and within 1e-9, 1e-7, 1e-4 of it."""
+    at gimbal lock exactly (θ = ±90°, with exact zeros) and within 1e-12 … 1e-4 of it,
+    rounded through a quaternion."""
     return [(label, [[list(row) for row in R]]) for label, R in _euler_cases()]
 
 
 def euler_fresh(rng: random.Random) -> list:
-    """The matrix of random ZYX angles; half of the time within 1e-12 … 1e-3 of the lock."""
+    """The matrix of random ZYX angles; half of the time within 1e-12 … 1e-3 of the lock,
+    rounded through a quaternion."""
     psi, phi = rng.uniform(-math.pi, math.pi), rng.uniform(-math.pi, math.pi)
     if rng.random() < 0.5:
         theta = rng.choice((-1, 1)) * (math.pi / 2 - 10 ** rng.uniform(-12, -3))
-    else:
-        theta = rng.uniform(-math.pi / 2, math.pi / 2)
+        return [_rounded(psi, theta, phi).tolist()]
+    theta = rng.uniform(-math.pi / 2, math.pi / 2)
     return [rk.euler_to_matrix([psi, theta, phi], "ZYX").tolist()]
 
 
 def _lock_category(label, args) -> str:
-    """Partial credit of ``matrix_to_euler``: how close the pitch of R is to ±90° (for ZYX,
-    sin θ = −r31)."""
-    gap = 1.0 - abs(float(args[0][2][0]))
-    if gap < 1e-12:
+    """Partial credit of ``matrix_to_euler``: how close the pitch of R is to ±90°, by
+    |cos θ| = hypot(r11, r21), accurate at any distance (1 − |r31| ≈ d²/2 rounds to 0 below
+    d ≈ 1e-8 and would file 1e-9 from the lock as "at" it)."""
+    (R,) = args
+    gap = math.hypot(float(R[0][0]), float(R[1][0]))
+    if gap < AT_LOCK:
         return "at the lock"
     return "near the lock" if gap < NEAR_LOCK else "generic"
 
