@@ -208,10 +208,20 @@ def grade(exercise_id: str, answer, *, params=None) -> None:
         feedback = fail("error", _checker_failed(error))
     shown = publish(payload, feedback)
     if not feedback.passed:
-        raise AssertionError(feedback.message)
+        raise _graded_failure(feedback.message)
     if not shown:
         print(str(feedback))
     return None
+
+
+def _graded_failure(message: str) -> AssertionError:
+    """The graded cell's failure: a plain ``AssertionError`` (nbgrader scores the cell zero
+    and its feedback keeps the message) that IPython shows as one red line,
+    ``AssertionError: message``, through ``_render_traceback_``: the ✗ line above it has
+    said what is wrong, and the frames of this module would say nothing more."""
+    error = AssertionError(message)
+    error._render_traceback_ = lambda: [f"\x1b[31mAssertionError: {message}\x1b[39m"]
+    return error
 
 
 class Practice:
