@@ -114,6 +114,55 @@ def test_the_placeholders_of_every_translation_are_those_of_its_message():
     assert not wrong, wrong
 
 
+#: Phrasings a French reader stumbles on (calques of the English, wrong typography), each
+#: with what to write instead (issue 21 §1.6). Checked against every msgstr of fr/rotkit.po
+#: and the French titles of the notebooks' sections.
+UNFRENCH = {
+    r"\bnouvel (?:[xyz]|\$|\{)": "« nouvel axe y′ », not « nouvel y′ »",
+    r"\bdu plus récent\b": "« autour du nouvel axe x″ », not « du plus récent x″ »",
+    r"\(\s*−?\d+°\s*,\s*−?\d+°\s*\]": "« ]−180°, 180°] », not « (−180°, 180°] »",
+    r"\bangles? du milieu\b": "« angle intermédiaire », not « angle du milieu »",
+    r"\bf(?:ait|ont) l'ordre\b": "« ordonne les facteurs », not « fait l'ordre »",
+    r"\best demandée?s? (?:comme|à partir)": "« … est à écrire / à calculer », not « est demandé »",
+    r"\b(?:le|du|au) (?:Rotation|Quaternion) de S": "« la classe Rotation de SciPy »",
+    r"\b(?:la|cette|une) dérivation\b": "« le calcul » for a derivation (dérivation: d/dt)",
+    r"\bqui a dérivé\b": "« entachée de dérive », not « qui a dérivé »",
+    r"\bs'allongent de\b": "« sont multipliées par », not « s'allongent de »",
+    r"\bse multiplie à chaque\b|\bse cumule\b": "« ces facteurs se multiplient »",
+    r"\bpar deux deux fois\b": "« divisé deux fois par deux »",
+    r"\b[Ll]e repère est faux\b": "« Ce n'est pas le bon repère »",
+    r"\bC'est Gram|\bGram–Schmidt sur\b": "« le procédé de Gram–Schmidt appliqué aux colonnes »",
+    r"\bR[eé]-orthonormalis": "« Réorthonormalisation », in one word",
+}
+
+
+def _unfrench(text: str) -> list[str]:
+    return [why for pattern, why in UNFRENCH.items() if re.search(pattern, text)]
+
+
+def test_no_known_mistranslation_in_french():
+    bad = []
+    for m in _catalog(FR_PO):
+        strings = m.string if isinstance(m.string, tuple) else (m.string,)
+        bad += [(s, _unfrench(s)) for s in strings if m.id and _unfrench(s)]
+    assert not bad, "\n".join(f"{s!r}: {why}" for s, why in bad)
+
+
+def test_no_known_mistranslation_in_the_french_titles_of_the_notebooks():
+    import nbformat
+
+    bad = []
+    for path in sorted((ROOT / "solutions").glob("*/*.ipynb")):
+        for cell in nbformat.read(path, as_version=4).cells:
+            if cell.cell_type != "markdown":
+                continue
+            for line in cell.source.splitlines():
+                if line.startswith("#") and " — " in line:
+                    french = line.split(" — ")[0]
+                    bad += [(path.name, french, why) for why in _unfrench(french)]
+    assert not bad, bad
+
+
 def test_plural_forms_are_french():
     catalog = _catalog(FR_PO)
     assert catalog.num_plurals == 2 and catalog.plural_expr == "(n > 1)"
