@@ -326,7 +326,7 @@ def test_released_notebook_answers_a_wrong_answer(assignment, lab, student):
     try:
         student.open(pick.release.as_posix())
         _type_id(student, pick.release)
-        student.run_all()  # stops at the first graded cell: the answers are blank
+        student.run_all()  # the answers are blank: the graded cells fail, Run All goes on
         student.wait_rendered()
         own = student.page.locator(f"{student.panel_selector()} .jp-RenderedMarkdown")
         shown = " ".join(own.all_inner_texts())
