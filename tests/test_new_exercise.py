@@ -40,6 +40,7 @@ def test_the_stub_is_an_exercise_of_its_notebook_with_six_cells(course):
     assert six[2]["metadata"]["nbgrader"]["solution"] is True
     graded = six[4]["metadata"]["nbgrader"]
     assert graded["grade"] and graded["points"] == 1 and graded["grade_id"] == "stub-turn-grade"
+    assert six[4]["metadata"]["tags"] == ["raises-exception"]
     code = (
         "from rotkit.grading import catalog\n"
         "ex = catalog.get('ex_stub_turn')\n"

@@ -91,8 +91,12 @@ answer_key(ID, expected=_expected, mistakes=_mistakes)
 '''
 
 
-def _cell(kind: str, cell_id: str, source: str, nbgrader: dict | None = None) -> dict:
+def _cell(
+    kind: str, cell_id: str, source: str, nbgrader: dict | None = None, tags=()
+) -> dict:
     cell = {"cell_type": kind, "id": cell_id, "metadata": {}, "source": []}
+    if tags:
+        cell["metadata"]["tags"] = list(tags)
     if nbgrader is not None:
         cell["metadata"]["nbgrader"] = {**nbgrader, "grade_id": cell_id, "schema_version": 3}
     if kind == "code":
@@ -122,6 +126,7 @@ def cells(exercise_id: str, title: str, points: int = 1) -> list[dict]:
             f"{stem}-grade",
             f'# {worth}: the same check as above, graded\ngrade("{exercise_id}", answer)',
             {"grade": True, "solution": False, "locked": True, "points": points},
+            tags=["raises-exception"],  # Run All goes on past it (it fails until answered)
         ),
         _cell(
             "code", f"{stem}-practice", f'practice("{exercise_id}")  # fresh numbers, not graded'
