@@ -42,10 +42,9 @@ HOW_IT_WORKS = N_(
     "cell, which runs the same check and counts the points stated in it. Answers may be "
     "lists, NumPy arrays or SymPy matrices, exact or float; keep all the digits "
     "(`np.sqrt(2) / 2`, not `0.707`). Angles are in **radians** everywhere (`np.radians(90)` "
-    "or `np.pi / 2`). Graded cells fail until they are answered, so JupyterLab's *Run › Run "
-    "All Cells* stops at the first one: run the cells one by one with Shift+Enter, or select "
-    "a cell and use *Run › Run All Above Selected Cell* (or *Kernel › Restart Kernel and Run "
-    "up to Selected Cell…*)."
+    "or `np.pi / 2`). Until it is answered, a graded cell fails with one red line (the words "
+    "of its self-check), and JupyterLab's *Run › Run All Cells* goes on past it: the whole "
+    "notebook runs at once, figures included."
 )
 
 
