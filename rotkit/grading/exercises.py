@@ -217,12 +217,16 @@ class Exercise:
         named += mistakes
         found += collisions(named, sign_free=rule.sign_free)
         if mistakes and factors is not None and rule.from_rotation is not None:
-            candidates = [
-                (rule.comparable(rule.from_rotation(M)), code)
-                for code, _message, M in factor_candidates(
-                    normalize_factors(factors), self.options.frame
-                )
-            ]
+            candidates = []
+            for code, _message, M in factor_candidates(
+                normalize_factors(factors), self.options.frame
+            ):
+                try:
+                    candidates.append((rule.comparable(rule.from_rotation(M)), code))
+                except ValueError:
+                    # not a rotation (a factor's axis not of unit length): no answer of this
+                    # kind is that candidate
+                    continue
             found += collisions(mistakes, candidates, sign_free=rule.sign_free)
         return found
 
