@@ -451,13 +451,14 @@ def test_a_constant_marked_at_import_is_translated_when_it_is_shown():
     in the same process, is the one the student reads."""
     import sys
 
-    from rotkit.grading.catalog import quaternions
+    from rotkit.grading.catalog.quaternions import rotate_vector_key
 
-    assert "rotkit.grading.catalog.quaternions" in sys.modules  # imported before the switch
-    assert quaternions._ROTATE_MISTAKES["wrong"].startswith("The second factor is Q again")
+    # imported before the switch
+    assert "rotkit.grading.catalog.quaternions.rotate_vector_key" in sys.modules
+    assert rotate_vector_key.ROTATE_MISTAKES["wrong"].startswith("The second factor is Q again")
     exercise = get("ex_quat_rotate_vector")
     q, v = exercise.params["q"], exercise.params["v"]
-    wrong = quaternions._sandwich(np.array(q), np.array(v), np.array(q))  # Q {0, v} Q
+    wrong = rotate_vector_key.sandwich(np.array(q), np.array(v), np.array(q))  # Q {0, v} Q
     assert exercise.check_data(wrong.tolist()).message.startswith("The second factor is Q again")
     grading.language("fr")
     feedback = exercise.check_data(wrong.tolist())
@@ -532,18 +533,19 @@ def test_partial_credit_feedback_reads_in_french(exercise_id, function, english,
 
 def test_the_comparisons_of_the_function_exercises_read_in_french():
     """The messages made by the catalog's own comparisons (ok/fail in compare_…)."""
-    from rotkit.grading.catalog import kinematics, quaternions
+    from rotkit.grading.catalog import kinematics
+    from rotkit.grading.catalog.quaternions import multiply_key
 
     q_m, q_l = rk.quat_from_axis_angle([1, 2, 3], 0.7), rk.quat_from_axis_angle([0, 1, 1], 2.0)
     product = rk.quat_multiply(q_m, q_l)
     R = rk.euler_to_matrix([0.5, 0.3, 0.2])
     at_lock = kinematics._locked_matrix(0.7, np.pi / 2, 0.0)
     outputs = [
-        (quaternions.compare_quat_multiply, product, [q_m, q_l]),
-        (quaternions.compare_quat_multiply, rk.quat_multiply(q_l, q_m), [q_m, q_l]),
-        (quaternions.compare_quat_multiply, rk.quat_conjugate(product), [q_m, q_l]),
-        (quaternions.compare_quat_multiply, -product, [q_m, q_l]),
-        (quaternions.compare_quat_multiply, [1.0, 0.0, 0.0, 0.0], [q_m, q_l]),
+        (multiply_key.compare_quat_multiply, product, [q_m, q_l]),
+        (multiply_key.compare_quat_multiply, rk.quat_multiply(q_l, q_m), [q_m, q_l]),
+        (multiply_key.compare_quat_multiply, rk.quat_conjugate(product), [q_m, q_l]),
+        (multiply_key.compare_quat_multiply, -product, [q_m, q_l]),
+        (multiply_key.compare_quat_multiply, [1.0, 0.0, 0.0, 0.0], [q_m, q_l]),
         (kinematics.compare_matrix_to_euler, [0.5, 0.3, 0.2], [R]),
         (kinematics.compare_matrix_to_euler, [0.5 + np.pi, np.pi - 0.3, 0.2 + np.pi], [R]),
         (kinematics.compare_matrix_to_euler, np.degrees([0.5, 0.3, 0.2]), [R]),

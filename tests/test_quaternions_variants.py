@@ -12,10 +12,15 @@ import numpy as np
 import pytest
 
 from rotkit.grading import catalog, check
-from rotkit.grading.catalog import quaternions as Q
+from rotkit.grading.i18n import _
 
 STUDENTS = [str(200000 + 7919 * n % 800000) for n in range(200)]
-DRAWN = [i for i in Q.IDS if catalog.get(i).draw is not None]
+IDS = catalog.assignment_ids("quaternions")
+DRAWN = [i for i in IDS if catalog.get(i).draw is not None]
+#: Every exercise of the assignment whose key lists known mistakes (found, not typed).
+WITH_MISTAKES = [
+    i for i in IDS if catalog.get(i).kind != "function" and catalog.get(i).key.mistakes is not None
+]
 #: Exercises whose answers take few values (counts): they differ, but not for every pair.
 FEW_VALUES = {
     "ex_ops_matrix": 7,
@@ -48,7 +53,7 @@ def _key(value) -> str:
 
 
 def test_every_exercise_with_numbers_is_drawn():
-    assert set(Q.IDS) - set(DRAWN) == {"ex_quat_multiply"}  # a function, run on many inputs
+    assert set(IDS) - set(DRAWN) == {"ex_quat_multiply"}  # a function, run on many inputs
     for exercise_id in DRAWN:
         ex = catalog.get(exercise_id)
         assert ex.statement is not None and ex.params, exercise_id
@@ -80,9 +85,10 @@ def _answer_numbers(ex, p) -> list[float]:
 
 
 def _shown(text: str, x: float) -> bool:
-    """Whether ``x`` is printed in ``text`` to 3 or 4 decimals (a number of its own)."""
+    """Whether ``x`` is printed in ``text`` to 3 or 4 decimals (a number of its own; the
+    statements write the minus sign "−")."""
     forms = {f"{x:.3f}", f"{x:.4f}".rstrip("0")}
-    return any(token in forms for token in re.findall(r"-?\d+\.\d+", text))
+    return any(token in forms for token in re.findall(r"-?\d+\.\d+", text.replace("−", "-")))
 
 
 @pytest.mark.parametrize("exercise_id", DRAWN)
@@ -100,15 +106,34 @@ def test_statement_shows_the_numbers_not_the_answer(exercise_id):
                 assert not re.search(rf"\b{n}\b", text), (exercise_id, n, text)
 
 
-@pytest.mark.parametrize("exercise_id", sorted(Q._DIAGNOSABLE))
+def test_the_exercises_with_known_mistakes_are_found():
+    # the 16 of 2026's diagnosable lists; the function and the choice have none
+    assert len(WITH_MISTAKES) == 16
+    assert set(IDS) - set(WITH_MISTAKES) == {"ex_quat_multiply", "ex_axial_vectors"}
+
+
+@pytest.mark.parametrize("exercise_id", WITH_MISTAKES)
 def test_each_mistake_gets_its_own_code_from_the_students_numbers(exercise_id):
+    """The right answer passes, and each known mistake of the student's own numbers gets
+    its code (and its message when it has one), or ``other_variant`` when it is the right
+    answer for the lecture's numbers (one product of two, one vector)."""
     ex, drawn = variants(exercise_id)
+    lecture = dict(ex.params)
     for p in drawn:
-        assert Q.distinguishable(exercise_id, p), (exercise_id, p)
-        for answer, code in Q.diagnosable(exercise_id, p):
+        assert ex.ambiguities(p) == [], (exercise_id, p)
+        feedback = check(exercise_id, ex.expected_for(p), params=p)
+        assert feedback.passed, (exercise_id, feedback.message, p)
+        mistakes = ex.mistakes_for(p)
+        assert mistakes, (exercise_id, p)
+        for answer, code, message in mistakes:
             feedback = check(exercise_id, answer, params=p)
+            if ex.check(answer, lecture).passed:
+                assert feedback.code == "other_variant", (exercise_id, code, feedback, p)
+                continue
             got = "ok" if feedback.passed else feedback.code
             assert got == code, (exercise_id, code, got, feedback.message, p)
+            if message is not None:
+                assert feedback.message == _(message), (exercise_id, code, feedback.message, p)
 
 
 def test_full_angle_is_not_conjugate_and_scalar_last_is_detected():
@@ -116,7 +141,7 @@ def test_full_angle_is_not_conjugate_and_scalar_last_is_detected():
     assert catalog.get("ex_quat_axis_angle").params["theta"] == pytest.approx(2 * np.pi / 3)
     for p in drawn:
         assert min(abs(np.degrees(p["theta"]) % 360 - a) for a in (120, 240)) > 0.5  # full = conj
-        codes = dict((code, a) for a, code in Q.diagnosable("ex_quat_axis_angle", p))
+        codes = {code: a for a, code, _message in ex.mistakes_for(p)}
         assert check(ex.id, codes["half_angle"], params=p).code == "half_angle"
         assert check(ex.id, codes["inverse"], params=p).code == "inverse"
         assert check(ex.id, codes["scalar_last"], params=p).code == "scalar_last"
@@ -298,7 +323,7 @@ TOOLS = {
 
 
 def test_every_tools_rule_is_tested():
-    assert {i for i in Q.IDS if catalog.get(i).tools is not None} == set(TOOLS)
+    assert {i for i in IDS if catalog.get(i).tools is not None} == set(TOOLS)
 
 
 @pytest.mark.parametrize("exercise_id", sorted(TOOLS))

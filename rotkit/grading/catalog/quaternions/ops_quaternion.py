@@ -1,0 +1,21 @@
+"""Effort de calcul: composing k rotations as quaternions, (multiplications, additions)
+(03-cost-and-transforms)."""
+
+from rotkit.grading.catalog.quaternions import register
+from rotkit.grading.catalog.quaternions.common import COUNT_RULE, chain_statement, draw_chain
+from rotkit.grading.exercises import Exercise
+from rotkit.grading.i18n import N_
+from rotkit.grading.scenario import Scenario
+
+ex_ops_quaternion = register(
+    Exercise(
+        id="ex_ops_quaternion",
+        kind="vector",
+        title=N_("Composing k rotations as quaternions: (multiplications, additions)"),
+        notebook="03-cost-and-transforms",
+        scenario=Scenario("ex_ops_quaternion", {"k": 2}, draw_chain),
+        statement=chain_statement(N_("quaternions, $Q_k \\cdots Q_2 Q_1$ written out from (11g)")),
+        tools=COUNT_RULE,
+        points=1,
+    )
+)
