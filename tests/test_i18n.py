@@ -378,7 +378,7 @@ def _every_exercise():
 def _answer_data(exercise, wrong):
     if exercise.kind == "choice":
         return sorted(wrong)
-    return to_numbers(wrong)
+    return exercise.serialize(wrong)  # as the student's answer travels (axis/angle, screw too)
 
 
 def _rendered(exercise, params) -> dict[str, str]:
@@ -390,7 +390,8 @@ def _rendered(exercise, params) -> dict[str, str]:
         out["tools"] = exercise.tools.reason()
     if exercise.key.mistakes is not None:
         for k, (wrong, code, message) in enumerate(exercise.mistakes_for(params)):
-            out[f"mistake {k} ({code})"] = _(message)
+            if message is not None:  # None: a mistake the kind's own check names
+                out[f"mistake {k} ({code})"] = _(message)
             feedback = exercise.check_data(_answer_data(exercise, wrong), params)
             if not feedback.passed:  # (the lecture's numbers may make a mistake right)
                 out[f"feedback {k} ({code})"] = feedback.message
