@@ -60,8 +60,6 @@ def load() -> None:
 def _defined_order(assignment: str, modules) -> list[str]:
     """The assignment's ids in the order of ``SCENARIOS``, then of definition in each module
     (where the module binds the exercise to a name equal to its id, ``ex_x = register(…)``)."""
-    if [m.__name__.rpartition(".")[2] for m in modules] == ["legacy"]:  # transitional
-        return list(registry.assignment_ids(assignment))
     order = [
         name
         for module in modules
