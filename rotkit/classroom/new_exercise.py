@@ -91,9 +91,7 @@ answer_key(ID, expected=_expected, mistakes=_mistakes)
 '''
 
 
-def _cell(
-    kind: str, cell_id: str, source: str, nbgrader: dict | None = None, tags=()
-) -> dict:
+def _cell(kind: str, cell_id: str, source: str, nbgrader: dict | None = None, tags=()) -> dict:
     cell = {"cell_type": kind, "id": cell_id, "metadata": {}, "source": []}
     if tags:
         cell["metadata"]["tags"] = list(tags)
