@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import gzip
 import json
+import math
 from pathlib import Path
 
 import pytest
@@ -29,6 +30,18 @@ def _plain(params) -> dict:
     return json.loads(json.dumps(plain_params(params)))
 
 
+def _same(old, new) -> bool:
+    """The same numbers, to the last few ulps (a kernel computing a drawn quaternion may
+    round its last digit otherwise: not another variant)."""
+    if isinstance(old, dict) and isinstance(new, dict):
+        return old.keys() == new.keys() and all(_same(old[k], new[k]) for k in old)
+    if isinstance(old, list) and isinstance(new, list):
+        return len(old) == len(new) and all(_same(a, b) for a, b in zip(old, new, strict=True))
+    if isinstance(old, float | int) and isinstance(new, float | int):
+        return math.isclose(old, new, rel_tol=1e-12, abs_tol=1e-12)
+    return old == new
+
+
 @pytest.mark.parametrize("exercise_id", sorted(PINS["draws"]))
 def test_a_changed_draw_is_one_the_check_rejects(exercise_id):
     ex = catalog.get(exercise_id)
@@ -36,7 +49,7 @@ def test_a_changed_draw_is_one_the_check_rejects(exercise_id):
     changed, unexplained = [], []
     for student, old in PINS["draws"][exercise_id].items():
         new = _plain(ex.params_for(student, salt))
-        if new == old:
+        if _same(old, new):
             continue
         why = ex.scenario.problems(old)
         changed.append(student)

@@ -322,14 +322,16 @@ def read_grades(cfg, assignment: str) -> dict[str, Grade]:
 def feedback_comment(assignment: str, g: Grade) -> str:
     """The feedback comment sent with a grade: the points, per notebook when there are
     several, and where the details are."""
-    text = f"Autograded {assignment}: {_num(g.score)}/{_num(g.max_score)} points"
+    text = f"Autograded {assignment}: {_score_text(g.score)}/{_score_text(g.max_score)} points"
     if len(g.notebooks) > 1:
-        per = "; ".join(f"{n} {_num(s)}/{_num(m)}" for n, (s, m) in sorted(g.notebooks.items()))
+        per = "; ".join(
+            f"{n} {_score_text(s)}/{_score_text(m)}" for n, (s, m) in sorted(g.notebooks.items())
+        )
         text += f" ({per})"
     return text + ". Each answer is explained in the feedback files."
 
 
-def _num(x: float) -> str:
+def _score_text(x: float) -> str:
     return f"{x:.2f}".rstrip("0").rstrip(".")
 
 
@@ -427,7 +429,7 @@ def canvas_csv(roster: Roster, grades_by_assignment: dict[str, dict[str, Grade]]
     points = {"Student": "    " + CANVAS_POINTS_ROW}
     for a, col in columns.items():
         maxes = {g.max_score for g in grades_by_assignment[a].values()}
-        points[col] = points_row.get(col) or (_num(max(maxes)) if maxes else "")
+        points[col] = points_row.get(col) or (_score_text(max(maxes)) if maxes else "")
     rows, ungraded = [points], []
     for s in roster.students:
         out = {c: s.row[c] for c in student_cols}
@@ -436,7 +438,7 @@ def canvas_csv(roster: Roster, grades_by_assignment: dict[str, dict[str, Grade]]
             if g is None:
                 ungraded.append((s.course_id, a))
             else:
-                out[col] = _num(round(_scaled(g, points[col]), 2))
+                out[col] = _score_text(round(_scaled(g, points[col]), 2))
         rows.append(out)
     known = {s.course_id for s in roster.students}
     missing = sorted({st for gs in grades_by_assignment.values() for st in gs} - known)
