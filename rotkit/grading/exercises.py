@@ -22,6 +22,7 @@ With ``factors`` and no ``expected``, the expected rotation is their composition
 from __future__ import annotations
 
 import random
+from collections import OrderedDict
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -37,6 +38,10 @@ from rotkit.grading.kinds import KINDS, kind
 from rotkit.grading.reading import normalize_choice, to_plain
 from rotkit.grading.tools import GRADER, GRADER_WHY, NOTEBOOK_API, forbidden_in_answer
 from rotkit.quaternions import quat_from_matrix
+
+#: Entries kept by each exercise's cache of draws, expected answers and factors (about three
+#: per student): a class of 1,000 stays cached.
+CACHE_SIZE = 4096
 
 
 @dataclass(frozen=True, eq=False)
@@ -96,7 +101,7 @@ class Exercise:
                 raise ValueError(f"{self.id}: a function exercise needs function=FunctionSpec(...)")
         elif self.expected is None and not (self.factors and self.kind in ("matrix", "quaternion")):
             raise ValueError(f"{self.id}: give expected=, or factors= for a matrix/quaternion")
-        object.__setattr__(self, "_cache", {})
+        object.__setattr__(self, "_cache", OrderedDict())
 
     # parameters ---------------------------------------------------------------------------
 
@@ -157,14 +162,20 @@ class Exercise:
         return merged
 
     def _cached(self, what: str, params, compute):
+        """``compute(params)``, kept in an LRU of :data:`CACHE_SIZE` entries (a class's
+        draws, expected answers and factors, so a grader worker does not redraw them)."""
         merged = self._resolve(params)
         key = (what, repr(sorted(merged.items())))
         cache = self._cache
-        if key not in cache:
-            if len(cache) > 256:
-                cache.clear()
-            cache[key] = compute(merged)
-        return cache[key]
+        try:
+            value = cache[key]
+        except KeyError:
+            value = cache[key] = compute(merged)
+            if len(cache) > CACHE_SIZE:
+                cache.popitem(last=False)
+        else:
+            cache.move_to_end(key)
+        return value
 
     def factors_for(self, params=None):
         if self.factors is None:
