@@ -103,7 +103,7 @@ LAYERS = [
     {"kinds", "exercises", "variants"},
     {"registry", "catalog", "catalog.rotations", "catalog.quaternions"},
     {"payload", "notebook", "student"},
-    {"verdict"},
+    {"verdict", "classmates"},
 ]
 
 

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import json
 
-from rotkit.grading import variants
+from rotkit.grading import classmates, variants
 from rotkit.grading.catalog import get
 from rotkit.grading.feedback import Feedback, fail
 from rotkit.grading.i18n import _
@@ -25,6 +25,12 @@ def verdict(
     from the payload), or the defaults. ``others``: other students' ids, whose variants are
     tried (with the lecture's numbers) on a wrong answer, for ``other_variant``. Points are
     filled in.
+
+    Cost: a right answer is checked once, against the student's own numbers. Only a wrong
+    one is compared with other variants: the lecture's, then the classmates the index of
+    :mod:`rotkit.grading.classmates` finds it may be right for (built on the exercise's first
+    wrong answer, once per process and class), each confirmed by the exact check; so the cost
+    of a verdict does not grow with the class.
     """
     try:
         exercise = get(exercise_id)
@@ -49,14 +55,9 @@ def verdict(
     salt = salt or variants.DEFAULT_SALT
     if params is None and student is not None:
         params = exercise.params_for(student, salt)
-    alternatives = []
+    alternatives = ()
     if exercise.draw is not None:
-        alternatives.append((_("the lecture's numbers"), dict(exercise.params)))
-        alternatives += [
-            (_("another student's numbers"), exercise.params_for(other, salt))
-            for other in others
-            if other != student
-        ]
+        alternatives = _other_variants(exercise, payload["answer"], student, salt, others)
     try:
         feedback = exercise.judge(payload["answer"], params, alternatives)
     except Exception as error:  # noqa: BLE001 - malformed data must give a verdict, not a crash
@@ -65,3 +66,14 @@ def verdict(
             _("The answer could not be checked ({error}).").format(error=type(error).__name__),
         )
     return feedback.with_points(exercise.points)
+
+
+def _other_variants(exercise, data, student, salt, others):
+    """The ``(label, params)`` alternatives :meth:`Exercise.judge` tries on a wrong answer,
+    made as it asks for them (a right answer asks for none): the lecture's numbers, then the
+    classmates ``data`` may be right for, in the order of ``others``."""
+    yield _("the lecture's numbers"), dict(exercise.params)
+    label = _("another student's numbers")
+    for other in classmates.index_for(exercise, salt, others).candidates(data):
+        if other != student:
+            yield label, exercise.params_for(other, salt)

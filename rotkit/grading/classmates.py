@@ -1,0 +1,284 @@
+"""The classmates' expected answers of one exercise, indexed (layer 7, beside the verdict).
+
+:func:`rotkit.grading.verdict` tells ``other_variant`` when a wrong answer is right for a
+classmate's numbers. Checking the answer against every classmate costs a full check (and a
+draw of their parameters) per classmate and per answer; an :class:`Index` finds instead the
+few classmates the answer *may* be right for, and the verdict confirms each of them with the
+exact check (``check_data(data, theirs).passed``): the index only filters, it never decides.
+
+How: each classmate's expected answer, as a vector of numbers, is rounded on a grid of
+:func:`cell_size` (:data:`CELLS_PER_TOL` times the exercise's tolerance, far coarser than it),
+and the cells' hash is stored with the classmate's position. An answer is looked up in every
+cell that a vector within the tolerance of it can fall in: its own, and a neighbour for each
+number closer to a cell's border than the tolerance, so an answer across a border from the
+classmate's still hits. What is indexed, per kind:
+
+- ``matrix`` (3, 3), ``transform`` (4, 4), ``number`` (), ``vector`` (the expected shape,
+  classmates grouped by shape): the numbers themselves;
+- ``quaternion`` (4,): q and −q, both indexed (q ≡ −q);
+- ``axis_angle``: the Rodrigues matrix (10) of (n, θ), what the check compares (so (n, θ) ≡
+  (−n, −θ) ≡ (n, θ + 2π) fall together), ``screw``: its 4×4 motion (eq. 12, 13);
+- ``choice`` (not shuffled): the set of names.
+
+Anything else (``symbolic``), or an answer that would need more than :data:`MAX_PROBES`
+cells, or a classmate whose expected answer cannot be read, is not filtered: every such
+classmate is a candidate, as before the index. An answer that cannot pass any check (not
+numbers, the wrong shape, not finite, an axis that is not unit) has no candidate.
+
+Indexes are built lazily, on the first wrong answer of an exercise, and kept per (exercise,
+salt, classmates' ids) in a small LRU (:data:`MAX_INDEXES`): once per assignment and worker
+process. Memory: 12 bytes per indexed answer (a sorted int64 hash and an int32 position), two
+per classmate for a quaternion; 1,000 classmates × the whole catalog is under 1 MB.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+import threading
+from collections import OrderedDict
+from collections.abc import Iterable, Iterator, Sequence
+
+import numpy as np
+
+import rotkit as rk
+from rotkit._validate import UNIT_TOL
+from rotkit.grading import checks
+from rotkit.grading.coerce import Invalid, as_array, as_parts, raise_if_invalid, shape_of
+from rotkit.grading.exercises import Exercise
+from rotkit.grading.reading import normalize_choice, plain, to_plain
+
+#: The grid's cell, in units of the exercise's tolerance: coarse, so that a vector within the
+#: tolerance of a classmate's is in the same cell but for the numbers near a border.
+CELLS_PER_TOL = 1000
+#: An answer needing more cells than this (many numbers on borders) is compared with everyone.
+MAX_PROBES = 256
+#: Indexes kept per process (the catalog has about 50 exercises).
+MAX_INDEXES = 128
+#: The kinds whose answers are indexed.
+INDEXED = ("matrix", "quaternion", "transform", "vector", "number", "axis_angle", "screw", "choice")
+
+_CANNOT_PASS = object()
+_NOT_FILTERED = object()
+
+
+def cell_size(atol: float) -> float:
+    """The side of a cell of the grid, for an exercise of tolerance ``atol``."""
+    return CELLS_PER_TOL * max(float(atol), 1e-12)
+
+
+def _tolerance(exercise: Exercise) -> float:
+    return float(exercise.options.get("atol", checks.ATOL))
+
+
+# --- what is indexed: (group, numbers) for an expected answer, and for an answer --------------
+
+
+def _expected_entries(exercise: Exercise, expected) -> list[tuple[object, np.ndarray | None]]:
+    """The (group, numbers) under which a classmate's expected answer is indexed; numbers
+    None for a choice (its group is the set of names)."""
+    kind = exercise.kind
+    if kind == "choice":
+        return [(frozenset(normalize_choice(x) for x in expected), None)]
+    if kind == "axis_angle":
+        axis = plain(expected[0], (3,), "expected axis")
+        angle = float(plain(expected[1], (), "expected angle"))
+        return [((3, 3), rk.rodrigues(axis, angle).reshape(-1))]
+    if kind == "screw":
+        n, p, theta, d = _screw_parts(to_plain(expected))
+        return [((4, 4), rk.screw_to_transform(n, p, theta, d).reshape(-1))]
+    shape = {"matrix": (3, 3), "quaternion": (4,), "transform": (4, 4), "number": ()}.get(kind)
+    if shape is None:  # vector: the expected answer's own shape
+        data = to_plain(expected)
+        shape = shape_of(data)
+        values = as_array(data, shape)
+    else:
+        values = plain(expected, shape, "expected")
+    values = values.reshape(-1)
+    if kind == "quaternion":
+        return [(shape, values), (shape, -values)]
+    return [(shape, values)]
+
+
+def _screw_parts(data):
+    axis, point, angle, d = as_parts(data, 4)
+    return (
+        as_array(axis, (3,)),
+        as_array(point, (3,)),
+        float(as_array(angle, ())),
+        float(as_array(d, ())),
+    )
+
+
+def _unit(n: np.ndarray) -> bool:
+    norm = float(np.linalg.norm(n))
+    return norm >= 1e-12 and abs(norm - 1.0) <= UNIT_TOL
+
+
+def _answer_entries(kind: str, data, shapes) -> list[tuple[object, np.ndarray | None]]:
+    """The (group, numbers) an answer is looked up under, read as the kind's check reads it;
+    raises Invalid where that check fails for every classmate."""
+    if kind == "choice":
+        raise_if_invalid(data)
+        if type(data) is not list or not all(type(x) is str for x in data):
+            raise Invalid("wrong_shape", "not a list of names")
+        return [(frozenset(data), None)]
+    if kind == "axis_angle":
+        axis, angle = as_parts(data, 2)
+        n, theta = as_array(axis, (3,)), float(as_array(angle, ()))
+        if not _unit(n):
+            raise Invalid("not_unit", "not a unit axis")
+        return [((3, 3), rk.rodrigues(n, theta).reshape(-1))]
+    if kind == "screw":
+        n, p, theta, d = _screw_parts(data)
+        if not _unit(n):
+            raise Invalid("not_unit", "not a unit axis")
+        return [((4, 4), rk.screw_to_transform(n, p, theta, d).reshape(-1))]
+    entries = []
+    for shape in shapes:
+        try:
+            entries.append((shape, as_array(data, shape).reshape(-1)))
+        except Invalid:
+            continue
+    if not entries:
+        raise Invalid("wrong_shape", "no classmate's shape")
+    return entries
+
+
+# --- the grid --------------------------------------------------------------------------------
+
+
+def _cell(x: float, h: float) -> int:
+    return math.floor(x / h + 0.5)
+
+
+def _key(group, cells: Sequence[int]) -> int:
+    return hash((group, *cells))
+
+
+def _probes(group, values: np.ndarray | None, h: float, atol: float) -> list[int] | None:
+    """The keys of every cell a vector within the tolerance of ``values`` may fall in (None:
+    more than MAX_PROBES). The check accepts |x − e| ≤ atol (+ 1e-9 |e| for a number): the
+    slack of twice that covers it with the rounding of the arithmetic to spare."""
+    if values is None:
+        return [hash(group)]
+    ranges = []
+    count = 1
+    for x in values.tolist():
+        slack = 2.0 * atol + 2e-9 * abs(x)
+        low, high = _cell(x - slack, h), _cell(x + slack, h)
+        count *= high - low + 1
+        if count > MAX_PROBES:
+            return None
+        ranges.append(range(low, high + 1))
+    return [_key(group, cells) for cells in itertools.product(*ranges)]
+
+
+class Index:
+    """The classmates ``others`` of one exercise and salt, their expected answers under
+    rounded keys. :meth:`candidates` (data) gives, in the order of ``others``, every
+    classmate whose check the answer may pass (a superset of those it passes), usually
+    none or one."""
+
+    def __init__(self, exercise: Exercise, salt: str, others: Sequence[str]):
+        self.exercise = exercise
+        self.salt = salt
+        self.others = tuple(others)
+        self.indexed = exercise.kind in INDEXED
+        self._h = cell_size(_tolerance(exercise))
+        keys: list[int] = []
+        rows: list[int] = []
+        always: list[int] = []
+        shapes: dict[tuple, None] = {}
+        if self.indexed:
+            for position, other in enumerate(self.others):
+                try:
+                    expected = exercise.expected_for(exercise.params_for(other, salt))
+                    entries = _expected_entries(exercise, expected)
+                except Exception:  # noqa: BLE001 - not indexable: compared with every answer
+                    always.append(position)
+                    continue
+                for group, values in entries:
+                    if values is not None:
+                        shapes.setdefault(group)
+                        cells = [_cell(x, self._h) for x in values.tolist()]
+                        keys.append(_key(group, cells))
+                    else:
+                        keys.append(hash(group))
+                    rows.append(position)
+        order = np.argsort(np.asarray(keys, dtype=np.int64), kind="stable")
+        self._keys = np.asarray(keys, dtype=np.int64)[order]
+        self._rows = np.asarray(rows, dtype=np.int32)[order]
+        self._always = np.asarray(always, dtype=np.int32)
+        self._shapes = tuple(shapes)
+
+    @property
+    def nbytes(self) -> int:
+        """The memory of the index's arrays (the classmates' ids are the caller's)."""
+        return self._keys.nbytes + self._rows.nbytes + self._always.nbytes
+
+    def candidates(self, data) -> Iterator[str]:
+        """The ids of the classmates ``data`` may be right for, in the order of ``others``."""
+        found = self._positions(data)
+        if found is _NOT_FILTERED:
+            yield from self.others
+            return
+        if found is _CANNOT_PASS:
+            found = self._always
+        for position in found.tolist():
+            yield self.others[position]
+
+    def _positions(self, data):
+        if not self.indexed:
+            return _NOT_FILTERED
+        atol = _tolerance(self.exercise)
+        probes = []
+        try:
+            for group, values in _answer_entries(self.exercise.kind, data, self._shapes):
+                keys = _probes(group, values, self._h, atol)
+                if keys is None:
+                    return _NOT_FILTERED
+                probes += keys
+        except Invalid:
+            return _CANNOT_PASS
+        except Exception:  # noqa: BLE001 - an answer the index cannot read: compare with all
+            return _NOT_FILTERED
+        wanted = np.asarray(probes, dtype=np.int64)
+        low = np.searchsorted(self._keys, wanted, "left")
+        high = np.searchsorted(self._keys, wanted, "right")
+        hits = [self._rows[a:b] for a, b in zip(low.tolist(), high.tolist(), strict=True) if b > a]
+        return np.unique(np.concatenate([self._always, *hits]))
+
+
+_INDEXES: OrderedDict[tuple, Index] = OrderedDict()
+_LOCK = threading.Lock()
+
+
+def index_for(exercise: Exercise, salt: str, others: Iterable[str]) -> Index:
+    """The :class:`Index` of ``exercise``'s classmates ``others`` under ``salt``, built on
+    first use (a draw and an expected answer per classmate) and kept in an LRU of
+    :data:`MAX_INDEXES`. The key holds the exercise itself, so an exercise registered again
+    under the same id gets its own index."""
+    others = tuple(others)
+    key = (exercise, salt, others)
+    with _LOCK:
+        index = _INDEXES.get(key)
+        if index is not None:
+            _INDEXES.move_to_end(key)
+            return index
+    index = Index(exercise, salt, others)  # outside the lock: a draw per classmate
+    with _LOCK:
+        _INDEXES[key] = index
+        _INDEXES.move_to_end(key)
+        while len(_INDEXES) > MAX_INDEXES:
+            _INDEXES.popitem(last=False)
+    return index
+
+
+def forget() -> None:
+    """Drop every index (the next wrong answer of each exercise builds its own again)."""
+    with _LOCK:
+        _INDEXES.clear()
+
+
+__all__ = ["Index", "cell_size", "forget", "index_for"]
