@@ -201,7 +201,7 @@ def test_a_wrong_answer_costs_the_same_in_a_class_of_20_and_of_200(counted, exer
         assert not fb.passed and fb.code != "other_variant"
         cost[n] = dict(counted)
     assert cost[20] == cost[200]
-    assert cost[200]["draws"] == 0 and cost[200]["checks"] <= 3
+    assert cost[200] == {"draws": 0, "checks": 1}  # its own check, no other variant
 
 
 def test_a_classmates_answer_is_still_found_in_a_class_of_1000():
@@ -276,7 +276,7 @@ def test_a_hit_of_the_index_is_confirmed_by_the_exact_check():
     theirs = np.asarray(exercise.expected_for(exercise.params_for(others[5], "confirm")))
     data = (theirs + 2e-6).tolist()  # in the classmate's cell, outside the tolerance
     index = classmates.index_for(exercise, "confirm", others)
-    assert others[5] in list(index.candidates(data))
+    assert others[5] in index.candidates(data).classmates
     fb = verdict(exercise.id, payload(exercise, data), student="1", salt="confirm", others=others)
     assert fb.code == "wrong"
 
@@ -286,10 +286,12 @@ def test_the_candidates_are_few_and_include_every_classmate_the_answer_is_right_
     salt, others = "candidates", _class(200)
     index = classmates.index_for(exercise, salt, others)
     theirs = right(exercise, exercise.params_for(others[42], salt))
-    found = list(index.candidates(theirs))
-    assert others[42] in found and len(found) < 5
-    assert list(index.candidates(nudged(theirs, 0.3))) == []
-    assert list(index.candidates([["x"]])) == []  # cannot pass for anyone
+    found = index.candidates(theirs)
+    assert others[42] in found.classmates and len(found.classmates) < 5 and not found.lecture
+    assert index.candidates(nudged(theirs, 0.3)) == (False, [])
+    assert index.candidates([["x"]]) == (False, [])  # cannot pass for anyone
+    lecture = right(exercise, exercise.params)
+    assert index.candidates(lecture).lecture
     assert index.nbytes < 40 * len(others)
 
 
@@ -302,7 +304,7 @@ def test_a_symbolic_exercise_is_looked_at_only_after_a_failure(counted):
     assert verdict("ex3_1", payload(exercise, data), student=others[0], salt=salt, others=others)
     assert counted == {"draws": 0, "checks": 1}
     index = classmates.index_for(exercise, salt, others)
-    assert list(index.candidates(data)) == others  # not indexed: every classmate, in order
+    assert index.candidates(data) == (True, others)  # not indexed: every variant, in order
 
 
 def test_a_new_definition_under_the_same_id_gets_a_new_index():

@@ -37,7 +37,8 @@ import itertools
 import math
 import threading
 from collections import OrderedDict
-from collections.abc import Iterable, Iterator, Sequence
+from collections.abc import Iterable, Sequence
+from typing import NamedTuple
 
 import numpy as np
 
@@ -174,10 +175,18 @@ def _probes(group, values: np.ndarray | None, h: float, atol: float) -> list[int
     return [_key(group, cells) for cells in itertools.product(*ranges)]
 
 
+class Found(NamedTuple):
+    """The variants an answer may be right for: the lecture's numbers (``lecture``), and the
+    classmates (their ids, in the order of the index's ``others``)."""
+
+    lecture: bool
+    classmates: list[str]
+
+
 class Index:
-    """The classmates ``others`` of one exercise and salt, their expected answers under
-    rounded keys. :meth:`candidates` (data) gives, in the order of ``others``, every
-    classmate whose check the answer may pass (a superset of those it passes), usually
+    """The expected answers of one exercise for the lecture's numbers and for each of the
+    classmates ``others`` under ``salt``, under rounded keys. :meth:`candidates` (data) gives
+    every variant whose check the answer may pass (a superset of those it passes): usually
     none or one."""
 
     def __init__(self, exercise: Exercise, salt: str, others: Sequence[str]):
@@ -191,21 +200,21 @@ class Index:
         always: list[int] = []
         shapes: dict[tuple, None] = {}
         if self.indexed:
-            for position, other in enumerate(self.others):
+            # row 0: the lecture's numbers (params_for(None)); row k + 1: others[k]
+            for row, other in enumerate((None, *self.others)):
                 try:
-                    expected = exercise.expected_for(exercise.params_for(other, salt))
-                    entries = _expected_entries(exercise, expected)
+                    params = exercise.params_for(other, salt)
+                    entries = _expected_entries(exercise, exercise.expected_for(params))
                 except Exception:  # noqa: BLE001 - not indexable: compared with every answer
-                    always.append(position)
+                    always.append(row)
                     continue
                 for group, values in entries:
                     if values is not None:
                         shapes.setdefault(group)
-                        cells = [_cell(x, self._h) for x in values.tolist()]
-                        keys.append(_key(group, cells))
+                        keys.append(_key(group, [_cell(x, self._h) for x in values.tolist()]))
                     else:
                         keys.append(hash(group))
-                    rows.append(position)
+                    rows.append(row)
         order = np.argsort(np.asarray(keys, dtype=np.int64), kind="stable")
         self._keys = np.asarray(keys, dtype=np.int64)[order]
         self._rows = np.asarray(rows, dtype=np.int32)[order]
@@ -217,18 +226,17 @@ class Index:
         """The memory of the index's arrays (the classmates' ids are the caller's)."""
         return self._keys.nbytes + self._rows.nbytes + self._always.nbytes
 
-    def candidates(self, data) -> Iterator[str]:
-        """The ids of the classmates ``data`` may be right for, in the order of ``others``."""
-        found = self._positions(data)
-        if found is _NOT_FILTERED:
-            yield from self.others
-            return
-        if found is _CANNOT_PASS:
-            found = self._always
-        for position in found.tolist():
-            yield self.others[position]
+    def candidates(self, data) -> Found:
+        """The variants ``data`` may be right for."""
+        rows = self._rows_for(data)
+        if rows is _NOT_FILTERED:
+            return Found(True, list(self.others))
+        if rows is _CANNOT_PASS:
+            rows = self._always
+        rows = rows.tolist()
+        return Found(0 in rows, [self.others[row - 1] for row in rows if row > 0])
 
-    def _positions(self, data):
+    def _rows_for(self, data):
         if not self.indexed:
             return _NOT_FILTERED
         atol = _tolerance(self.exercise)

@@ -27,10 +27,10 @@ def verdict(
     filled in.
 
     Cost: a right answer is checked once, against the student's own numbers. Only a wrong
-    one is compared with other variants: the lecture's, then the classmates the index of
-    :mod:`rotkit.grading.classmates` finds it may be right for (built on the exercise's first
-    wrong answer, once per process and class), each confirmed by the exact check; so the cost
-    of a verdict does not grow with the class.
+    one is compared with other variants, the lecture's then the classmates', and only with
+    those the index of :mod:`rotkit.grading.classmates` finds it may be right for (built on
+    the exercise's first wrong answer, once per process and class), each confirmed by the
+    exact check: the cost of a verdict does not grow with the class.
     """
     try:
         exercise = get(exercise_id)
@@ -71,9 +71,11 @@ def verdict(
 def _other_variants(exercise, data, student, salt, others):
     """The ``(label, params)`` alternatives :meth:`Exercise.judge` tries on a wrong answer,
     made as it asks for them (a right answer asks for none): the lecture's numbers, then the
-    classmates ``data`` may be right for, in the order of ``others``."""
-    yield _("the lecture's numbers"), dict(exercise.params)
+    classmates, each only if the index finds ``data`` may be right for it."""
+    found = classmates.index_for(exercise, salt, others).candidates(data)
+    if found.lecture:
+        yield _("the lecture's numbers"), dict(exercise.params)
     label = _("another student's numbers")
-    for other in classmates.index_for(exercise, salt, others).candidates(data):
+    for other in found.classmates:
         if other != student:
             yield label, exercise.params_for(other, salt)
