@@ -43,7 +43,7 @@ except ImportError:  # a checkout from before the index: only the old path exist
 
 SIZES = tuple(int(n) for n in os.environ.get("BENCH_VERDICT_SIZES", "10,100,300,1000").split(","))
 STUDENTS = int(os.environ.get("BENCH_VERDICT_STUDENTS", 4))
-REPEAT = 3
+REPEAT = int(os.environ.get("BENCH_VERDICT_REPEAT", 3))
 
 
 def old_verdict(exercise_id, payload, *, student, salt, others):

@@ -270,6 +270,19 @@ def test_an_answer_across_a_cell_border_still_hits(delta):
         assert fb.code == "other_variant", (other, delta)
 
 
+def test_an_answer_on_too_many_borders_is_compared_with_every_classmate(monkeypatch):
+    exercise = _border_exercise("test_cell_borders_everyone")
+    others = _class(20)
+    theirs = np.asarray(exercise.expected_for(exercise.params_for(others[7], "everyone")))
+    data = (theirs + 0.5e-6).tolist()  # three numbers on borders: 8 cells
+    index = classmates.index_for(exercise, "everyone", others)
+    assert len(index.candidates(data).classmates) < len(others)
+    monkeypatch.setattr(classmates, "MAX_PROBES", 4)
+    assert index.candidates(data) == (True, others)
+    fb = verdict(exercise.id, payload(exercise, data), student="1", salt="everyone", others=others)
+    assert fb.code == "other_variant"
+
+
 def test_a_hit_of_the_index_is_confirmed_by_the_exact_check():
     exercise = _border_exercise("test_cell_borders_confirmed")
     others = _class(50)

@@ -10,8 +10,8 @@ How: each classmate's expected answer, as a vector of numbers, is rounded on a g
 :func:`cell_size` (:data:`CELLS_PER_TOL` times the exercise's tolerance, far coarser than it),
 and the cells' hash is stored with the classmate's position. An answer is looked up in every
 cell that a vector within the tolerance of it can fall in: its own, and a neighbour for each
-number closer to a cell's border than the tolerance, so an answer across a border from the
-classmate's still hits. What is indexed, per kind:
+number closer to a cell's border than twice the tolerance, so an answer across a border from
+the classmate's still hits. What is indexed, per kind:
 
 - ``matrix`` (3, 3), ``transform`` (4, 4), ``number`` (), ``vector`` (the expected shape,
   classmates grouped by shape): the numbers themselves;
@@ -61,6 +61,10 @@ INDEXED = ("matrix", "quaternion", "transform", "vector", "number", "axis_angle"
 
 _CANNOT_PASS = object()
 _NOT_FILTERED = object()
+
+
+class _CannotPass(Exception):
+    """An answer that fails the kind's check whatever the variant (never shown)."""
 
 
 def cell_size(atol: float) -> float:
@@ -118,22 +122,22 @@ def _unit(n: np.ndarray) -> bool:
 
 def _answer_entries(kind: str, data, shapes) -> list[tuple[object, np.ndarray | None]]:
     """The (group, numbers) an answer is looked up under, read as the kind's check reads it;
-    raises Invalid where that check fails for every classmate."""
+    raises Invalid or _CannotPass where that check fails for every variant."""
     if kind == "choice":
         raise_if_invalid(data)
         if type(data) is not list or not all(type(x) is str for x in data):
-            raise Invalid("wrong_shape", "not a list of names")
+            raise _CannotPass
         return [(frozenset(data), None)]
     if kind == "axis_angle":
         axis, angle = as_parts(data, 2)
         n, theta = as_array(axis, (3,)), float(as_array(angle, ()))
         if not _unit(n):
-            raise Invalid("not_unit", "not a unit axis")
+            raise _CannotPass
         return [((3, 3), rk.rodrigues(n, theta).reshape(-1))]
     if kind == "screw":
         n, p, theta, d = _screw_parts(data)
         if not _unit(n):
-            raise Invalid("not_unit", "not a unit axis")
+            raise _CannotPass
         return [((4, 4), rk.screw_to_transform(n, p, theta, d).reshape(-1))]
     entries = []
     for shape in shapes:
@@ -142,7 +146,7 @@ def _answer_entries(kind: str, data, shapes) -> list[tuple[object, np.ndarray | 
         except Invalid:
             continue
     if not entries:
-        raise Invalid("wrong_shape", "no classmate's shape")
+        raise _CannotPass
     return entries
 
 
@@ -247,7 +251,7 @@ class Index:
                 if keys is None:
                     return _NOT_FILTERED
                 probes += keys
-        except Invalid:
+        except (Invalid, _CannotPass):
             return _CANNOT_PASS
         except Exception:  # noqa: BLE001 - an answer the index cannot read: compare with all
             return _NOT_FILTERED
