@@ -131,8 +131,6 @@ def main():
     )
     if classmates is None:
         print("(no rotkit.grading.classmates here: `new` is this checkout's verdict)")
-    rows = [one_size(n) for n in SIZES]
-    base = {w: np.mean(rows[0]["new"][w]) for w in ("right", "wrong")}
     at = f"new/@{SIZES[0]}"
     print(
         f"{'classmates':>10} | {'first wrong: s':>14} {'ms/classmate':>12} | "
@@ -140,9 +138,14 @@ def main():
             f"{which + ': new':>10} {'old':>8} {'old/new':>7} {at:>8}"
             for which in ("right", "wrong")
         )
-        + " | index"
+        + " | index",
+        flush=True,
     )
-    for row in rows:
+    rows = []
+    for n in SIZES:
+        row = one_size(n)
+        rows.append(row)
+        base = {w: np.mean(rows[0]["new"][w]) for w in ("right", "wrong")}
         cells = []
         for which in ("right", "wrong"):
             new = np.mean(row["new"][which])
@@ -155,7 +158,8 @@ def main():
         print(
             f"{row['n']:>10} | {row['first']:14.2f} {per_classmate:12.2f} | "
             + " | ".join(cells)
-            + f" | {memory}"
+            + f" | {memory}",
+            flush=True,
         )
     worst = max(1e3 * np.mean(rows[-1]["new"][w]) for w in ("right", "wrong"))
     print(f"goal: ≤ 2 ms per answer at {SIZES[-1]} classmates: {worst:.2f} ms")
