@@ -27,8 +27,13 @@ numbers, the wrong shape, not finite, an axis that is not unit) has no candidate
 
 Indexes are built lazily, on the first wrong answer of an exercise, and kept per (exercise,
 salt, classmates' ids) in a small LRU (:data:`MAX_INDEXES`): once per assignment and worker
-process. Memory: 12 bytes per indexed answer (a sorted int64 hash and an int32 position), two
-per classmate for a quaternion; 1,000 classmates × the whole catalog is under 1 MB.
+process. Building costs a draw per classmate (:meth:`Exercise.params_for`, whose check that
+the variant is well posed dominates: a few ms each), what the old verdict paid for every
+answer; the draws stay in the exercises' caches, so a build cut short by the grader's time
+limit resumes where it stopped. Memory: 12 bytes per indexed answer (a sorted int64 hash and
+an int32 position), two per classmate for a quaternion; 1,000 classmates × the whole catalog
+is under 1 MB (the draws cached by the exercises weigh more: about 1.7 KB per classmate and
+exercise, bounded by :data:`rotkit.grading.exercises.CACHE_SIZE`).
 """
 
 from __future__ import annotations
