@@ -34,6 +34,7 @@ from dataclasses import dataclass, field
 from typing import Any, NamedTuple
 
 from rotkit.grading import variants
+from rotkit.grading.coerce import raise_if_invalid
 from rotkit.grading.diagnose import (
     ambiguous_mistakes,
     compose_factors,
@@ -43,7 +44,7 @@ from rotkit.grading.diagnose import (
 from rotkit.grading.feedback import Feedback, fail
 from rotkit.grading.functions import FunctionSpec
 from rotkit.grading.i18n import N_, _
-from rotkit.grading.kinds import KINDS, Kind, Options, floats, kind
+from rotkit.grading.kinds import KINDS, Kind, Options, kind
 from rotkit.grading.reading import to_plain
 from rotkit.grading.scenario import SEPARATION, Scenario, collisions
 from rotkit.grading.tools import (
@@ -258,6 +259,8 @@ class Exercise:
         return merged
 
     def _cached(self, what: str, params, compute):
+        """``compute(params)``, kept in an LRU of :data:`CACHE_SIZE` entries (a class's
+        draws, expected answers and factors, so a grader worker does not redraw them)."""
         merged = self._resolve(params)
         key = (what, repr(sorted(merged.items())))
         cache = self._cache
@@ -414,8 +417,11 @@ def answer_key(
 
 
 def to_numbers(value):
-    """A trusted value (expected answer, known mistake) as nested lists of floats."""
-    return floats(value).tolist()
+    """A trusted value (expected answer, known mistake) as plain data: nested lists of floats
+    (ragged for an axis/angle or a screw)."""
+    data = to_plain(value)
+    raise_if_invalid(data)
+    return data
 
 
 def plain_params(params: Mapping[str, Any]) -> dict:
