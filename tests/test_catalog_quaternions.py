@@ -11,6 +11,7 @@ import pytest
 
 import rotkit as rk
 from rotkit.grading import check, exercise
+from rotkit.grading.catalog import total as catalog_total
 from tests.notebooks import SOLUTIONS
 
 PI = np.pi
@@ -35,7 +36,7 @@ def graded_cells():
                 yield path.name, "".join(cell["source"]), meta
 
 
-def test_points_in_cells_match_the_catalog_and_sum_to_20():
+def test_points_in_cells_match_the_catalog_and_sum_to_its_total():
     total = 0
     for name, source, meta in graded_cells():
         ids = re.findall(r'grade\("([^"]+)"', source)
@@ -43,7 +44,7 @@ def test_points_in_cells_match_the_catalog_and_sum_to_20():
         assert meta["points"] == exercise(ids[0]).points, (name, ids[0])
         assert f"# {meta['points']} point" in source, (name, ids[0])
         total += meta["points"]
-    assert total == 20
+    assert total == catalog_total("quaternions")
 
 
 # --- products of imaginary units (11e) --------------------------------------------------------

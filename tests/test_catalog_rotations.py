@@ -49,7 +49,7 @@ def graded_cells():
                 yield path.name, "".join(cell["source"]), meta
 
 
-def test_every_exercise_is_graded_once_with_the_catalog_points_and_they_sum_to_20():
+def test_every_exercise_is_graded_once_with_the_catalog_points_and_they_sum_to_its_total():
     seen, total = [], 0
     for name, source, meta in graded_cells():
         ids = set(re.findall(r'grade\("([^"]+)"', source))

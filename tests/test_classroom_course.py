@@ -11,7 +11,7 @@ import nbformat
 import pytest
 
 from rotkit.classroom import pipeline
-from rotkit.grading import get
+from rotkit.grading import catalog, get
 from tests.notebooks import RELEASE, ROOT, SOLUTIONS, nbgrader_meta
 
 pytestmark = pytest.mark.filterwarnings("ignore::sqlalchemy.exc.SAWarning")
@@ -65,7 +65,7 @@ def graded_course(tmp_path_factory):
 def test_solutions_get_every_point_and_blank_none(graded_course, assignment):
     _, grades, _ = graded_course
     full = grades[("instructor", assignment)]
-    assert float(full["score"]) == float(full["max_score"]) == 20.0, full
+    assert float(full["score"]) == float(full["max_score"]) == catalog.total(assignment), full
     assert float(grades[("blank", assignment)]["score"]) == 0.0
 
 
@@ -73,9 +73,9 @@ def test_one_wrong_answer_costs_its_points_and_is_diagnosed(graded_course):
     course, grades, _ = graded_course
     assignment, notebook, exercise_id = TRANSPOSED
     row = grades[("one_wrong", assignment)]
-    assert float(row["score"]) == 20.0 - get(exercise_id).points, row
+    assert float(row["score"]) == catalog.total(assignment) - get(exercise_id).points, row
     other = next(a for a in ASSIGNMENTS if a != assignment)
-    assert float(grades[("one_wrong", other)]["score"]) == 20.0
+    assert float(grades[("one_wrong", other)]["score"]) == catalog.total(other)
     html = (course / "feedback" / "one_wrong" / assignment / notebook).with_suffix(".html")
     assert "inverse rotation" in html.read_text()
 

@@ -36,7 +36,7 @@ import nbformat
 import pytest
 
 from rotkit.classroom import sandbox
-from rotkit.grading import get, variants
+from rotkit.grading import catalog, get, variants
 from rotkit.grading.exercises import plain_params
 from tests.notebooks import RELEASE, ROOT, SOLUTIONS, nbgrader_meta
 
@@ -331,9 +331,10 @@ def test_each_student_gets_their_own_grade_and_the_late_one_loses_it(server):
     alice, bob = server.roles["alice"], server.roles["bob"]
     grades = _grades(server)
     assert set(grades) == {alice, bob}, grades
-    assert float(grades[alice]["score"]) == float(grades[alice]["max_score"]) == 20.0
+    total = catalog.total(ASSIGNMENT)
+    assert float(grades[alice]["score"]) == float(grades[alice]["max_score"]) == total
     assert float(grades[alice]["late_submission_penalty"]) == 0.0
-    raw = 20.0 - get(WRONG[1]).points
+    raw = total - get(WRONG[1]).points
     assert float(grades[bob]["raw_score"]) == raw, grades[bob]
     assert float(grades[bob]["late_submission_penalty"]) == raw
     assert float(grades[bob]["score"]) == 0.0

@@ -160,13 +160,16 @@ def test_solutions_use_only_the_tools_their_exercises_allow(path):
 #: Appended to a release run blank: every numeric value the kernel holds, by name.
 _NAMESPACE_DUMP = """
 import json as _json
+import warnings as _warnings
 import numpy as _np
 _held = {}
 for _name, _value in list(globals().items()):
     if _name.startswith("_") or callable(_value):
         continue
     try:
-        _array = _np.asarray(_value, dtype=float)
+        with _warnings.catch_warnings():
+            _warnings.simplefilter("ignore")
+            _array = _np.asarray(_value, dtype=float)
     except Exception:
         continue
     if 3 <= _array.size <= 64 and _np.all(_np.isfinite(_array)):
@@ -204,7 +207,7 @@ def test_a_blank_release_gives_no_answer_of_its_assignment_away(path, tmp_path):
         for exercise_id, runs in forms.items():
             if any(contains_run(numbers, run) for run in runs):
                 found.append(f"{exercise_id}: shown by cell {cell.id!r}")
-    dump = "".join(o.get("text", "") for o in ran.cells[-1].outputs)
+    dump = "".join(o.get("text", "") for o in ran.cells[-1].outputs if o.get("name") == "stdout")
     held = json.loads(dump.split("NAMESPACE ", 1)[1])
     for name, values in held.items():
         for exercise_id, runs in forms.items():
