@@ -11,8 +11,8 @@ a student does, and checks what the page shows:
   keyboard, redraws that same canvas and keeps the view; every self-check line green;
 - release: the student types their id first; the notebook then says whose numbers its
   exercises use and shows the student's own statements; the only errors are the graded
-  cells' AssertionErrors; formulas typeset; an answer typed in wrong on purpose (the inverse
-  rotation of the student's own variant) gets a red self-check line that says so in words.
+  cells' AssertionErrors; formulas typeset; an answer typed in as digits on purpose (the
+  inverse rotation of the student's own variant) gets a red self-check line that says why.
 
 A full-page screenshot of each is saved in artifacts/screenshots/ (git-ignored). Every wait
 is bounded and says what it waited for; the server is stopped, kernels included, even on
@@ -365,8 +365,8 @@ def test_released_notebook_answers_a_wrong_answer(assignment, lab, student):
         )
         line = lines[0]
         assert line["code"] == wrong.code and wrong.words in line["text"], (
-            f"{pick.release}: {wrong.exercise} answered with the inverse rotation should be "
-            f"diagnosed {wrong.code!r} in words ({wrong.words!r}); the page shows {line}"
+            f"{pick.release}: {wrong.exercise} answered with typed digits should be refused "
+            f"{wrong.code!r} in words ({wrong.words!r}); the page shows {line}"
         )
         assert line["text"].startswith("✗"), f"{pick.release}: not marked ✗: {line['text']!r}"
         assert line["colour"] == "rgb(207, 34, 46)", f"not shown in red: {line['colour']}"

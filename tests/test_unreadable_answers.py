@@ -47,6 +47,10 @@ def test_digits_typed_in_are_refused_with_why():
     assert code == "forbidden" and "`0.7071068`" in message and "compute it in the cell" in message
     as_text = "R_a = np.array(np.fromstring('0.7071068 0 0.7071068', sep=' '))"
     assert "`0.7071068`" in refused([SETUP, as_text])[1]
+    as_integers = "R_a = np.array([[4045733439, 0, 9084821982]]) / 10**10"
+    assert "`4045733439`" in refused([SETUP, as_integers])[1]
+    round_integers = "R_a = rk.rot_x(params('ex3_2a')['alpha']) * 1000000 / 1000000"
+    assert refused([SETUP, round_integers]) is None  # 1000000 is one significant digit
     short = "R_a = np.array([[0.5, 0, 0.866], [0, 1, 0], [-0.866, 0, 0.5]])"
     assert refused([SETUP, short]) is None  # too few digits to be a copied answer
 

@@ -18,8 +18,9 @@ uses. What it sees, with the imports of the earlier cells (the ``context``) to r
   ``vars()`` or ``setattr``, a name bound only by ``from … import *``, and an answer that no
   statement the reader sees binds while such code ran before it: not readable, so refused
   (:func:`unreadable_in_answer`);
-- digits typed in: a decimal literal of six or more significant digits, as a number or in a
-  string, in the statements that made the answer (:func:`typed_digits`).
+- digits typed in: a number of six or more significant digits (a decimal, or an integer
+  without its trailing zeros), as a literal or in a string, in the statements that made the
+  answer (:func:`typed_digits`).
 
 What it cannot see: a forbidden function reached through an object the cell did not name
 (a variable set in an earlier cell to ``rk.compose``, or a function defined elsewhere that
@@ -430,15 +431,16 @@ def forbidden_in_answer(
     return sorted(found)
 
 
-#: A decimal literal: digits with a point (and maybe an exponent); integers are ids and seeds.
-_DECIMAL = re.compile(r"(?<![\w.])(\d*\.\d+|\d+\.\d*)(?:[eE][-+]?\d+)?")
+#: A number written in digits (a decimal, or an integer: 4045733439 / 10**10 is typed too).
+_DECIMAL = re.compile(r"(?<![\w.])(\d*\.\d+|\d+\.\d*|\d+)(?:[eE][-+]?\d+)?")
 #: Typed digits: this many significant digits or more.
 TYPED_DIGITS = 6
 
 
 def _significant(literal: str) -> int:
-    mantissa = re.split(r"[eE]", literal)[0].replace(".", "")
-    return len(mantissa.lstrip("0"))
+    mantissa = re.split(r"[eE]", literal)[0]
+    digits = mantissa.replace(".", "").lstrip("0")
+    return len(digits if "." in mantissa else digits.rstrip("0"))
 
 
 def _long_decimals(text: str) -> list[str]:
@@ -452,7 +454,7 @@ def typed_digits(cells: list[str], current: int, exercise_id: str) -> list[str]:
     found = []
     for k, stmt in answer_statements(cells, current, exercise_id):
         for node in ast.walk(stmt):
-            if isinstance(node, ast.Constant) and isinstance(node.value, float):
+            if isinstance(node, ast.Constant) and isinstance(node.value, int | float):
                 found += _long_decimals(ast.get_source_segment(cells[k], node) or "")
             elif isinstance(node, ast.Constant) and isinstance(node.value, str):
                 found += _long_decimals(node.value)

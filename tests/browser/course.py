@@ -4,7 +4,8 @@ For each assignment (a folder of ``solutions/``): the first solution notebook th
 slider, and a released notebook with a self-check it can answer wrongly on purpose: the
 same notebook if it has one, else the first that does. The wrong answer is the expected
 answer inverted (the transposed matrix, the conjugate quaternion), written out as numbers
-the way a student types them; the self-check must then say so in words. The student first
+the way a student who copies digits types them; the self-check must then refuse it and say
+why in words (digits typed in: the grader reads how an answer is made). The student first
 types their id (:data:`STUDENT`) into the identity cell, so the exercises show their own
 numbers, and the wrong answer is computed from that student's variant.
 """
@@ -22,7 +23,7 @@ RELEASE = ROOT / "notebooks"
 SLIDER = re.compile(r"\w*slider\(|ipywidgets|\binteract(ive)?\(", re.IGNORECASE)
 CHECK = re.compile(r"""\bcheck\(\s*["'](\w+)["']\s*,\s*([A-Za-z_]\w*)\s*\)""")
 # What the inverted answer must be called by the self-check (rotkit.grading's code).
-WRONG_CODE = "inverse"
+WRONG_CODE = "forbidden"
 #: The id the browser's student types into the identity cell (the course's form: 6 digits).
 STUDENT = "271828"
 IDENTITY = re.compile(r"^me\(STUDENT_ID", re.M)
@@ -143,7 +144,7 @@ def wrong_answers(nb) -> list[WrongAnswer]:
                 check_cell=i,
                 text=f"# {what}, on purpose:\n{name} = {_typed(wrong)}",
                 code=WRONG_CODE,
-                words="inverse",
+                words="compute it in the cell",
             )
         )
     return found
