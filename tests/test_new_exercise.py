@@ -57,6 +57,12 @@ def test_the_stub_is_an_exercise_of_its_notebook_with_six_cells(course):
     ).stdout
     assert out.splitlines()[0] == "01-direction-cosines 1 True"
     assert "key: ex_stub_turn: write the expected answer" in out
+    lint = subprocess.run(
+        [sys.executable, "-m", "ruff", "check", "--select", "E,F,W,I", "--line-length", "100",
+         str(written[0]), str(written[1])],
+        capture_output=True, text=True,
+    )  # fmt: skip
+    assert lint.returncode == 0, lint.stdout
 
 
 def test_nothing_existing_is_overwritten(course):

@@ -106,10 +106,23 @@ def test_statement_shows_the_numbers_not_the_answer(exercise_id):
                 assert not re.search(rf"\b{n}\b", text), (exercise_id, n, text)
 
 
+#: The exercises of 2026's diagnosable lists: each still lists its known mistakes.
+LISTED_2026 = {
+    "ex_unit_products", "ex_quat_axis_angle", "ex_quat_to_axis_angle", "ex3_5",
+    "ex_quat_rotate_vector", "ex_quat_to_matrix_3_2a", "ex_matrix_to_quat_3_2b",
+    "ex_matrix_to_quat_half_turn", "ex_slerp", "ex_ops_matrix", "ex_ops_quaternion",
+    "ex_ops_rotate_vector", "ex_transform_inverse", "ex_transform_chain",
+    "ex_rotation_about_point", "ex_screw",
+}  # fmt: skip
+
+
 def test_the_exercises_with_known_mistakes_are_found():
-    # the 16 of 2026's diagnosable lists; the function and the choice have none
-    assert len(WITH_MISTAKES) == 16
-    assert set(IDS) - set(WITH_MISTAKES) == {"ex_quat_multiply", "ex_axial_vectors"}
+    assert LISTED_2026 <= set(WITH_MISTAKES)
+    # every other exercise names its mistakes through its factors, or is a function or a
+    # choice (judged by their own comparisons)
+    for exercise_id in set(IDS) - set(WITH_MISTAKES):
+        ex = catalog.get(exercise_id)
+        assert ex.key.factors is not None or ex.kind in ("function", "choice"), exercise_id
 
 
 @pytest.mark.parametrize("exercise_id", WITH_MISTAKES)
@@ -323,7 +336,12 @@ TOOLS = {
 
 
 def test_every_tools_rule_is_tested():
-    assert {i for i in IDS if catalog.get(i).tools is not None} == set(TOOLS)
+    """The table below adds the shortcuts a student would try for these exercises; every
+    exercise's rule, listed here or not, is tested on each name it forbids by
+    tests/test_every_exercise.py."""
+    with_rules = {i for i in IDS if catalog.get(i).tools is not None}
+    assert set(TOOLS) <= with_rules
+    assert len(TOOLS) >= 17  # the 17 of 2026 keep their shortcuts
 
 
 @pytest.mark.parametrize("exercise_id", sorted(TOOLS))

@@ -69,7 +69,8 @@ ID = register(
 )
 '''
 
-KEY = '''"""The key of ID (:mod:`.MODULE`): the expected answer and the known mistakes."""
+KEY = '''"""The key of ID (:mod:`.MODULE`): the expected answer and the known
+mistakes."""
 
 from __future__ import annotations
 
@@ -78,16 +79,14 @@ from rotkit.grading.exercises import answer_key
 
 
 def _expected(alpha):
-    raise NotImplementedError("ID: write the expected answer (rotkit may compute it here)")
+    raise NotImplementedError("ID: write the expected answer")
 
 
-def _mistakes(alpha):
-    # each known mistake: Mistake(the wrong answer, "wrong_order", N_("What the student is
-    # told.")), with Mistake from rotkit.grading.exercises and N_ from rotkit.grading.i18n
-    return []
-
-
-answer_key(ID, expected=_expected, mistakes=_mistakes)
+# Known mistakes, if the kind's own diagnosis does not name them: a function returning
+# [Mistake(the wrong answer, "wrong_order", N_("What the student is told.")), …] (Mistake
+# from rotkit.grading.exercises, N_ from rotkit.grading.i18n), given as mistakes=…; or, for a
+# matrix or quaternion, factors=lambda …: [(axis, angle), …] instead of expected=.
+answer_key(ID, expected=_expected)
 '''
 
 
