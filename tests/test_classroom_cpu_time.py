@@ -1,4 +1,4 @@
-"""Time-outs in the kernel's CPU seconds (issue 19 §5): a grade does not depend on the
+"""Time-outs in the kernel's CPU seconds: a grade does not depend on the
 machine's load.
 
 A student whose first answer cell computes for a while (``BURN`` CPU seconds, under a cell

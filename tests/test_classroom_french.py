@@ -1,4 +1,4 @@
-"""A French course gets its feedback in French, the grader's own words included (issue 17 §5):
+"""A French course gets its feedback in French, the grader's own words included:
 graded with ``c.RotkitCourse.language = "fr"``, no English sentence of rotkit.classroom
 (the notes on a stopped run, why no answer reached the grader, the feedback's table)
 reaches a student's feedback."""

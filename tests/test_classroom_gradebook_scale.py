@@ -1,4 +1,4 @@
-"""The gradebook at class size (issue 19 §2), without timing anything: the SQL statements a
+"""The gradebook at class size, without timing anything: the SQL statements a
 stage sends and the database connections it opens must not grow with the class, the
 gradebook's score queries must use an index, and the faster export must be nbgrader's file.
 

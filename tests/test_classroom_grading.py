@@ -1,6 +1,6 @@
 """Grading a class (rotkit.classroom): lossless, unforgeable, feedback, export, idempotence.
 
-One class of submissions, each built to exercise one case of issue 6, is graded once (module
+One class of submissions, each built for one case of the grading principles, graded once (module
 fixture, two workers); each test then reads its grade, its autograded notebook and its
 feedback.
 """

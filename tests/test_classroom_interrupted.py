@@ -1,4 +1,4 @@
-"""`make grade` interrupted (kill -9 mid-class) and started twice at once (issue 13 §5).
+"""`make grade` interrupted (kill -9 mid-class) and started twice at once.
 
 One run (a subprocess, its own process group) is held in its feedback step after one
 submission is completely done and a second one's grade is saved; while it is held, a second

@@ -1,4 +1,4 @@
-"""The widget stall (issue 13 §6): a cell that draws into an ipywidgets Output widget (the
+"""The widget stall: a cell that draws into an ipywidgets Output widget (the
 course's sliders: ``interactive`` draws its figure into one) sometimes took exactly the cell
 timeout, then went on as if nothing happened.
 

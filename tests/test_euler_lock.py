@@ -1,4 +1,4 @@
-"""matrix → Euler at and near gimbal lock, on matrices rounded through a quaternion (issue 21 §1.1).
+"""matrix → Euler at and near gimbal lock, on matrices rounded through a quaternion.
 
 A matrix that has been through a quaternion (angles → matrix → quaternion → matrix) is a
 rotation only to rounding, and its entries near the lock are no longer the exact cos θ of

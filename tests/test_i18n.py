@@ -134,7 +134,7 @@ def test_the_placeholders_of_every_translation_are_those_of_its_message():
 
 
 #: Phrasings a French reader stumbles on (calques of the English, wrong typography), each
-#: with what to write instead (issue 21 §1.6). Checked against every msgstr of fr/rotkit.po
+#: with what to write instead. Checked against every msgstr of fr/rotkit.po
 #: and the French titles of the notebooks' sections.
 UNFRENCH = {
     r"\bnouvel (?:[xyz]|\$|\{)": "« nouvel axe y′ », not « nouvel y′ »",

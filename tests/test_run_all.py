@@ -1,4 +1,4 @@
-"""Run All on a fresh release goes through (issue 21 §3): a student sees the whole notebook.
+"""Run All on a fresh release goes through: a student sees the whole notebook.
 
 - Every released notebook, executed as a student with the answers blank and errors *not*
   allowed (JupyterLab's Run All, which like nbclient lets a cell tagged ``raises-exception``

@@ -1,4 +1,4 @@
-"""Verdicts whose cost does not grow with the class (issue 19 §1), and that say exactly what
+"""Verdicts whose cost does not grow with the class, and that say exactly what
 they said before.
 
 ``verdict(..., others=classmates)`` tells ``other_variant`` when a wrong answer is right for a

@@ -6,7 +6,7 @@ sanitized notebooks) before a submission runs, :meth:`GradebookWriter.save` (the
 the autograded notebook, nbgrader's ``GetGrades`` for the feedback) after, and
 :meth:`GradebookWriter.export` (nbgrader's CSV export, its bytes, in one query).
 
-At class size (issue 19 §2) two things of nbgrader's make a submission cost more than it
+At class size two things of nbgrader's make a submission cost more than it
 must, and the writer goes around both:
 
 - every ``Gradebook(url)``, and nbgrader's preprocessors open one each (about twelve per
