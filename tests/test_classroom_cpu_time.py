@@ -181,3 +181,35 @@ def test_the_wall_clock_backstop_interrupts_a_cell_that_waits():
                               wall_backstop=3)  # fmt: skip
     assert _interrupted(nb.cells[0]) and info["timeouts"] == [0]
     assert took < 30
+
+
+def test_the_kernel_under_bubblewrap_counts_from_its_first_cell():
+    """The tree is made when bwrap has started but not yet its kernel: the kernel, which
+    appears a moment later, counts at once, not only from the next rescan."""
+    import subprocess
+    import sys
+
+    from rotkit.classroom.sandbox.processes import ProcessTree
+
+    # a process named bwrap (as /proc says) that starts a busy child half a second later
+    wrapper = (
+        "import subprocess, sys, time\n"
+        "open('/proc/self/comm', 'w').write('bwrap')\n"
+        "time.sleep(0.5)\n"
+        "busy = 'import time\\nt = time.process_time()\\nwhile time.process_time() - t < 3: pass'\n"
+        "subprocess.run([sys.executable, '-c', busy])\n"
+    )
+    proc = subprocess.Popen([sys.executable, "-c", wrapper])
+    try:
+        time.sleep(0.2)
+        tree = ProcessTree(proc.pid)
+        assert tree.cpu_seconds() is not None
+        deadline = time.monotonic() + 2.5  # well inside the 5 s rescan
+        spent = 0.0
+        while time.monotonic() < deadline and spent < 0.5:
+            time.sleep(0.1)
+            spent = tree.cpu_seconds() or 0.0
+        assert spent >= 0.5, f"the child's CPU was not counted before the rescan: {spent}"
+    finally:
+        proc.kill()
+        proc.wait()

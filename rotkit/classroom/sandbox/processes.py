@@ -34,6 +34,19 @@ def _pids() -> list[int]:
     return [int(e) for e in os.listdir("/proc") if e.isdigit()]
 
 
+def _command(pid: int) -> str:
+    """The command name of process ``pid`` ("" if it is gone)."""
+    try:
+        with open(f"/proc/{pid}/comm") as f:
+            return f.read().strip()
+    except OSError:
+        return ""
+
+
+#: Seconds after a tree is made during which a read scans until the root has a child.
+STARTUP = 10.0
+
+
 class ProcessTree:
     """The CPU time of process ``pid`` and of every process under it.
 
@@ -41,8 +54,9 @@ class ProcessTree:
     the sum over the tree keeps what every process of it spent, the ended ones included.
     Under bubblewrap the kernel is a grandchild of ``pid`` (bwrap, then bwrap's init of the
     sandbox's PID namespace, which adopts whatever the student's code leaves orphaned). The
-    tree is found by a scan of ``/proc`` at most every ``rescan`` seconds; between scans
-    only its known processes are read (a child started since then counts from the next scan;
+    tree is found by a scan of ``/proc`` at most every ``rescan`` seconds (at every read in
+    its first :data:`STARTUP` seconds while only bubblewrap's own processes are known); between
+    scans only its known processes are read (a child started since then counts from the next scan;
     a scan costs some 20 ms with 150 processes, a read of the known ones 0.1 ms). Safe to use
     from several threads.
     """
@@ -51,6 +65,9 @@ class ProcessTree:
         self.pid, self.rescan = pid, rescan
         self._known: set[int] = {pid}
         self._scanned = float("-inf")
+        self._created = time.monotonic()
+        self._wrapper = _command(pid) == "bwrap"  # the kernel is under it, a moment later
+        self._inner = False  # whether a process other than bubblewrap's own is known
         self._lock = threading.Lock()
 
     def _scan(self) -> None:
@@ -66,12 +83,17 @@ class ProcessTree:
                     found.add(child)
                     todo.append(child)
         self._known = found
+        if self._wrapper and not self._inner:
+            self._inner = any(_command(p) not in ("bwrap", "") for p in found)
 
     def cpu_seconds(self) -> float | None:
         """CPU seconds spent so far by the tree; None once its root process is gone."""
         with self._lock:
             now = time.monotonic()
-            if now - self._scanned >= self.rescan:
+            # in the first seconds, until a process under the root is found (under bubblewrap
+            # the kernel appears a moment after bwrap), every read scans: the first cell counts
+            searching = self._wrapper and not self._inner and now - self._created < STARTUP
+            if searching or now - self._scanned >= self.rescan:
                 self._scan()
                 self._scanned = now
             total, alive = 0, False
