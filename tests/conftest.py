@@ -25,11 +25,11 @@ def lecture_numbers():
     """Run with the lecture's numbers, the worked example of the text (a preview, as an
     instructor reading the course would): for the tests of the checks themselves;
     tests/test_variants.py checks the students' own numbers."""
-    from rotkit.grading import student
+    from rotkit.grading import identity
 
-    student.preview()
+    identity.preview()
     yield
-    student.forget()
+    identity.forget()
 
 
 def pytest_addoption(parser):

@@ -96,13 +96,13 @@ def test_the_cycle_finder_finds_a_cycle():
 # --- grading: the layers point one way ----------------------------------------------------------
 
 LAYERS = [
-    {"feedback", "coerce", "i18n", "formatting"},
+    {"feedback", "plain_arrays", "i18n", "formatting"},
     {"exprtree"},
-    {"reading"},
-    {"diagnose", "checks", "symbolic", "functions", "tools"},
+    {"student_objects"},
+    {"diagnose", "checks", "symbolic", "function_answers", "tools"},
     {"kinds", "exercises", "scenario", "variants"},
     {"registry", "catalog", "catalog.rotations", "catalog.quaternions"},
-    {"payload", "notebook", "student"},
+    {"payload", "notebook", "identity"},
     {"verdict", "classmates"},
 ]
 

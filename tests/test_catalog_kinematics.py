@@ -17,7 +17,7 @@ from rotkit.grading import exercise
 from rotkit.grading.catalog import assignment_ids, total
 from rotkit.grading.diagnose import factor_candidates, normalize_factors
 from rotkit.grading.exercises import to_numbers
-from rotkit.grading.functions import run_function
+from rotkit.grading.function_answers import run_function
 
 STUDENTS = [f"{100000 + 7919 * k % 900000:06d}" for k in range(200)]
 IDS = assignment_ids("kinematics")

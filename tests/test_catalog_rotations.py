@@ -18,7 +18,7 @@ from rotkit.grading.catalog import assignment_ids
 from rotkit.grading.catalog import total as catalog_total
 from rotkit.grading.catalog.rotations.axis_angle_key import axis_angle_cases
 from rotkit.grading.catalog.rotations.dcm_frames import FRAMES
-from rotkit.grading.functions import FRESH_COUNT
+from rotkit.grading.function_answers import FRESH_COUNT
 from tests.notebooks import SOLUTIONS
 
 PI = np.pi

@@ -85,9 +85,9 @@ print(json.dumps(out))
 #: Run as a student in their assignment folder: whose numbers the kernel draws.
 DRAWS = """\
 import json
-from rotkit.grading import params, student, variants
+from rotkit.grading import params, identity, variants
 from rotkit.grading.exercises import plain_params
-who = student.current()
+who = identity.current()
 print(json.dumps({"student": who.student, "source": who.source, "salt": who.salt,
                   "seed": variants.seed(who.salt, "ex3_2a", who.student),
                   "params": plain_params(params("ex3_2a"))}))

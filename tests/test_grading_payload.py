@@ -16,7 +16,7 @@ from rotkit.grading import (
     serialize_answer,
     verdict,
 )
-from rotkit.grading.functions import FRESH_COUNT, FRESH_LABEL
+from rotkit.grading.function_answers import FRESH_COUNT, FRESH_LABEL
 from rotkit.grading.payload import make_payload
 
 # These tests check the lecture's numbers, the worked example of the text (tests/conftest.py).

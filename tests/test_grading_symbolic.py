@@ -7,8 +7,8 @@ import pytest
 import sympy as sp
 
 from rotkit.grading import check_symbolic
-from rotkit.grading.coerce import Invalid
 from rotkit.grading.exprtree import from_tree, to_tree
+from rotkit.grading.plain_arrays import Invalid
 
 phi, theta = sp.symbols("phi theta")
 R_Y = sp.Matrix([[sp.cos(phi), 0, sp.sin(phi)], [0, 1, 0], [-sp.sin(phi), 0, sp.cos(phi)]])

@@ -19,7 +19,7 @@ from babel.messages.pofile import read_po
 
 import rotkit as rk
 import rotkit.grading as grading
-from rotkit.grading import CODES, check_matrix, check_quaternion, functions, i18n, student
+from rotkit.grading import CODES, check_matrix, check_quaternion, function_answers, i18n, identity
 from rotkit.grading import catalog as catalog_modules
 from rotkit.grading.catalog import get
 from rotkit.grading.diagnose import factor_candidates, normalize_factors
@@ -47,11 +47,11 @@ def clean_language(monkeypatch, tmp_path):
         monkeypatch.delenv(name, raising=False)
     i18n.set_language(None)
     i18n.set_course_language(None)
-    student.forget()
+    identity.forget()
     yield
     i18n.set_language(None)
     i18n.set_course_language(None)
-    student.forget()
+    identity.forget()
 
 
 def _catalog(path: Path):
@@ -298,7 +298,7 @@ def test_an_unknown_language_is_refused_with_a_clear_error():
     with pytest.raises(TypeError):
         grading.language(3)
     with pytest.raises(ValueError, match="unknown language"):
-        student.me("123456", salt="s", pattern=r"\d{6}", language="klingon")
+        identity.me("123456", salt="s", pattern=r"\d{6}", language="klingon")
     assert grading.language() == "en"
     assert i18n.normalize("fr_CH") == i18n.normalize("FR-fr") == "fr"
 
@@ -341,7 +341,7 @@ def test_the_course_setting_in_nbgrader_config(monkeypatch, tmp_path):
 
 def test_the_course_setting_stamped_into_me(monkeypatch):
     monkeypatch.delenv("ROTKIT_LANGUAGE")
-    who = student.me("123456", salt="s", pattern=r"\d{6}", language="fr")
+    who = identity.me("123456", salt="s", pattern=r"\d{6}", language="fr")
     assert i18n.current() == "fr"
     assert who._repr_markdown_().startswith("Vos exercices sont tirés pour **123456** (saisi)")
     assert "transposée" in check_matrix(R.T, R, FACTORS).message
@@ -464,7 +464,7 @@ def _rendered(exercise, params) -> dict[str, str]:
     spec = exercise.key.function
     if spec is not None:
         for label, _args in spec.cases():
-            out[f"label {label}"] = functions._shown(spec, label)
+            out[f"label {label}"] = function_answers._shown(spec, label)
         for name, (_share, shown) in (spec.weights or {}).items():
             out[f"category {name}"] = _(shown)
     return out

@@ -15,7 +15,7 @@ import rotkit as rk
 from rotkit.classroom.preprocessors import RecomputeVerdicts
 from rotkit.grading import checks
 from rotkit.grading.feedback import Feedback
-from rotkit.grading.functions import FunctionSpec, check_function_data, run_function
+from rotkit.grading.function_answers import FunctionSpec, check_function_data, run_function
 from rotkit.grading.payload import MIME
 
 ANGLES = {"generic": 1.0, "near 0": 1e-12, "near π": math.pi - 1e-12}

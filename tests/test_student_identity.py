@@ -12,7 +12,7 @@ from traitlets.config import Config
 
 from rotkit.classroom.release import StampCourse
 from rotkit.classroom.settings import RotkitCourse
-from rotkit.grading import me, student
+from rotkit.grading import identity, me
 
 
 @pytest.fixture(autouse=True)
@@ -28,9 +28,9 @@ def clean(monkeypatch, tmp_path):
     work = tmp_path / "work"
     work.mkdir()
     monkeypatch.chdir(work)
-    student.forget()
+    identity.forget()
     yield tmp_path
-    student.forget()
+    identity.forget()
 
 
 def write_config(folder, **settings):

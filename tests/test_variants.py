@@ -8,7 +8,17 @@ import numpy as np
 import pytest
 
 import rotkit as rk
-from rotkit.grading import check, grade, me, params, practice, statement, student, variants, verdict
+from rotkit.grading import (
+    check,
+    grade,
+    identity,
+    me,
+    params,
+    practice,
+    statement,
+    variants,
+    verdict,
+)
 from rotkit.grading.exercises import Mistake
 from rotkit.grading.notebook import NoIdentity
 from rotkit.grading.payload import make_payload
@@ -50,9 +60,9 @@ def answer_for(p):
 def no_identity(monkeypatch):
     for name in ("ROTKIT_STUDENT", "JUPYTERHUB_USER", "ROTKIT_SALT"):
         monkeypatch.delenv(name, raising=False)
-    student.forget()
+    identity.forget()
     yield
-    student.forget()
+    identity.forget()
 
 
 # --- seeds ---------------------------------------------------------------------------------------
@@ -140,7 +150,7 @@ def test_no_identity_says_so_instead_of_judging_against_someone_elses_numbers():
 
 def test_a_typed_id_is_checked_against_the_courses_form():
     assert me("12x", pattern=r"\d{6}", salt="s").student is None
-    assert "does not look like a student id" in student.current().problem
+    assert "does not look like a student id" in identity.current().problem
     who = me("123456", pattern=r"\d{6}", salt="s")
     assert who.student == "123456" and who.source == "typed"
 
@@ -322,7 +332,7 @@ def test_every_released_notebook_carries_the_courses_salt():
     import json
     from pathlib import Path
 
-    from rotkit.grading.student import course_settings
+    from rotkit.grading.identity import course_settings
 
     root = Path(__file__).resolve().parents[1]
     salt = course_settings(root)["salt"]

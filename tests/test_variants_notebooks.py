@@ -12,7 +12,7 @@ import pytest
 
 from rotkit.grading import catalog
 from rotkit.grading.exercises import to_numbers
-from rotkit.grading.student import course_settings
+from rotkit.grading.identity import course_settings
 from rotkit.grading.tools import answer_cells, answer_names
 from tests.notebooks import ROOT, errors, execute, is_graded_test, nbgrader_meta, notebooks
 

@@ -22,9 +22,9 @@ from rotkit.grading.exercises import CACHE_SIZE, Exercise, to_numbers
 from rotkit.grading.feedback import Feedback, fail
 from rotkit.grading.i18n import _
 from rotkit.grading.payload import make_payload
-from rotkit.grading.reading import normalize_choice
 from rotkit.grading.registry import register
 from rotkit.grading.scenario import Scenario
+from rotkit.grading.student_objects import normalize_choice
 from tests.defining import define
 
 CLASS = [f"{200000 + 7919 * i % 100000:06d}" for i in range(40)]

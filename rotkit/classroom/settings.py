@@ -5,12 +5,12 @@ from __future__ import annotations
 from traitlets import Enum, Unicode
 from traitlets.config import Configurable
 
-from rotkit.grading import i18n, student, variants
+from rotkit.grading import i18n, identity, variants
 
 
 class RotkitCourse(Configurable):
     """The course's own settings in ``nbgrader_config.py`` (``c.RotkitCourse.…``); the
-    student's kernel reads the same keys (:func:`rotkit.grading.student.course_settings`)."""
+    student's kernel reads the same keys (:func:`rotkit.grading.identity.course_settings`)."""
 
     salt = Unicode(
         variants.DEFAULT_SALT,
@@ -27,7 +27,7 @@ class RotkitCourse(Configurable):
         "rotkit.grading.language(...)",
     ).tag(config=True)
     student_id_source = Enum(
-        list(student.ID_SOURCES),
+        list(identity.ID_SOURCES),
         "typed",
         help="where a student's kernel takes the student id from when neither the grader "
         "(ROTKIT_STUDENT) nor JupyterHub (JUPYTERHUB_USER) gives it: 'typed', the id typed in "

@@ -33,8 +33,9 @@ from rotkit.grading.checks import (
 )
 from rotkit.grading.exercises import Exercise
 from rotkit.grading.feedback import CODES, Feedback
-from rotkit.grading.functions import FunctionSpec
+from rotkit.grading.function_answers import FunctionSpec
 from rotkit.grading.i18n import language
+from rotkit.grading.identity import me, preview
 from rotkit.grading.kinds import KINDS
 from rotkit.grading.notebook import (
     check,
@@ -48,7 +49,6 @@ from rotkit.grading.notebook import (
 )
 from rotkit.grading.payload import MIME, deserialize_answer, serialize_answer
 from rotkit.grading.registry import register
-from rotkit.grading.student import me, preview
 from rotkit.grading.symbolic import check_symbolic
 from rotkit.grading.verdict import verdict
 

@@ -2,7 +2,7 @@
 
 Every check accepts the answer in any form a student may type — list, tuple, NumPy array,
 SymPy matrix, ints, exact SymPy values (``sqrt(2)/2``) or floats — reads it with
-:mod:`rotkit.grading.coerce` (never trusting the object), compares what is equal *as a
+:mod:`rotkit.grading.plain_arrays` (never trusting the object), compares what is equal *as a
 rotation*, and names the mistake when it fails (:mod:`rotkit.grading.diagnose`). No check
 raises on a malformed answer: it returns a Feedback with ``not_numeric``, ``wrong_shape`` or
 ``not_finite``. Messages never contain the expected answer.
@@ -13,7 +13,8 @@ decimals such as 0.707 are refused with a "keep all the digits" hint); orthogona
 tested as max |AᵀA − I| ≤ 1e-5; a unit axis or quaternion must have norm 1 within TOL.
 
 Each ``check_x(answer, ...)`` has a ``check_x_data(data, ...)`` twin taking the plain data of
-:func:`rotkit.grading.reading.to_plain` (what the payload holds); the former calls the latter.
+:func:`rotkit.grading.student_objects.to_plain` (what the payload holds); the former calls
+the latter.
 """
 
 from __future__ import annotations
@@ -24,7 +25,6 @@ import numpy as np
 
 import rotkit as rk
 from rotkit._validate import UNIT_TOL
-from rotkit.grading.coerce import Invalid, as_array, as_parts, raise_if_invalid, shape_of
 from rotkit.grading.diagnose import (
     ATOL,
     NEAR_TOL,
@@ -35,7 +35,8 @@ from rotkit.grading.diagnose import (
 )
 from rotkit.grading.feedback import Feedback, fail, ok
 from rotkit.grading.i18n import _, join_and, ngettext
-from rotkit.grading.reading import choice_plain, normalize_choice, plain, to_plain
+from rotkit.grading.plain_arrays import Invalid, as_array, as_parts, raise_if_invalid, shape_of
+from rotkit.grading.student_objects import choice_plain, normalize_choice, plain, to_plain
 
 
 def _invalid(invalid: Invalid) -> Feedback:

@@ -49,9 +49,9 @@ import numpy as np
 
 import rotkit as rk
 from rotkit._validate import UNIT_TOL
-from rotkit.grading.coerce import Invalid, as_array, as_parts, raise_if_invalid, shape_of
 from rotkit.grading.exercises import Exercise
-from rotkit.grading.reading import normalize_choice, plain, to_plain
+from rotkit.grading.plain_arrays import Invalid, as_array, as_parts, raise_if_invalid, shape_of
+from rotkit.grading.student_objects import normalize_choice, plain, to_plain
 
 #: The grid's cell, in units of the exercise's tolerance: coarse, so that a vector within the
 #: tolerance of a classmate's is in the same cell but for the numbers near a border.

@@ -5,7 +5,7 @@ title, the notebook it is graded in, the :class:`~rotkit.grading.scenario.Scenar
 numbers it works on, the statement, the tools rules and the question's own data (``data``:
 e.g. the candidate frames of "predict the frame"). The **key** is what computes the answer:
 the expected answer, the factors (the elementary rotations in the order performed), the known
-mistakes, a function exercise's :class:`~rotkit.grading.functions.FunctionSpec`, and the
+mistakes, a function exercise's :class:`~rotkit.grading.function_answers.FunctionSpec`, and the
 conditions a draw must meet that read the answer. A catalog keeps the two in separate modules
 (``catalog/<assignment>/<scenario>.py`` and ``<scenario>_key.py``); the key module imports the
 public one and attaches the key with :func:`answer_key`, never the other way round.
@@ -34,7 +34,6 @@ from dataclasses import dataclass, field
 from typing import Any, NamedTuple
 
 from rotkit.grading import variants
-from rotkit.grading.coerce import raise_if_invalid
 from rotkit.grading.diagnose import (
     ambiguous_mistakes,
     compose_factors,
@@ -42,11 +41,12 @@ from rotkit.grading.diagnose import (
     normalize_factors,
 )
 from rotkit.grading.feedback import Feedback, fail
-from rotkit.grading.functions import FunctionSpec
+from rotkit.grading.function_answers import FunctionSpec
 from rotkit.grading.i18n import N_, _
 from rotkit.grading.kinds import KINDS, Kind, Options, kind
-from rotkit.grading.reading import to_plain
+from rotkit.grading.plain_arrays import raise_if_invalid
 from rotkit.grading.scenario import SEPARATION, Scenario, collisions
+from rotkit.grading.student_objects import to_plain
 from rotkit.grading.tools import (
     GRADER,
     GRADER_WHY,

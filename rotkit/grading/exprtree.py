@@ -9,7 +9,7 @@ matrices), so nothing of a student's own classes survives, and rebuilding never 
 ``eval`` (unlike ``srepr``/``sympify``, which would run code on the trusted side). Size is
 bounded (``MAX_NODES``).
 
-Layer 1 of :mod:`rotkit.grading` (see its docstring): depends on :mod:`~rotkit.grading.coerce`
+Layer 1 of :mod:`rotkit.grading` (see its docstring): depends on :mod:`~rotkit.grading.plain_arrays`
 only.
 """
 
@@ -21,8 +21,8 @@ from typing import Any
 import numpy as np
 import sympy
 
-from rotkit.grading.coerce import Invalid, raise_if_invalid, read_untrusted
 from rotkit.grading.i18n import _
+from rotkit.grading.plain_arrays import Invalid, raise_if_invalid, read_untrusted
 
 #: Most nodes a symbolic answer may have.
 MAX_NODES = 5_000

@@ -88,7 +88,7 @@ def _lenient(code, where: str) -> str | None:
 def nearest_config(start: str) -> str | None:
     """The nearest ``nbgrader_config.py`` at or above the folder ``start`` (absolute), or
     None: the one place the course's config file is looked for (also by
-    :mod:`rotkit.grading.student`)."""
+    :mod:`rotkit.grading.identity`)."""
     folder = start
     while True:
         path = os.path.join(folder, CONFIG_FILE)

@@ -5,10 +5,10 @@ on the kind lives in its :class:`Kind`, never in ``if kind == …`` elsewhere:
 
 - ``gives``: what the student gives, in words;
 - ``serialize(answer, spec)``: the student's object → plain JSON data, never raising and never
-  trusting the object (``spec``: the exercise's :class:`~rotkit.grading.functions.FunctionSpec`
-  for kind ``function``, else None);
+  trusting the object (``spec``: the exercise's
+  :class:`~rotkit.grading.function_answers.FunctionSpec` for kind ``function``, else None);
 - ``deserialize(data)``: plain data → Python values (raises
-  :class:`~rotkit.grading.coerce.Invalid`);
+  :class:`~rotkit.grading.plain_arrays.Invalid`);
 - ``check(data, expected, factors, options)``: the :class:`~rotkit.grading.feedback.Feedback`
   on plain data (``expected``: the exercise's expected answer; for ``function`` its spec;
   ``options``: the exercise's :class:`Options`);
@@ -28,7 +28,7 @@ on the kind lives in its :class:`Kind`, never in ``if kind == …`` elsewhere:
   ``options.rows`` names them; a choice: the same set of names); None for kinds whose
   mistakes the check names alone;
 - ``runs_spec``: the answer is a function, run on the inputs of the exercise's
-  :class:`~rotkit.grading.functions.FunctionSpec` (its key's ``function``);
+  :class:`~rotkit.grading.function_answers.FunctionSpec` (its key's ``function``);
 - ``other_variant``: whether a wrong answer may be recognised as another variant's right one
   (not for a function, which is run on inputs of its own).
 
@@ -45,12 +45,12 @@ import numpy as np
 
 import rotkit as rk
 from rotkit.grading import checks
-from rotkit.grading.coerce import Invalid, as_array, as_parts, raise_if_invalid, shape_of
 from rotkit.grading.exprtree import from_tree, to_tree
 from rotkit.grading.feedback import Feedback, fail
-from rotkit.grading.functions import check_function_data, run_function
+from rotkit.grading.function_answers import check_function_data, run_function
 from rotkit.grading.i18n import _
-from rotkit.grading.reading import choice_plain, normalize_choice, to_plain
+from rotkit.grading.plain_arrays import Invalid, as_array, as_parts, raise_if_invalid, shape_of
+from rotkit.grading.student_objects import choice_plain, normalize_choice, to_plain
 from rotkit.grading.symbolic import check_symbolic_data
 
 

@@ -1,6 +1,6 @@
 """The notebook-facing API: the student's own variant, self-checks, graded cells, practice.
 
-- ``me(STUDENT_ID)`` (first cell, :mod:`rotkit.grading.student`): whose numbers to draw.
+- ``me(STUDENT_ID)`` (first cell, :mod:`rotkit.grading.identity`): whose numbers to draw.
 - ``statement(id)`` shows the exercise with the student's numbers; ``params(id)`` gives them
   (a dict, angles in radians) to compute with; ``data(id)`` the question's own data (the
   candidate frames of a choice, the options listed).
@@ -24,7 +24,7 @@ from __future__ import annotations
 import random
 import sys
 
-from rotkit.grading import student as _student
+from rotkit.grading import identity as _identity
 from rotkit.grading.catalog import get
 from rotkit.grading.exercises import Exercise
 from rotkit.grading.feedback import Feedback, fail
@@ -61,7 +61,7 @@ def _params_or_problem(ex: Exercise):
     """(params, None), or (None, the no-identity Feedback) for a drawn exercise without id."""
     if ex.draw is None:
         return dict(ex.params), None
-    who = _student.current()
+    who = _identity.current()
     if who.lecture:
         return dict(ex.params), None
     if who.student is None:
@@ -109,7 +109,7 @@ def statement(exercise_id: str) -> Statement:
     values, problem = _params_or_problem(ex)
     if problem is not None:
         return Statement(f"**{ex.shown_title()}**: *{problem.message}*")
-    if ex.draw is not None and _student.current().lecture:
+    if ex.draw is not None and _identity.current().lecture:
         return Statement(
             _("**The lecture's numbers** ({title}): {statement}").format(
                 title=ex.shown_title(), statement=ex.statement_for(values)
@@ -208,7 +208,7 @@ def grade(exercise_id: str, answer, *, params=None) -> None:
                 feedback = refused
             else:
                 feedback = ex.judge(payload["answer"], values, _others(ex))
-        who = _student.current()
+        who = _identity.current()
         payload["typed_student"] = who.typed  # information for the instructor, never trusted
         feedback = feedback.with_points(ex.points)
     except Exception as error:  # noqa: BLE001

@@ -17,9 +17,9 @@ from __future__ import annotations
 
 import json
 
-from rotkit.grading.coerce import Invalid
 from rotkit.grading.i18n import _
 from rotkit.grading.kinds import kind
+from rotkit.grading.plain_arrays import Invalid
 
 MIME = "application/vnd.rotkit.answer+json"
 VERSION = 1
@@ -31,7 +31,7 @@ def serialize_answer(kind_name: str, answer, *, spec=None):
     """A student's answer as plain JSON data for its kind (:mod:`rotkit.grading.kinds`).
 
     Never raises and never trusts ``answer``. For kind ``function`` pass ``spec=`` (a
-    :class:`rotkit.grading.functions.FunctionSpec`): the function is run.
+    :class:`rotkit.grading.function_answers.FunctionSpec`): the function is run.
     """
     return kind(kind_name).serialize(answer, spec)
 
@@ -39,7 +39,7 @@ def serialize_answer(kind_name: str, answer, *, spec=None):
 def deserialize_answer(kind_name: str, data):
     """Plain data → Python values: a float64 array (numeric kinds), a tuple of arrays and
     floats (``axis_angle``, ``screw``), a SymPy object (``symbolic``), a set of names
-    (``choice``), the records (``function``). Raises :class:`rotkit.grading.coerce.Invalid`
+    (``choice``), the records (``function``). Raises :class:`rotkit.grading.plain_arrays.Invalid`
     (with a Feedback code) for malformed data or an invalid record."""
     return kind(kind_name).deserialize(data)
 

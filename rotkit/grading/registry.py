@@ -62,10 +62,11 @@ def set_order(assignment: str, ids) -> None:
     )
 
 
-def assignment_ids(assignment: str) -> tuple[str, ...]:
-    """The ids of an assignment's exercises, in the order of its notebooks: by
+def registered_ids(assignment: str) -> tuple[str, ...]:
+    """The ids registered so far for an assignment, in the order of its notebooks: by
     :attr:`~rotkit.grading.exercises.Exercise.notebook`, then in the catalog's order
-    (:func:`set_order`)."""
+    (:func:`set_order`). The public lookup, which loads the catalog first, is
+    :func:`rotkit.grading.catalog.assignment_ids`."""
     ids = _BY_ASSIGNMENT.get(assignment, ())
     return tuple(sorted(ids, key=lambda i: _REGISTRY[i].notebook))
 

@@ -19,11 +19,11 @@ import random
 import numpy as np
 import sympy
 
-from rotkit.grading.coerce import Invalid
 from rotkit.grading.diagnose import diagnose_matrix, structure
 from rotkit.grading.exprtree import from_tree, to_tree
 from rotkit.grading.feedback import Feedback, fail, ok
 from rotkit.grading.i18n import _, ngettext
+from rotkit.grading.plain_arrays import Invalid
 
 #: Exact simplification is only tried on expressions with at most this many operations.
 MAX_EXACT_OPS = 200

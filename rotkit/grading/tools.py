@@ -26,7 +26,7 @@ What it cannot see: a forbidden function reached through an object the cell did 
 (a variable set in an earlier cell to ``rk.compose``, or a function defined elsewhere that
 calls it). Earlier cells are the course's, or the student's own answers to other exercises;
 function exercises, where this matters most, also trip the rotkit functions they
-re-implement at run time (:mod:`rotkit.grading.functions`). Layer 3 of :mod:`rotkit.grading`.
+re-implement at run time (:mod:`rotkit.grading.function_answers`). Layer 3 of :mod:`rotkit.grading`.
 """
 
 from __future__ import annotations

@@ -87,7 +87,7 @@ def _typed(values) -> str:
 
 def _variant(exercise) -> dict:
     """The parameters of :data:`STUDENT`'s variant, under the course's salt."""
-    from rotkit.grading.student import course_settings
+    from rotkit.grading.identity import course_settings
 
     return exercise.params_for(STUDENT, course_settings(ROOT).get("salt", "rotkit"))
 

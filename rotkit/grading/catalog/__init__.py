@@ -66,7 +66,7 @@ def _defined_order(assignment: str, modules) -> list[str]:
         for name, value in vars(module).items()
         if isinstance(value, Exercise) and value.id == name
     ]
-    missing = set(registry.assignment_ids(assignment)) - set(order)
+    missing = set(registry.registered_ids(assignment)) - set(order)
     if missing:
         raise RuntimeError(
             f"{assignment}: bind each exercise to its id in its scenario module "
@@ -90,7 +90,7 @@ def ids() -> list[str]:
 def assignment_ids(assignment: str) -> tuple[str, ...]:
     """The ids graded in an assignment's notebooks, in notebook order."""
     load()
-    return registry.assignment_ids(assignment)
+    return registry.registered_ids(assignment)
 
 
 def total(assignment: str) -> float:

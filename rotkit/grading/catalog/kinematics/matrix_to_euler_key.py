@@ -14,11 +14,11 @@ import rotkit as rk
 from rotkit.grading import variants
 from rotkit.grading.catalog.kinematics.matrix_to_euler import ex_matrix_to_euler
 from rotkit.grading.checks import ATOL
-from rotkit.grading.coerce import Invalid, as_array
 from rotkit.grading.exercises import answer_key
 from rotkit.grading.feedback import Feedback, fail, ok
-from rotkit.grading.functions import FunctionSpec
+from rotkit.grading.function_answers import FunctionSpec
 from rotkit.grading.i18n import N_, _
+from rotkit.grading.plain_arrays import Invalid, as_array
 
 rad = variants.radians
 #: |cos θ| = hypot(r11, r21) below which a matrix counts as "near the lock" for partial

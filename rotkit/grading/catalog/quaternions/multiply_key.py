@@ -11,11 +11,11 @@ import numpy as np
 import rotkit as rk
 from rotkit.grading.catalog.quaternions.multiply import ex_quat_multiply
 from rotkit.grading.checks import ATOL
-from rotkit.grading.coerce import Invalid, as_array
 from rotkit.grading.exercises import answer_key
 from rotkit.grading.feedback import Feedback, fail, ok
-from rotkit.grading.functions import FunctionSpec, unit
+from rotkit.grading.function_answers import FunctionSpec, unit
 from rotkit.grading.i18n import N_, _
+from rotkit.grading.plain_arrays import Invalid, as_array
 
 
 @functools.cache

@@ -20,7 +20,7 @@ from rotkit.grading.catalog.rotations.edge_cases_key import (
 from rotkit.grading.checks import check_axis_angle_data
 from rotkit.grading.exercises import answer_key
 from rotkit.grading.feedback import Feedback
-from rotkit.grading.functions import EDGE_ANGLES, FunctionSpec, edge_axes, random_axis
+from rotkit.grading.function_answers import EDGE_ANGLES, FunctionSpec, edge_axes, random_axis
 from rotkit.grading.i18n import N_
 
 

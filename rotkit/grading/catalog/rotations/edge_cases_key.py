@@ -7,7 +7,7 @@ from __future__ import annotations
 import math
 
 from rotkit._validate import TOL
-from rotkit.grading.functions import shown_part
+from rotkit.grading.function_answers import shown_part
 from rotkit.grading.i18n import N_, _
 
 #: A case's label (data, English) → the labels of its angle and axis, to show it translated.

@@ -18,7 +18,7 @@ from rotkit.grading.catalog.rotations.rodrigues import ex_rodrigues
 from rotkit.grading.checks import check_matrix_data
 from rotkit.grading.exercises import answer_key
 from rotkit.grading.feedback import Feedback
-from rotkit.grading.functions import EDGE_ANGLES, FunctionSpec, edge_axes, random_axis
+from rotkit.grading.function_answers import EDGE_ANGLES, FunctionSpec, edge_axes, random_axis
 from rotkit.grading.i18n import N_
 
 

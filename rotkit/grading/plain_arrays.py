@@ -3,7 +3,7 @@
 Reading an answer takes two steps, kept apart so that a trusted process can run the second
 one alone:
 
-1. :func:`rotkit.grading.reading.to_plain` walks the student's object (never trusting it)
+1. :func:`rotkit.grading.student_objects.to_plain` walks the student's object (never trusting it)
    and returns plain JSON data, or an ``{"invalid": code, "message": ...}`` record.
 2. :func:`as_array` checks plain data (from step 1 or from a JSON payload) and returns a
    float64 array of the expected shape, or raises :class:`Invalid` with the code

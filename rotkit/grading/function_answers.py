@@ -36,10 +36,10 @@ from dataclasses import dataclass
 import numpy as np
 
 import rotkit as rk
-from rotkit.grading.coerce import Invalid, is_invalid, raise_if_invalid
 from rotkit.grading.feedback import Feedback, fail, ok
 from rotkit.grading.i18n import N_, _, join_and, translations
-from rotkit.grading.reading import NO_ANSWER, to_plain
+from rotkit.grading.plain_arrays import Invalid, is_invalid, raise_if_invalid
+from rotkit.grading.student_objects import NO_ANSWER, to_plain
 
 #: Most characters of an exception message kept in the record.
 MAX_ERROR = 200

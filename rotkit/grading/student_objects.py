@@ -22,9 +22,9 @@ from typing import Any
 
 import numpy as np
 
-from rotkit.grading.coerce import MAX_DEPTH, MAX_LEAVES, Invalid, as_array, read_untrusted
 from rotkit.grading.exprtree import rebuild
 from rotkit.grading.i18n import N_, _
+from rotkit.grading.plain_arrays import MAX_DEPTH, MAX_LEAVES, Invalid, as_array, read_untrusted
 
 #: What a blank answer cell's placeholder gives (recognised in every language).
 NO_ANSWER = N_("no answer yet: the answer is still None (replace the placeholder)")
