@@ -22,7 +22,8 @@ pytestmark = pytest.mark.filterwarnings("ignore::sqlalchemy.exc.SAWarning")
 ENGLISH = (
     "No answer reached the grader", "Grading stopped at cell", "Cells after it were not run",
     "the kernel died", "were put back", "grading metadata was damaged",
-    "would not be interrupted", "| cell | points | result |",
+    "would not be interrupted", "| cell | points | result |", "was not submitted",
+    "graded as empty", "could not be read as a notebook", "not part of this assignment",
 )  # fmt: skip
 
 
@@ -43,6 +44,10 @@ def graded(tmp_path_factory):
         h.submit(root, "stuck", h.answered(
             root, b="import signal\nsignal.signal(2, signal.SIG_IGN)\nwhile 1:\n    pass"
         ))  # fmt: skip
+        h.submit(root, "missing", None)
+        h.submit(root, "unreadable", b"{ not json")
+        h.submit(root, "extra", h.answered(root))
+        h.submit(root, "extra", h.answered(root), name="brouillon")
         result = pipeline.grade(pipeline.Options(
             root=str(root), workers=2, progress=False,
             overrides={"ExecutePreprocessor": {"timeout": 2}},
@@ -56,7 +61,10 @@ def _feedback(root, student):
     return (root / "feedback" / student / "rot1" / "rot1.html").read_text()
 
 
-@pytest.mark.parametrize("student", ["wrong", "crash", "damaged", "stuck"])
+STUDENTS = ["wrong", "crash", "damaged", "stuck", "missing", "unreadable", "extra"]
+
+
+@pytest.mark.parametrize("student", STUDENTS)
 def test_no_english_sentence_of_the_grader_in_the_feedback(graded, student):
     root, result = graded
     assert not result["errors"]
@@ -69,8 +77,7 @@ def test_no_english_sentence_of_the_grader_in_the_feedback(graded, student):
 
 def test_the_grader_says_why_in_french(graded):
     root, _ = graded
-    plain = {s: h._plain(_feedback(root, s)).replace("\u00a0", " ") for s in
-             ("wrong", "crash", "damaged", "stuck")}  # fmt: skip
+    plain = {s: h._plain(_feedback(root, s)).replace("\u00a0", " ") for s in STUDENTS}
     assert "transposée" in plain["wrong"]  # the check's diagnosis (rotkit.grading)
     assert "Aucune réponse n'est parvenue au correcteur" in plain["crash"]
     assert "le noyau s'est arrêté" in plain["crash"]
@@ -78,3 +85,15 @@ def test_the_grader_says_why_in_french(graded):
     assert "métadonnées de notation" in plain["damaged"]
     assert "y ont été remises" in plain["damaged"]
     assert "n'a pas pu être interrompue" in plain["stuck"]
+    assert "rot1.ipynb n'a pas été rendu : noté comme vide" in plain["missing"]
+    assert "n'a pas pu être lu comme un notebook" in plain["unreadable"]
+    assert "Non corrigé (ne fait pas partie de ce devoir) : brouillon.ipynb" in plain["extra"]
+
+
+def test_the_summary_counts_a_notebook_graded_as_empty_in_any_language(graded):
+    """The summary's failures come from the grading record's ``graded_empty`` flag, not from
+    matching the English words of a note (which a French course does not write)."""
+    _, result = graded
+    (row,) = result["summary"]
+    assert {"missing", "unreadable", "crash"} <= set(row["failed"]), row
+    assert "extra" not in row["failed"] and "wrong" not in row["failed"], row

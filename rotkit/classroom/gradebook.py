@@ -34,6 +34,8 @@ from nbformat.v4 import new_notebook
 from nbgrader.api import MissingEntry
 from nbgrader.preprocessors import GetGrades
 
+from rotkit.grading.i18n import _
+
 from . import course, submissions
 from .jobs import ExecuteJob, FeedbackJob, FeedbackNotebook, NotebookJob, aborted_note
 from .preprocessors import exercises_in
@@ -230,8 +232,9 @@ class GradebookWriter:
             notes = []
             if extra:
                 notes.append(
-                    "Not graded (not part of this assignment): "
-                    + ", ".join(f"{x}.ipynb" for x in extra)
+                    _("Not graded (not part of this assignment): {notebooks}").format(
+                        notebooks=", ".join(f"{x}.ipynb" for x in extra)
+                    )
                 )
             nb, run = submissions.read_submission(sub / f"{name}.ipynb", notes)
             try:
@@ -240,8 +243,9 @@ class GradebookWriter:
                 if unreachable(exc):
                     raise
                 notes.append(
-                    f"{name}.ipynb could not be prepared for grading ({type(exc).__name__}): "
-                    "graded as empty."
+                    _(
+                        "{notebook} could not be prepared for grading ({error}): graded as empty."
+                    ).format(notebook=f"{name}.ipynb", error=type(exc).__name__)
                 )
                 nb, run = self.sanitize(new_notebook(), a, s, name, []), False
             notebooks.append(NotebookJob(name, nb, run, manifests[name], notes))
@@ -285,6 +289,7 @@ class GradebookWriter:
                 "max_score": res["nbgrader"]["max_score"],
                 "notes": item.notes,
                 "aborted": item.info.get("aborted"),
+                "graded_empty": item.info.get("graded_empty", False),
                 "seconds": item.info.get("seconds"),
                 "codes": {
                     v["exercise"]: v["code"]

@@ -56,7 +56,7 @@ class NotebookResult:
     name: str
     nb: dict
     notes: list[str]
-    info: dict  # resources["rotkit"]: aborted, seconds, timeouts, verdicts, retried
+    info: dict  # resources["rotkit"]: aborted, seconds, timeouts, verdicts, retried, graded_empty
 
 
 @dataclass
@@ -119,6 +119,7 @@ def _resources(job: ExecuteJob, item: NotebookJob, aborted=None) -> dict:
 
 def _result(item: NotebookJob, nb, resources) -> NotebookResult:
     info = {k: v for k, v in resources["rotkit"].items() if k != "manifest"}
+    info["graded_empty"] = not item.run
     return NotebookResult(name=item.name, nb=nb, notes=item.notes, info=info)
 
 

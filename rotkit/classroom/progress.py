@@ -37,7 +37,9 @@ def _hms(t):
 
 def _failed(state: dict) -> bool:
     return any(
-        n.get("aborted") or any("graded as empty" in x for x in n["notes"])
+        n.get("aborted")
+        # records written before "graded_empty" existed said it only in their (English) notes
+        or n.get("graded_empty", any("graded as empty" in x for x in n["notes"]))
         for n in state["notebooks"].values()
     )
 

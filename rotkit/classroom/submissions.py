@@ -15,6 +15,8 @@ import nbformat
 from nbformat.notebooknode import from_dict
 from nbformat.v4 import new_notebook
 
+from rotkit.grading.i18n import _
+
 #: The record, in the autograded folder, that a submission has been graded: written last,
 #: once its grades are in the gradebook and its feedback is written; without it, the next
 #: run grades the submission again.
@@ -111,7 +113,7 @@ def read_submission(path: Path, notes: list[str]):
     """The submitted notebook, or an empty one (and why) if it is missing or unreadable.
     Returns (notebook, whether to run it)."""
     if not path.exists():
-        notes.append(f"{path.name} was not submitted: graded as empty.")
+        notes.append(_("{notebook} was not submitted: graded as empty.").format(notebook=path.name))
         return new_notebook(), False
     try:
         data = path.read_bytes()
@@ -128,12 +130,17 @@ def read_submission(path: Path, notes: list[str]):
             nbformat.validate(nb)
         except nbformat.ValidationError:
             nb = _repair(raw)
-            notes.append(f"{path.name} was not a valid notebook: the readable cells were kept.")
+            notes.append(
+                _("{notebook} was not a valid notebook: the readable cells were kept.").format(
+                    notebook=path.name
+                )
+            )
         return nb, True
     except Exception as exc:  # noqa: BLE001 - anything a student can upload
         notes.append(
-            f"{path.name} could not be read as a notebook ({type(exc).__name__}: "
-            f"{str(exc)[:120]}): graded as empty."
+            _("{notebook} could not be read as a notebook ({error}): graded as empty.").format(
+                notebook=path.name, error=f"{type(exc).__name__}: {str(exc)[:120]}"
+            )
         )
         return new_notebook(), False
 
