@@ -163,6 +163,27 @@ def test_no_exercise_dispatches_on_its_kind():
     assert not re.search(r"\bkind\s*(==|!=|\bin\b|\bnot in\b)", text)
 
 
+def test_no_module_dispatches_on_an_answer_kind():
+    """Nowhere outside rotkit/grading/kinds.py is an exercise's kind compared with a kind's
+    name (``.kind == "matrix"``, ``kind in ("choice", …)``, ``{"matrix": …}.get(kind)``): a
+    new kind is one new row of the table, not a hunt through the modules."""
+    from rotkit.grading.kinds import TABLE
+
+    names = "|".join(TABLE)
+    compared = re.compile(
+        rf"""(?<!\))\.kind\s*(==|!=|\bin\b|\bnot in\b)|\bkind\s*(==|!=)\s*["']({names})["']"""
+        rf"""|["']({names})["']\s*(==|!=)\s*\w*kind\b|\}}\.get\(\w*kind\)"""
+    )
+    bad = [
+        f"{path.relative_to(ROOT)}:{n}"
+        for path in sorted(PACKAGE.rglob("*.py"))
+        if path.name != "kinds.py"
+        for n, line in enumerate(path.read_text().splitlines(), 1)
+        if compared.search(line)
+    ]
+    assert bad == []
+
+
 def test_no_notebook_imports_the_grader_beyond_its_api():
     bad = [
         str(nb.relative_to(ROOT))

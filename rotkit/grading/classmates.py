@@ -11,7 +11,8 @@ How: each classmate's expected answer, as a vector of numbers, is rounded on a g
 and the cells' hash is stored with the classmate's position. An answer is looked up in every
 cell that a vector within the tolerance of it can fall in: its own, and a neighbour for each
 number closer to a cell's border than twice the tolerance, so an answer across a border from
-the classmate's still hits. What is indexed, per kind:
+the classmate's still hits. What is indexed, per kind (its row's
+:attr:`~rotkit.grading.kinds.Kind.forms`):
 
 - ``matrix`` (3, 3), ``transform`` (4, 4), ``number`` (), ``vector`` (the expected shape,
   classmates grouped by shape): the numbers themselves;
@@ -47,11 +48,9 @@ from typing import NamedTuple
 
 import numpy as np
 
-import rotkit as rk
-from rotkit._validate import UNIT_TOL
 from rotkit.grading.exercises import Exercise
-from rotkit.grading.plain_arrays import Invalid, as_array, as_parts, raise_if_invalid, shape_of
-from rotkit.grading.student_objects import normalize_choice, plain, to_plain
+from rotkit.grading.kinds import CannotPass, kind
+from rotkit.grading.plain_arrays import Invalid
 
 #: The grid's cell, in units of the exercise's tolerance: coarse, so that a vector within the
 #: tolerance of a classmate's is in the same cell but for the numbers near a border.
@@ -60,15 +59,8 @@ CELLS_PER_TOL = 1000
 MAX_PROBES = 256
 #: Indexes kept per process (the catalog has about 50 exercises).
 MAX_INDEXES = 128
-#: The kinds whose answers are indexed.
-INDEXED = ("matrix", "quaternion", "transform", "vector", "number", "axis_angle", "screw", "choice")
-
 _CANNOT_PASS = object()
 _NOT_FILTERED = object()
-
-
-class _CannotPass(Exception):
-    """An answer that fails the kind's check whatever the variant (never shown)."""
 
 
 def cell_size(atol: float) -> float:
@@ -78,80 +70,6 @@ def cell_size(atol: float) -> float:
 
 def _tolerance(exercise: Exercise) -> float:
     return float(exercise.options.atol)
-
-
-# --- what is indexed: (group, numbers) for an expected answer, and for an answer --------------
-
-
-def _expected_entries(exercise: Exercise, expected) -> list[tuple[object, np.ndarray | None]]:
-    """The (group, numbers) under which a classmate's expected answer is indexed; numbers
-    None for a choice (its group is the set of names)."""
-    kind = exercise.kind
-    if kind == "choice":
-        return [(frozenset(normalize_choice(x) for x in expected), None)]
-    if kind == "axis_angle":
-        axis = plain(expected[0], (3,), "expected axis")
-        angle = float(plain(expected[1], (), "expected angle"))
-        return [((3, 3), rk.rodrigues(axis, angle).reshape(-1))]
-    if kind == "screw":
-        n, p, theta, d = _screw_parts(to_plain(expected))
-        return [((4, 4), rk.screw_to_transform(n, p, theta, d).reshape(-1))]
-    shape = {"matrix": (3, 3), "quaternion": (4,), "transform": (4, 4), "number": ()}.get(kind)
-    if shape is None:  # vector: the expected answer's own shape
-        data = to_plain(expected)
-        shape = shape_of(data)
-        values = as_array(data, shape)
-    else:
-        values = plain(expected, shape, "expected")
-    values = values.reshape(-1)
-    if kind == "quaternion":
-        return [(shape, values), (shape, -values)]
-    return [(shape, values)]
-
-
-def _screw_parts(data):
-    axis, point, angle, d = as_parts(data, 4)
-    return (
-        as_array(axis, (3,)),
-        as_array(point, (3,)),
-        float(as_array(angle, ())),
-        float(as_array(d, ())),
-    )
-
-
-def _unit(n: np.ndarray) -> bool:
-    norm = float(np.linalg.norm(n))
-    return norm >= 1e-12 and abs(norm - 1.0) <= UNIT_TOL
-
-
-def _answer_entries(kind: str, data, shapes) -> list[tuple[object, np.ndarray | None]]:
-    """The (group, numbers) an answer is looked up under, read as the kind's check reads it;
-    raises Invalid or _CannotPass where that check fails for every variant."""
-    if kind == "choice":
-        raise_if_invalid(data)
-        if type(data) is not list or not all(type(x) is str for x in data):
-            raise _CannotPass
-        return [(frozenset(data), None)]
-    if kind == "axis_angle":
-        axis, angle = as_parts(data, 2)
-        n, theta = as_array(axis, (3,)), float(as_array(angle, ()))
-        if not _unit(n):
-            raise _CannotPass
-        return [((3, 3), rk.rodrigues(n, theta).reshape(-1))]
-    if kind == "screw":
-        n, p, theta, d = _screw_parts(data)
-        if not _unit(n):
-            raise _CannotPass
-        return [((4, 4), rk.screw_to_transform(n, p, theta, d).reshape(-1))]
-    entries = []
-    for shape in shapes:
-        try:
-            entries.append((shape, as_array(data, shape).reshape(-1)))
-        except Invalid:
-            continue
-    if not entries:
-        raise _CannotPass
-    return entries
 
 
 # --- the grid --------------------------------------------------------------------------------
@@ -201,7 +119,8 @@ class Index:
         self.exercise = exercise
         self.salt = salt
         self.others = tuple(others)
-        self.indexed = exercise.kind in INDEXED
+        self._forms = kind(exercise.kind).forms
+        self.indexed = self._forms is not None
         self._h = cell_size(_tolerance(exercise))
         keys: list[int] = []
         rows: list[int] = []
@@ -212,7 +131,7 @@ class Index:
             for row, other in enumerate((None, *self.others)):
                 try:
                     params = exercise.params_for(other, salt)
-                    entries = _expected_entries(exercise, exercise.expected_for(params))
+                    entries = self._forms.expected(exercise.expected_for(params))
                 except Exception:  # noqa: BLE001 - not indexable: compared with every answer
                     always.append(row)
                     continue
@@ -250,12 +169,12 @@ class Index:
         atol = _tolerance(self.exercise)
         probes = []
         try:
-            for group, values in _answer_entries(self.exercise.kind, data, self._shapes):
+            for group, values in self._forms.answer(data, self._shapes):
                 keys = _probes(group, values, self._h, atol)
                 if keys is None:
                     return _NOT_FILTERED
                 probes += keys
-        except (Invalid, _CannotPass):
+        except (Invalid, CannotPass):
             return _CANNOT_PASS
         except Exception:  # noqa: BLE001 - an answer the index cannot read: compare with all
             return _NOT_FILTERED

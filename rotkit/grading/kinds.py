@@ -30,7 +30,10 @@ on the kind lives in its :class:`Kind`, never in ``if kind == …`` elsewhere:
 - ``runs_spec``: the answer is a function, run on the inputs of the exercise's
   :class:`~rotkit.grading.function_answers.FunctionSpec` (its key's ``function``);
 - ``other_variant``: whether a wrong answer may be recognised as another variant's right one
-  (not for a function, which is run on inputs of its own).
+  (not for a function, which is run on inputs of its own);
+- ``forms``: how an expected answer and an answer are written as vectors of numbers for the
+  classmates' index (:mod:`rotkit.grading.classmates`), a :class:`Forms`; None for the kinds
+  that are not indexed (every classmate is then checked).
 
 Layer 4 of :mod:`rotkit.grading`: uses the checks, knows nothing of exercises or payloads.
 """
@@ -44,13 +47,14 @@ from typing import Any
 import numpy as np
 
 import rotkit as rk
+from rotkit._validate import UNIT_TOL
 from rotkit.grading import checks
 from rotkit.grading.exprtree import from_tree, to_tree
 from rotkit.grading.feedback import Feedback, fail
 from rotkit.grading.function_answers import check_function_data, run_function
 from rotkit.grading.i18n import _
 from rotkit.grading.plain_arrays import Invalid, as_array, as_parts, raise_if_invalid, shape_of
-from rotkit.grading.student_objects import choice_plain, normalize_choice, to_plain
+from rotkit.grading.student_objects import choice_plain, normalize_choice, plain, to_plain
 from rotkit.grading.symbolic import check_symbolic_data
 
 
@@ -103,13 +107,13 @@ def _axis_angle(data):
     return as_array(axis, (3,), finite=False), float(as_array(angle, (), finite=False))
 
 
-def _screw(data):
+def _screw(data, finite: bool = False):
     axis, point, angle, d = as_parts(data, 4)
     return (
-        as_array(axis, (3,), finite=False),
-        as_array(point, (3,), finite=False),
-        float(as_array(angle, (), finite=False)),
-        float(as_array(d, (), finite=False)),
+        as_array(axis, (3,), finite=finite),
+        as_array(point, (3,), finite=finite),
+        float(as_array(angle, (), finite=finite)),
+        float(as_array(d, (), finite=finite)),
     )
 
 
@@ -177,6 +181,103 @@ def _known_names(data, expected, mistakes, options: Options) -> Feedback | None:
     return None
 
 
+class CannotPass(Exception):
+    """An answer that fails the kind's check whatever the variant (not numbers of the right
+    shape, an axis that is not unit): it is nobody's right answer."""
+
+
+@dataclass(frozen=True)
+class Forms:
+    """An answer as the vectors of numbers that two answers are compared by, for the
+    classmates' index: ``[(group, values)]``, ``group`` a hashable (the shape; for a choice
+    the set of names itself, ``values`` then None), ``values`` a flat float64 array.
+
+    ``expected(value)``: the forms of a trusted expected answer (a quaternion: q and −q);
+    ``answer(data, shapes)``: the forms of a student's plain data, read as the kind's check
+    reads it, under each of the ``shapes`` the classmates' answers have; raises
+    :class:`~rotkit.grading.plain_arrays.Invalid` or :class:`CannotPass`."""
+
+    expected: Callable[[Any], list[tuple[Any, np.ndarray | None]]]
+    answer: Callable[[Any, tuple], list[tuple[Any, np.ndarray | None]]]
+
+
+def _array_forms(shape: tuple | None, sign_free: bool = False) -> Forms:
+    """Forms of an array kind: the numbers themselves (``shape`` None: the expected answer's
+    own shape, a vector), and −q beside q when ``sign_free``."""
+
+    def expected(value):
+        data = to_plain(value)
+        values = (
+            as_array(data, shape_of(data)) if shape is None else plain(value, shape, "expected")
+        )
+        group = shape_of(data) if shape is None else shape
+        values = values.reshape(-1)
+        return [(group, values), (group, -values)] if sign_free else [(group, values)]
+
+    def answer(data, shapes):
+        entries = []
+        for group in shapes:
+            try:
+                entries.append((group, as_array(data, group).reshape(-1)))
+            except Invalid:
+                continue
+        if not entries:
+            raise CannotPass
+        return entries
+
+    return Forms(expected, answer)
+
+
+def _unit(n: np.ndarray) -> bool:
+    norm = float(np.linalg.norm(n))
+    return norm >= 1e-12 and abs(norm - 1.0) <= UNIT_TOL
+
+
+def _axis_angle_answer(data, shapes):
+    axis, angle = as_parts(data, 2)
+    n, theta = as_array(axis, (3,)), float(as_array(angle, ()))
+    if not _unit(n):
+        raise CannotPass
+    return [((3, 3), rk.rodrigues(n, theta).reshape(-1))]
+
+
+def _screw_answer(data, shapes):
+    n, p, theta, d = _screw(data, finite=True)
+    if not _unit(n):
+        raise CannotPass
+    return [((4, 4), rk.screw_to_transform(n, p, theta, d).reshape(-1))]
+
+
+def _choice_answer(data, shapes):
+    raise_if_invalid(data)
+    if type(data) is not list or not all(type(x) is str for x in data):
+        raise CannotPass
+    return [(frozenset(data), None)]
+
+
+#: an axis/angle by the Rodrigues matrix (10) its check compares, so that (n, θ) ≡ (−n, −θ)
+#: ≡ (n, θ + 2π) fall together; a screw by its 4×4 motion (eq. 12, 13); a choice by its names
+_AXIS_ANGLE_FORMS = Forms(
+    lambda e: [
+        (
+            (3, 3),
+            rk.rodrigues(
+                plain(e[0], (3,), "expected axis"), float(plain(e[1], (), "expected angle"))
+            ).reshape(-1),
+        )
+    ],
+    _axis_angle_answer,
+)
+_SCREW_FORMS = Forms(
+    lambda e: [((4, 4), rk.screw_to_transform(*_screw(to_plain(e), finite=True)).reshape(-1))],
+    _screw_answer,
+)
+_CHOICE_FORMS = Forms(
+    lambda e: [(frozenset(normalize_choice(x) for x in e), None)],
+    _choice_answer,
+)
+
+
 @dataclass(frozen=True)
 class Kind:
     name: str
@@ -192,6 +293,7 @@ class Kind:
     known: Callable[[Any, Any, list, Options], Feedback | None] | None = None
     runs_spec: bool = False
     other_variant: bool = True
+    forms: Forms | None = None
 
     def check_options(self, options: Options, where: str) -> None:
         """ValueError if ``options`` sets a field this kind does not read."""
@@ -221,6 +323,7 @@ TABLE: dict[str, Kind] = {
             from_rotation=lambda R: R,
             comparable=floats,
             generic=lambda e: [(floats(e).T, "inverse")],
+            forms=_array_forms((3, 3)),
         ),
         Kind(
             "quaternion",
@@ -237,6 +340,7 @@ TABLE: dict[str, Kind] = {
                 (rk.quat_conjugate(floats(e)), "inverse"),
                 (np.roll(floats(e), -1), "scalar_last"),
             ],
+            forms=_array_forms((4,), sign_free=True),
         ),
         Kind(
             "axis_angle",
@@ -247,6 +351,7 @@ TABLE: dict[str, Kind] = {
             _ARRAY_OPTIONS,
             # the rotation its numbers make (an angle in degrees read as radians)
             comparable=lambda a: rk.rodrigues(floats(a[0]), float(a[1])),
+            forms=_AXIS_ANGLE_FORMS,
         ),
         Kind(
             "transform",
@@ -257,6 +362,7 @@ TABLE: dict[str, Kind] = {
             _ARRAY_OPTIONS,
             known=_known_arrays(False),
             comparable=floats,
+            forms=_array_forms((4, 4)),
         ),
         Kind(
             "screw",
@@ -269,6 +375,7 @@ TABLE: dict[str, Kind] = {
             comparable=lambda a: rk.screw_to_transform(
                 floats(a[0]), floats(a[1]), float(a[2]), float(a[3])
             ),
+            forms=_SCREW_FORMS,
         ),
         Kind(
             "symbolic",
@@ -287,6 +394,7 @@ TABLE: dict[str, Kind] = {
             frozenset({"atol", "angle"}),
             known=_known_arrays(False),
             comparable=lambda a: np.atleast_1d(floats(a)),
+            forms=_array_forms(()),
         ),
         Kind(
             "vector",
@@ -297,6 +405,7 @@ TABLE: dict[str, Kind] = {
             frozenset({"atol", "rows"}),
             known=_known_arrays(False),
             comparable=lambda a: np.atleast_1d(floats(a)),
+            forms=_array_forms(None),
         ),
         Kind(
             "choice",
@@ -306,6 +415,7 @@ TABLE: dict[str, Kind] = {
             lambda d, e, f, o: checks.check_choice_data(d, e, o.choices),
             frozenset({"choices", "shuffled"}),
             known=_known_names,
+            forms=_CHOICE_FORMS,
         ),
         Kind(
             "function",
