@@ -10,7 +10,8 @@ from bs4 import BeautifulSoup
 from nbconvert.exporters import HTMLExporter
 from nbformat.v4 import new_code_cell, new_markdown_cell, new_notebook, new_output
 
-from rotkit.classroom.feedback_html import FeedbackExporter, feedback_exporter
+from rotkit.classroom.feedback_html import TEMPLATES, FeedbackExporter, feedback_exporter
+from rotkit.grading import i18n
 
 ROOT = Path(__file__).resolve().parents[1]
 RESOURCES = {"nbgrader": {"score": 3.5, "max_score": 5, "late_penalty": 0}}
@@ -21,6 +22,7 @@ def _pair():
     """Ours and nbconvert's own, configured alike for nbgrader's feedback template."""
     ours = feedback_exporter({}, [])
     theirs = HTMLExporter(config=ours.config)
+    theirs.environment.globals["_"] = i18n._
     return ours, theirs
 
 
@@ -109,3 +111,36 @@ def test_each_cell_is_highlighted_once_per_text():
     info = highlight._cached.cache_info()
     assert info.misses == misses and info.hits >= 3
     assert isinstance(ours, FeedbackExporter)
+
+
+def test_the_template_is_nbgraders_with_its_words_translated():
+    """Our copy differs from the installed nbgrader's feedback template only by its words
+    written {{ _("…") }} (and the comment that says so): an nbgrader upgrade that changes its
+    template fails here, and the copy is made again."""
+    import re
+
+    from nbgrader import utils
+
+    theirs = Path(utils.__file__).parent / "server_extensions/formgrader/templates/feedback"
+    ours = (TEMPLATES / "feedback" / "index.html.j2").read_text()
+    ours = re.sub(r"\A\{#-.*?-#\}\n", "", ours, flags=re.S)
+    untranslated = re.sub(r"""\{\{ _\("((?:[^"\\]|\\.)*)"\) \}\}""", r"\1", ours)
+    assert untranslated == (theirs / "index.html.j2").read_text()
+    assert (TEMPLATES / "feedback" / "conf.json").read_text() == (theirs / "conf.json").read_text()
+
+
+def test_a_french_course_gets_the_pages_words_in_french(monkeypatch):
+    from traitlets.config import Config
+
+    monkeypatch.delenv(i18n.ENV, raising=False)  # tests/conftest.py's English, for the grader
+    nb = _notebook()
+    nb.cells[3].metadata["nbgrader"] = {
+        "grade": True, "solution": False, "grade_id": "ex_3_2", "points": 2, "score": 0
+    }  # fmt: skip
+    french = Config()
+    french.RotkitCourse.language = "fr"
+    page = BeautifulSoup(_render(feedback_exporter(french, []), nb), "html.parser").get_text(" ")
+    english = ("Test cell", "Score:", "(Top)", "Grade cell:")
+    assert [w for w in english if w in page] == []
+    assert "Cellule de test" in page and "(Haut)" in page, page[:400]
+    assert "Test cell" in _render(feedback_exporter(Config(), []), nb)

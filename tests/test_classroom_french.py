@@ -17,13 +17,14 @@ from rotkit.classroom import pipeline  # noqa: E402
 
 pytestmark = pytest.mark.filterwarnings("ignore::sqlalchemy.exc.SAWarning")
 
-#: what the English feedback says in these cases (a check that does not rely on the .pot);
-#: nbgrader's own feedback template ("Score: 1.0 / 3.0", "Test cell") stays English
+#: what the English feedback says in these cases (a check that does not rely on the .pot),
+#: nbgrader's feedback template's words ("Test cell", "(Top)", "Grade cell:") included
 ENGLISH = (
     "No answer reached the grader", "Grading stopped at cell", "Cells after it were not run",
     "the kernel died", "were put back", "grading metadata was damaged",
     "would not be interrupted", "| cell | points | result |", "was not submitted",
     "graded as empty", "could not be read as a notebook", "not part of this assignment",
+    "Test cell", "(Top)", "Grade cell:", "Student's answer", "Score:",
 )  # fmt: skip
 
 

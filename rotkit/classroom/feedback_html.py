@@ -1,5 +1,10 @@
 """The feedback page of one notebook: nbgrader's feedback template, rendered by nbconvert.
 
+The template is nbgrader's own with its English words (``Test cell``, ``Score:``, ``(Top)``…)
+written ``{{ _("…") }}`` (``rotkit/classroom/templates/feedback/``, a copy that a test compares
+with the installed nbgrader's), so a French course's page is French; :data:`TEMPLATE_WORDS`
+lists them for gettext.
+
 :func:`feedback_exporter` makes the exporter once per worker (loading and compiling the
 templates costs more than rendering one notebook). :class:`FeedbackExporter` is nbconvert's
 ``HTMLExporter`` with two savings that leave the page as ``HTMLExporter`` makes it (a test
@@ -26,6 +31,21 @@ from nbconvert.filters.widgetsdatatypefilter import WidgetsDataTypeFilter
 from nbgrader import utils
 from traitlets.config import Config
 
+from rotkit.grading import i18n
+from rotkit.grading.i18n import N_, _
+
+from .judge import feedback_language
+
+#: The words of nbgrader's feedback template, as our copy of it translates them.
+TEMPLATE_WORDS = (
+    N_("Score:"), N_("Test cell"), N_("Coding free-response"), N_("Written response"),
+    N_("Task"), N_("Comment"), N_("Late submission penalty"), N_("(Top)"),
+    N_("Student's answer"), N_("Student's task"), N_("Grade cell:"), N_("Task:"),
+    N_("Comments:"),
+)  # fmt: skip
+#: Our copy of nbgrader's feedback template (``feedback/``), translated.
+TEMPLATES = Path(__file__).parent / "templates"
+
 
 class _Highlight:
     """nbconvert's ``highlight_code`` filter, remembering what it made (by text, language
@@ -46,7 +66,17 @@ class _Highlight:
 
 class FeedbackExporter(HTMLExporter):
     """``HTMLExporter`` for nbgrader's feedback template, with the savings of the module's
-    docstring. ``from_notebook_node`` returns ``(html, resources)`` as ``HTMLExporter``."""
+    docstring. ``from_notebook_node`` returns ``(html, resources)`` as ``HTMLExporter``, its
+    words in ``language`` (the course's, set by :func:`feedback_exporter`; None: the current
+    one)."""
+
+    language: str | None = None
+
+    def from_notebook_node(self, nb, resources=None, **kw):
+        if self.language is None:
+            return self._render(nb, resources, **kw)
+        with i18n.using(self.language):
+            return self._render(nb, resources, **kw)
 
     def _highlighter(self, lexer) -> _Highlight:
         made = self.__dict__.setdefault("_highlighters", {})
@@ -54,7 +84,7 @@ class FeedbackExporter(HTMLExporter):
             made[lexer] = _Highlight(Highlight2HTML(pygments_lexer=lexer, parent=self))
         return made[lexer]
 
-    def from_notebook_node(self, nb, resources=None, **kw):
+    def _render(self, nb, resources=None, **kw):
         # what HTMLExporter.from_notebook_node does before its BeautifulSoup pass (nbconvert
         # 7.18), with the remembering highlighter
         langinfo = nb.metadata.get("language_info", {})
@@ -73,17 +103,18 @@ class FeedbackExporter(HTMLExporter):
 
 
 def feedback_exporter(cfg, preprocessors) -> FeedbackExporter:
-    """The exporter of nbgrader's feedback template (found as nbgrader's own
-    ``generate_feedback`` finds it), with ``preprocessors`` registered and enabled."""
+    """The exporter of nbgrader's feedback template (our translated copy, with nbgrader's
+    Bootstrap found as nbgrader's own ``generate_feedback`` finds it), with ``preprocessors``
+    registered and enabled."""
     c = Config(cfg)
     nbgrader_dir = Path(utils.__file__).parent
     c.HTMLExporter.template_name = "feedback"
-    c.HTMLExporter.extra_template_basedirs = [
-        str(nbgrader_dir / "server_extensions" / "formgrader" / "templates")
-    ]
+    c.HTMLExporter.extra_template_basedirs = [str(TEMPLATES)]
     static = nbgrader_dir / "server_extensions" / "formgrader" / "static"
     c.HTMLExporter.extra_template_paths = [str(static / "node_modules/bootstrap/dist/css")]
     exporter = FeedbackExporter(config=c)
+    exporter.language = feedback_language(cfg)
+    exporter.environment.globals["_"] = _
     for pp in preprocessors:
         exporter.register_preprocessor(pp, enabled=True)
     return exporter
