@@ -9,9 +9,9 @@ next to it, and the waiting task then sleeps until the cell timeout (when pyzmq 
 more and finds the reply). Once in a few tens of such cells a notebook idled for a whole cell
 timeout (``tests/test_classroom_widget_stall.py``).
 
-- :class:`GraderOutputWidget` records what the widget shows (in the notebook's widget state,
-  as before) but sends nothing to the kernel: no one in the kernel reads it back during
-  grading, and nothing is sent on the shell channel while a reply is awaited.
+- :class:`GraderOutputWidget` records what the widget shows (in the notebook's widget state)
+  but sends nothing to the kernel: no one in the kernel reads it back during grading, and
+  nothing is sent on the shell channel while a reply is awaited.
 - :func:`wake_in_slices` makes a channel's waits poll in short slices, so that a wakeup lost
   any other way costs at most a slice, not the cell timeout.
 """

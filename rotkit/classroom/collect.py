@@ -8,7 +8,7 @@ roster gives. Nothing is dropped silently: files of students not in the roster, 
 named in the LMS's layout, files that are not notebooks, and the older of two files for one
 notebook are listed in the result's ``problems``/``notes``.
 
-Without a roster (a plain zip, one file per student) it works as before, built on
+Without a roster (a plain zip, one file per student) it is built on
 nbgrader's ``zip_collect`` machinery: the zip is placed in
 ``downloaded/<assignment>/archive/``, nbgrader's :class:`ExtractorPlugin` extracts it, its
 :class:`FileNameCollectorPlugin` reads the student id out of each file name, and the files

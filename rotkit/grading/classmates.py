@@ -23,7 +23,7 @@ the classmate's still hits. What is indexed, per kind (its row's
 
 Anything else (``symbolic``), or an answer that would need more than :data:`MAX_PROBES`
 cells, or a classmate whose expected answer cannot be read, is not filtered: every such
-classmate is a candidate, as before the index. An answer that cannot pass any check (not
+classmate is a candidate (checked in full). An answer that cannot pass any check (not
 numbers, the wrong shape, not finite, an axis that is not unit) has no candidate.
 
 Indexes are built lazily, on the first wrong answer of an exercise, and kept per (exercise,
