@@ -325,3 +325,20 @@ def test_feedback_rendering():
     assert bool(good) and not bool(bad)
     with pytest.raises(ValueError):
         Feedback(True, "no_such_code", "")
+
+
+@pytest.mark.parametrize("off", [0.0, 3e-6, 4.5e-6])
+def test_a_rotation_a_little_off_so3_is_diagnosed_not_an_error(off):
+    """A matrix orthogonal within the diagnosis' ORTHO_TOL (1e-5) but not within rotkit's own
+    1e-6 (|AᵀA − I| ≈ 2·off here; rounded digits) is read as its nearest rotation: the
+    axis/angle hint names it, the checker does not fail."""
+    from rotkit.grading.diagnose import diagnose_matrix
+
+    expected = rk.rodrigues(np.array([0.0, 0.0, 1.0]), 0.7)
+    same_angle = rk.rodrigues(np.array([1.0, 0.0, 0.0]), 0.7)
+    other_angle = rk.rodrigues(np.array([0.0, 0.0, 1.0]), 1.1)
+    bump = np.zeros((3, 3))
+    bump[0, 0] = off
+    assert diagnose_matrix(same_angle + bump, expected).code == "wrong_axis"
+    assert diagnose_matrix(other_angle + bump, expected).code == "wrong"
+    assert "axis of rotation is right" in diagnose_matrix(other_angle + bump, expected).message

@@ -311,8 +311,9 @@ def generic_candidates(E: np.ndarray, rep: str = "matrix") -> Iterator[tuple[str
 
 
 def _axis_angle_hint(A: np.ndarray, E: np.ndarray) -> Feedback | None:
-    """Right angle but another axis, or right axis but another angle (A a rotation)."""
-    axis_a, angle_a = rk.axis_angle(A)
+    """Right angle but another axis, or right axis but another angle (A a rotation within
+    ORTHO_TOL, which is looser than rotkit's own check: A is read as its nearest rotation)."""
+    axis_a, angle_a = rk.axis_angle(rk.project_to_so3(A))
     axis_e, angle_e = rk.axis_angle(E)
     angle_a, angle_e = float(angle_a), float(angle_e)
     if angle_e < ATOL or angle_a < ATOL:
