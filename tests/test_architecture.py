@@ -101,7 +101,7 @@ LAYERS = [
     {"reading"},
     {"diagnose", "checks", "symbolic", "functions", "tools"},
     {"kinds", "exercises", "scenario", "variants"},
-    {"registry", "catalog", "catalog.rotations", "catalog.quaternions"},
+    {"registry", "catalog", "catalog.rotations", "catalog.quaternions", "commitments"},
     {"payload", "notebook", "student"},
     {"verdict", "classmates"},
 ]
@@ -145,6 +145,12 @@ def _reaches(module: str) -> set[str]:
 def test_a_public_part_imports_nothing_of_a_key(module):
     keys = sorted(m for m in _reaches(module) if m.endswith("_key"))
     assert keys == [], f"{module} (public) reaches the key modules {keys}"
+
+
+def test_the_self_check_without_the_key_reaches_no_key():
+    keys = sorted(m for m in _reaches("rotkit.grading.commitments") if m.endswith("_key"))
+    assert "rotkit.grading.catalog" not in _reaches("rotkit.grading.commitments")
+    assert keys == [], f"rotkit.grading.commitments reaches the key modules {keys}"
 
 
 def test_the_key_walk_finds_a_planted_import():

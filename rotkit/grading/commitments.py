@@ -1,0 +1,726 @@
+"""The self-check without the key: one-way commitments of the answers, made by the
+instructor, looked up by the student.
+
+:func:`commit` (instructor side, needs the key) turns one exercise and one draw into plain
+JSON: salted one-way hashes of the right answer, of each mistake the trusted grader names
+(the factors' mistakes, the kind's generic ones, the key's known mistakes, the right answers
+of ``others``: other variants), each with the verdict :meth:`Exercise.judge` gives it (its
+code and its message in every language of :data:`rotkit.grading.i18n.LANGUAGES`: a message
+names a mistake and is no answer). :func:`judge` (student side, no key) hashes the student's
+answer the same way and looks it up. It reads only the exercise's public part (its kind's
+row, options, id) and the commitment.
+
+**The grid.** An answer is a point ``x`` of a feature space, one or more *blocks* of
+``d ≥ 3`` numbers in which the trusted check compares entry by entry with the absolute
+tolerance ``atol``: a matrix's 9 entries; a quaternion's 4 components (±q both committed);
+an axis–angle as its Rodrigues matrix (eq. 10, exactly what the check compares); a transform
+as its rotation block (9) and its last column with its last row (7), a screw as its
+transform; a vector's entries; a symbolic answer as its values at fixed sample points. Space
+is cut in cubes of side ``h = r / k``, cell ``j = floor(x / h)``; the commitment holds
+``H(key, block, j)`` of each candidate's own cell, ``key`` = SHA-256 of the salt and the
+exercise id. The student's side enumerates **only the cells lying wholly inside the ball
+max_i |y_i − x_i| ≤ r** (``r = atol (1 − 10⁻⁷)``, the margin covers the rounding of
+``floor``) around the student's answer ``x`` — ``2k − 1`` cells per number — and hashes each.
+
+*Proof that a match never says ✓ where the grader says ✗.* A match means the expected
+answer's cell ``c`` is among the enumerated ones, so ``E ∈ c ⊂ {y : ‖y − x‖_∞ ≤ r}``, so every
+entry of ``x`` is within ``r < atol`` of ``E``'s: that is the trusted check's first test
+(``max |A − E| ≤ atol``, :func:`~rotkit.grading.diagnose.diagnose_matrix` and its twins for
+quaternions ±q, Rodrigues matrices, transforms and vectors), which then says ✓. The metric
+of the grid *is* the grader's metric, so no bound is lost (a matrix matched as a rotation
+vector or a quaternion would have needed ‖A − E‖_max ≤ ‖A − E‖_F = 2√2 sin(δ/2), and a smaller
+ball). A candidate the grader says ✓ to is only the expected answer itself: another one
+within ``atol`` of it (a degenerate mistake) is dropped, else a match at it would be ✓ up
+to 2 atol away. *Conversely* every answer with ``max_i |x_i − E_i| ≤ r − h`` matches
+(``E``'s cell then lies inside the ball): ``k`` is the largest of 8, 4, 2 with
+``(2k − 1)^d`` ≤ :data:`BUDGET` cells, so k = 8 for ``d`` = 3 (a vector), 4 for ``d`` = 4, 5 (a
+quaternion), 2 for ``d`` = 6…9 (a matrix, a transform's last column and row): every answer
+within ``7 atol/8``, ``3 atol/4`` or ``atol/2`` is accepted, and a right answer computed in
+floating point (10⁻¹⁵ away) always is. Between that and ``atol`` a
+false ✗ is possible, and told as a mismatch: the trusted grader decides. Where ``d`` is large
+(16 numbers, a symbolic answer's 27 values) ``k = 1`` (one cell, no neighbour): a right answer
+in floating point is then rejected only when it straddles a cell face, with probability about
+``d · 10⁻¹⁵ / h`` (≈ 10⁻⁸).
+
+*Close, but rounded.* For the kinds whose check says so (matrix, quaternion, axis–angle), the
+right answer is also committed on a grid of side ``NEAR_TOL / 2``, looked up the same way
+(wholly inside ``NEAR_TOL``) when no fine cell matched.
+
+*The other forms.* The kind's forms that the check names from the student's answer rather
+than from a fixed wrong rotation (an axis–angle or a screw angle in degrees, a halved or
+doubled axis–angle angle) are tried on the student's side, the student's answer turned back
+(``radians(θ)``, ``2θ``, ``θ/2``) and looked up among the right answer's cells; the verdict
+told is the one the grader gives that form of the right answer, committed.
+
+**What is never committed, and the cost of inverting what is.** No part of an answer with
+fewer than three degrees of freedom is committed alone (no entry, no row: a grid search over
+one number at ``h`` = 2.5·10⁻⁷ is 10⁷ hashes). Every block of a rotation kind has 3 dof; its
+fine cells on the 3-dimensional set of rotations number about vol(SO(3)) / h³ ≈ 2·10²¹
+(h = 5·10⁻⁷, vol = 16√2 π² in the entries' metric): out of reach. The coarse grid
+(``NEAR_TOL / 2`` = 10⁻³) is the weak point: ≈ 10¹⁰–10¹¹ cells, a few CPU-hours of keyed
+BLAKE2b (GPU: minutes) to find the rotation to 10⁻³, then a fine search around it of
+≈ 6·10¹⁰ more: about a CPU-day per exercise and student — more work than
+the exercise, but not out of reach; a course that wants none of it commits with
+``near=False``. A vector of three numbers in [−10, 10] at 1.25·10⁻⁷: ≈ 10²⁶ cells. Answers
+whose whole has fewer than three numbers (a number, two operation counts) are hashed with a
+key-stretched hash (PBKDF2-HMAC-SHA-256, :data:`STRETCH` iterations, ≈ 10 ms): a lookup pays
+it for ``(2k − 1)^d`` ≤ 9 cells, an attacker for each candidate cell: a number in [0, 10] at
+2.5·10⁻⁷ is 4·10⁷ cells ≈ 5 CPU-days (GPU: hours). Nothing hides an answer with few possible
+values whatever the hash: two operation counts below 200 are 4·10⁴ guesses (minutes), a
+16-entry table of small integers likewise falls to a guided search; they are the same for
+every student and in the lecture anyway. A choice among a few letters cannot be hidden at
+all, so a choice (and a function, whose outputs per input would need the reference's
+comparison) is not committed: its self-check says "checked at grading" (:class:`Unchecked`,
+neither ✓ nor ✗), and the trusted grader judges it.
+
+**Cost of a lookup** (``benchmarks/bench_commitments.py``): at most
+:data:`BUDGET` keyed BLAKE2b per block, twice for the coarse grid: tens of milliseconds.
+
+What depends on the kind of answer is its row of :data:`FEATURES` (how it is read as
+blocks, which wrong rotations apply, its forms, its local diagnosis), never ``if kind ==``.
+
+Layer 5 of :mod:`rotkit.grading`: imports the exercises and the kinds' checks, nothing of a
+key; the student's side runs with the ``*_key`` modules absent (``tests/test_commitments.py``).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+
+import rotkit as rk
+from rotkit._validate import UNIT_TOL
+from rotkit.grading import i18n
+from rotkit.grading.coerce import Invalid, as_array, as_parts, shape_of
+from rotkit.grading.diagnose import (
+    NEAR_TOL,
+    factor_candidates,
+    generic_candidates,
+    near_miss,
+    normalize_factors,
+    structure,
+)
+from rotkit.grading.exercises import Exercise
+from rotkit.grading.feedback import Feedback, fail, ok
+from rotkit.grading.i18n import N_, _
+
+#: The format of a commitment (a reader refuses another).
+VERSION = 1
+#: Most cells a lookup hashes per block (keyed BLAKE2b).
+BUDGET = 20000
+#: Most cells a stretched lookup hashes per block.
+STRETCHED_BUDGET = 9
+#: PBKDF2 iterations of a stretched hash (answers of fewer than three numbers).
+STRETCH = 10000
+#: Safety margin on the ball's radius (covers the rounding of a cell's index).
+MARGIN = 1e-7
+#: Where a symbolic answer is evaluated: fractions of each symbol's range.
+SAMPLES = (0.2137, 0.5411, 0.8263)
+#: The tolerance of a symbolic answer's values (the trusted check's rtol is 1e-9).
+SYMBOLIC_TOL = 1e-9
+
+CHECKED_AT_GRADING = N_(
+    "This answer is checked at grading only: the self-check cannot tell it without the key."
+)
+NO_MATCH = N_("This is not the answer asked for.")
+MISSING = N_(
+    "The self-check has no record for this exercise and these numbers: it is checked at grading."
+)
+
+
+@dataclass(frozen=True)
+class Unchecked(Feedback):
+    """A verdict the self-check does not give (a choice, a function, no record): neither ✓
+    nor ✗; ``passed`` is False, so nothing counts it as right."""
+
+    @property
+    def symbol(self) -> str:
+        return "…"
+
+    def with_points(self, max_points: float | None) -> Unchecked:
+        if max_points is None:
+            return self
+        return Unchecked(False, self.code, self.message, 0.0, max_points)
+
+
+def _unchecked(message: str) -> Unchecked:
+    return Unchecked(False, "wrong", message)
+
+
+# --- the grid -------------------------------------------------------------------------------
+
+
+def _k(d: int, stretched: bool) -> int:
+    """Cells per tolerance: the largest k with (2k − 1)^d within the budget."""
+    budget = STRETCHED_BUDGET if stretched else BUDGET
+    for k in (8, 4, 2):
+        if (2 * k - 1) ** d <= budget:
+            return k
+    return 1
+
+
+def _key(salt: str, exercise_id: str) -> bytes:
+    return hashlib.sha256(f"rotkit-commitments-{VERSION}\0{salt}\0{exercise_id}".encode()).digest()
+
+
+class _Hasher:
+    def __init__(self, key: bytes, block: str, stretched: bool):
+        self.base = hashlib.blake2b(key=key, digest_size=16, person=b"rotkit-cells")
+        self.base.update(block.encode() + b"\0")
+        self.key = key
+        self.stretched = stretched
+
+    def __call__(self, cell: bytes) -> str:
+        h = self.base.copy()
+        h.update(cell)
+        digest = h.digest()
+        if self.stretched:
+            digest = hashlib.pbkdf2_hmac("sha256", digest, self.key, STRETCH, dklen=16)
+        return digest.hex()
+
+
+def _cell(x: np.ndarray, h: float) -> bytes:
+    return np.floor(np.asarray(x, dtype=np.float64) / h).astype(np.int64).tobytes()
+
+
+def _inside(x: np.ndarray, h: float, r: float) -> list[bytes]:
+    """The cells wholly inside max_i |y_i − x_i| ≤ r, as bytes (the order of :func:`_cell`)."""
+    x = np.asarray(x, dtype=np.float64)
+    lo = np.ceil((x - r) / h)
+    hi = np.floor((x + r) / h) - 1
+    if np.any(hi < lo) or not np.all(np.isfinite(lo)):
+        return []
+    axes = [np.arange(a, b + 1, dtype=np.int64) for a, b in zip(lo, hi, strict=True)]
+    grid = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, x.size)
+    raw = np.ascontiguousarray(grid).tobytes()
+    step = 8 * x.size
+    return [raw[i : i + step] for i in range(0, len(raw), step)]
+
+
+# --- features: an answer as blocks of numbers compared entry-wise ----------------------------
+
+
+class _Bad(Exception):
+    """The student's answer is not of a form the feature reads; ``feedback`` says why (None:
+    no more than "not the answer")."""
+
+    def __init__(self, feedback: Feedback | None):
+        self.feedback = feedback
+
+
+def _invalid(invalid: Invalid) -> Feedback:
+    return fail(invalid.code, invalid.message[0].upper() + invalid.message[1:] + ".")
+
+
+def _floats(x) -> np.ndarray:
+    return np.asarray(x, dtype=np.float64)
+
+
+def _matrix_blocks(M) -> dict:
+    return {"R": _floats(M).reshape(9)}
+
+
+def _transform_blocks(T) -> dict:
+    T = _floats(T)
+    return {"R": T[:3, :3].reshape(9), "t": np.concatenate([T[:3, 3], T[3]])}
+
+
+# --- the features of each kind: what depends on the kind, in one table -------------------------
+
+
+def _read_matrix(data, shape, symbols):
+    return _matrix_blocks(as_array(data, (3, 3), _("the matrix"))), None
+
+
+def _read_quaternion(data, shape, symbols):
+    return {"q": as_array(data, (4,), _("the quaternion"))}, None
+
+
+def _read_axis_angle(data, shape, symbols):
+    axis, angle = as_parts(data, 2, _("the answer (axis, angle)"))
+    n = as_array(axis, (3,), _("the axis"))
+    theta = float(as_array(angle, (), _("the angle")))
+    return _matrix_blocks(rk.rodrigues(n, theta)), (n, theta)
+
+
+def _read_transform(data, shape, symbols):
+    return _transform_blocks(as_array(data, (4, 4), _("the transform"))), None
+
+
+def _read_screw(data, shape, symbols):
+    parts = as_parts(data, 4, _("the answer (axis, point, angle, translation)"))
+    n = as_array(parts[0], (3,), _("the axis"))
+    p = as_array(parts[1], (3,), _("the point"))
+    theta = float(as_array(parts[2], (), _("the angle")))
+    d = float(as_array(parts[3], (), _("the translation")))
+    return _transform_blocks(rk.screw_to_transform(n, p, theta, d)), (n, p, theta, d)
+
+
+def _read_numbers(data, shape, symbols):
+    shape = shape_of(data) if shape is None else tuple(shape)
+    return {"v": np.atleast_1d(as_array(data, shape, _("the answer"))).reshape(-1)}, None
+
+
+def _read_symbolic(data, shape, symbols):
+    from rotkit.grading.exprtree import from_tree
+
+    return {"s": _sample(from_tree(data), symbols)}, None
+
+
+def _sample(expr, symbols) -> np.ndarray:
+    """A symbolic answer's values at the fixed sample points (_Bad where one is not real)."""
+    import sympy
+
+    M = sympy.Matrix(expr) if isinstance(expr, sympy.MatrixBase) else sympy.Matrix([expr])
+    by_name = {str(s): s for s in M.free_symbols}
+    if set(by_name) - set(symbols):
+        raise _Bad(None)
+    values = []
+    for f in SAMPLES:
+        subs = {by_name[n]: lo + f * (hi - lo) for n, (lo, hi) in sorted(symbols.items())
+                if n in by_name}  # fmt: skip
+        for entry in M:
+            try:
+                v = complex(sympy.N(entry.subs(subs), 17))
+            except (TypeError, ValueError):
+                raise _Bad(None) from None
+            if not math.isfinite(v.real) or abs(v.imag) > 1e-12:
+                raise _Bad(None)
+            values.append(v.real)
+    return np.array(values, dtype=np.float64)
+
+
+def _no_extra(ex, expected, factors):
+    return ()
+
+
+def _extra_numbers(ex, expected, factors):
+    e = _floats(expected)
+    yield -e
+    if ex.options.angle:
+        yield np.degrees(e)
+        yield e / 2
+        yield 2 * e
+
+
+def _extra_transform(ex, expected, factors):
+    E = _floats(expected)
+    yield np.linalg.inv(E)
+    yield E.T
+    if factors:
+        mats = [_floats(F) for F in factors]
+        reverse = mats[0]
+        for M in mats[1:]:
+            reverse = reverse @ M
+        yield reverse
+
+
+def _extra_screw(ex, expected, factors):
+    n, point, theta, d = expected
+    yield _screw_of(np.linalg.inv(rk.screw_to_transform(n, point, theta, d)))
+    yield (n, point, -float(theta), d)
+    yield (n, point, float(theta), -float(d))
+
+
+def _screw_of(T):
+    n, point, theta, d = rk.screw_from_transform(T)
+    return (n, point, float(theta), float(d))
+
+
+def _same(M):
+    return M
+
+
+def _is_rotation(M) -> bool:
+    return bool(np.abs(M.T @ M - np.eye(3)).max() <= 1e-9 and np.linalg.det(M) > 0)
+
+
+def _angle_forms(turn):
+    """The forms of an angle the check names from the answer itself: ``{form: (the right
+    answer written so, the student's answer turned back)}``; ``turn(parts, f)`` applies
+    ``f`` to the angle of the answer's parts."""
+    forms = {"degrees": (np.degrees, np.radians), "halved": (lambda t: t / 2, lambda t: 2 * t),
+             "doubled": (lambda t: 2 * t, lambda t: t / 2)}  # fmt: skip
+    return {name: (lambda parts, f=f: turn(parts, f), lambda parts, g=g: turn(parts, g))
+            for name, (f, g) in forms.items()}  # fmt: skip
+
+
+def _turn_axis_angle(parts, f):
+    n, theta = parts
+    return (n, float(f(float(theta))))
+
+
+def _turn_screw(parts, f):
+    n, point, theta, d = parts
+    return (n, point, float(f(float(theta))), d)
+
+
+def _not_unit_axis(norm: float, right_way: bool) -> Feedback:
+    shown = f"{norm:.4g}"
+    if norm < 1e-12:
+        return fail("not_unit", _("The axis is the zero vector: a rotation axis has length 1."))
+    if right_way:
+        return fail(
+            "not_unit",
+            _("The axis points the right way but has length {norm}: normalise it.").format(
+                norm=shown
+            ),
+        )
+    return fail(
+        "not_unit",
+        _("The axis has length {norm}, not 1 (and is not the right rotation either).").format(
+            norm=shown
+        ),
+    )
+
+
+def _not_unit_screw(norm: float, right_way: bool) -> Feedback:
+    return fail(
+        "not_unit",
+        _("The screw axis has length {norm}; it must be a unit vector.").format(norm=f"{norm:.4g}"),
+    )
+
+
+def _local_matrix(blocks, atol) -> Feedback | None:
+    return structure(blocks["R"].reshape(3, 3))
+
+
+def _local_quaternion(blocks, atol) -> Feedback | None:
+    norm = float(np.linalg.norm(blocks["q"]))
+    if abs(norm - 1.0) <= atol:
+        return None
+    return fail(
+        "not_unit",
+        _("This quaternion has norm {norm}; a rotation quaternion has norm 1 (eq. 11c).").format(
+            norm=f"{norm:.4g}"
+        ),
+    )
+
+
+def _no_local(blocks, atol) -> Feedback | None:
+    return None
+
+
+@dataclass(frozen=True)
+class _Feature:
+    """How one kind of answer is committed and looked up.
+
+    ``read(data, shape, symbols)``: the student's plain data → ``(blocks, parts)`` (parts:
+    the axis–angle or screw numbers the forms turn back, else None; raises Invalid or _Bad);
+    ``rotation(answer)``: the rotation an answer makes (the kinds the factors' and generic
+    rotation mistakes apply to), ``answer_of(M)``: a rotation as an answer of the kind;
+    ``rep``: how :func:`factor_candidates` words its messages; ``extra(ex, expected,
+    factors)``: more wrong answers the check names; ``forms``: see :func:`_angle_forms`;
+    ``near``: the check says "close, but rounded"; ``axis``: the not-unit verdict of an axis
+    (axis–angle, screw); ``local(blocks, atol)``: the verdict of the answer's own form when
+    it matched nothing; ``mismatch``: the code of that; ``tol(ex)``: the tolerance of the
+    blocks."""
+
+    read: Callable
+    rotation: Callable | None = None
+    answer_of: Callable | None = None
+    rep: str = "matrix"
+    extra: Callable = _no_extra
+    forms: dict = field(default_factory=dict)
+    near: bool = False
+    axis: Callable | None = None
+    local: Callable = _no_local
+    mismatch: str = "wrong"
+    tol: Callable = lambda ex: ex.options.atol  # noqa: E731
+
+
+FEATURES: dict[str, _Feature] = {
+    "matrix": _Feature(
+        _read_matrix,
+        rotation=_floats,
+        answer_of=_same,
+        near=True,
+        local=_local_matrix,
+    ),
+    "quaternion": _Feature(
+        _read_quaternion,
+        rotation=lambda q: rk.quat_to_matrix(_floats(q)),
+        answer_of=rk.quat_from_matrix,
+        rep="quaternion",
+        near=True,
+        local=_local_quaternion,
+    ),
+    "axis_angle": _Feature(
+        _read_axis_angle,
+        rotation=lambda a: rk.rodrigues(_floats(a[0]), float(a[1])),
+        answer_of=rk.axis_angle,
+        forms=_angle_forms(_turn_axis_angle),
+        near=True,
+        axis=_not_unit_axis,
+    ),
+    "transform": _Feature(_read_transform, extra=_extra_transform),
+    "screw": _Feature(
+        _read_screw,
+        extra=_extra_screw,
+        forms={"degrees": _angle_forms(_turn_screw)["degrees"]},
+        axis=_not_unit_screw,
+    ),
+    "number": _Feature(_read_numbers, extra=_extra_numbers),
+    "vector": _Feature(_read_numbers, extra=_extra_numbers),
+    "symbolic": _Feature(_read_symbolic, mismatch="not_equivalent", tol=lambda ex: SYMBOLIC_TOL),
+}
+
+#: The kinds committed; the others (a choice, a function) are checked at grading only.
+KINDS_COMMITTED = tuple(FEATURES)
+
+
+def _symbols(ex: Exercise, expected) -> dict | None:
+    """Where a symbolic answer is sampled: the exercise's symbols' ranges (None: not symbolic)."""
+    if FEATURES[ex.kind].read is not _read_symbolic:
+        return None
+    symbols = ex.options.symbols
+    if symbols is None:
+        symbols = {str(s): (-3.0, 3.0) for s in expected.free_symbols}
+    return {str(k): (float(v[0]), float(v[1])) for k, v in symbols.items()}
+
+
+def _grid(ex: Exercise, d: int, stretched: bool, near: bool = False):
+    """(h, r): the cell's side and the ball's radius of one block of ``d`` numbers."""
+    tol = NEAR_TOL if near else FEATURES[ex.kind].tol(ex)
+    k = 2 if near else _k(d, stretched)
+    r = tol * (1.0 - MARGIN)
+    return r / k, r
+
+
+# --- instructor side --------------------------------------------------------------------------
+
+
+def _verdict(ex: Exercise, data, params, others) -> dict:
+    """The trusted verdict on ``data``, its message in every language."""
+    messages = {}
+    for lang in i18n.LANGUAGES:
+        with i18n.using(lang):
+            feedback = ex.judge(data, params, others)
+        messages[lang] = feedback.message
+    return {"passed": bool(feedback.passed), "code": feedback.code, "messages": messages}
+
+
+def _message(verdict: dict) -> Feedback:
+    lang = i18n.current()
+    message = verdict["messages"].get(lang, verdict["messages"][i18n.SOURCE])
+    return ok(message) if verdict["passed"] else fail(verdict["code"], message)
+
+
+#: Where the candidates made from the expected answer start (after the right answers of
+#: the others and the key's own mistakes, which the trusted check tells before any form).
+_DERIVED = object()
+
+
+def _candidates(ex: Exercise, p: dict, expected, others):
+    """Every answer the trusted check names, as the student would give it: the right one,
+    the others' right ones, the key's mistakes, then (after :data:`_DERIVED`) those made
+    from the expected answer: the factors' mistakes, the kind's generic ones, the kind's
+    extras. The order is only a tie-break: a well-posed draw keeps them 10⁻³ apart."""
+    feature = FEATURES[ex.kind]
+    yield expected
+    if ex.tells_other_variants():
+        for _label, other in others:
+            if other != p:
+                yield ex.expected_for(other)
+    for m in ex.mistakes_for(p):
+        yield m.answer
+    yield _DERIVED
+    if feature.rotation is not None:
+        rotations = []
+        factors = ex.factors_for(p)
+        if factors is not None:
+            rotations += [M for _c, _m, M in factor_candidates(normalize_factors(factors),
+                                                               ex.options.frame,
+                                                               feature.rep)]  # fmt: skip
+        rotations += [M for _c, _m, M in generic_candidates(feature.rotation(expected))]
+        for M in rotations:
+            M = _floats(M)
+            if feature.answer_of is _same:
+                yield M  # a matrix answer may be no rotation (an axis not normalised)
+            elif _is_rotation(M):
+                yield feature.answer_of(M)
+    for answer, _code in ex.rule.generic(expected):
+        yield answer
+    yield from feature.extra(ex, expected, ex.factors_for(p))
+
+
+def commit(ex: Exercise, params: dict, *, salt: str, others=(), near: bool = True) -> dict:
+    """Instructor side (needs the key): JSON-able commitments for one exercise and one draw.
+
+    ``params``: the draw; ``salt``: the secret of this commitment (e.g. course salt and
+    student id: a commitment is meaningful only with the same salt); ``others``: ``(label,
+    params)`` of other variants (the lecture's numbers), whose right answers are committed
+    with the verdict ``other_variant``; ``near``: also commit the right answer's coarse cell
+    ("close, but rounded"). Returns ``{"version", "exercise", "kind", "labels", "cells",
+    "blocks", "derived", "shape", "symbols", "near", "forms"}``: ``labels`` the verdicts
+    (passed, code, messages by language), ``cells`` block → hash → label indices,
+    ``derived`` the first label made from the expected answer. A choice or a function
+    exercise is committed as ``{"checked": "grading"}`` (see the module docstring)."""
+    p = ex._resolve(params)
+    base = {"version": VERSION, "exercise": ex.id, "kind": ex.kind}
+    feature = FEATURES.get(ex.kind)
+    if feature is None:
+        return {**base, "checked": "grading"}
+    others = list(others)
+    expected = ex.expected_for(p)
+    symbols = _symbols(ex, expected)
+    shape = list(shape_of(ex.rule.serialize(expected, None))) if feature.read is _read_numbers \
+        else None  # fmt: skip
+    key = _key(salt, ex.id)
+    labels: list[dict] = []
+    cells: dict[str, dict[str, list[int]]] = {}
+    seen: list[dict] = []
+    derived = None
+    signs = (1.0, -1.0) if ex.rule.sign_free else (1.0,)
+    for candidate in _candidates(ex, p, expected, others):
+        if candidate is _DERIVED:
+            derived = len(labels)
+            continue
+        try:
+            data = ex.rule.serialize(candidate, None)
+            blocks, _parts = feature.read(data, shape, symbols)
+        except (_Bad, Invalid, ValueError, TypeError):
+            continue
+        if any(b.keys() == blocks.keys() and all(
+            b[n].shape == blocks[n].shape and np.abs(b[n] - blocks[n]).max() == 0
+            for n in blocks) for b in seen):  # fmt: skip
+            continue
+        seen.append(blocks)
+        verdict = _verdict(ex, data, p, others)
+        if verdict["passed"] and labels:
+            continue  # only the expected answer itself says ✓ (see the module docstring)
+        if not labels and not verdict["passed"]:
+            raise RuntimeError(f"{ex.id}: the trusted check refuses its own expected answer")
+        index = len(labels)
+        labels.append(verdict)
+        for name, x in blocks.items():
+            stretched = x.size < 3
+            h, _r = _grid(ex, x.size, stretched)
+            hasher = _Hasher(key, name, stretched)
+            for s in signs:
+                listed = cells.setdefault(name, {}).setdefault(hasher(_cell(s * x, h)), [])
+                if index not in listed:
+                    listed.append(index)
+    commitment = {
+        **base,
+        "labels": labels,
+        "cells": cells,
+        "blocks": sorted(seen[0]),
+        "derived": len(labels) if derived is None else derived,
+        "shape": shape,
+        "symbols": symbols,
+    }
+    if near and feature.near:
+        coarse = {}
+        for name, x in seen[0].items():
+            h, _r = _grid(ex, x.size, False, near=True)
+            hasher = _Hasher(key, "near " + name, False)
+            coarse[name] = sorted({hasher(_cell(s * x, h)) for s in (1.0, -1.0)})
+        commitment["near"] = coarse
+    forms = {}
+    for form, (written, _back) in feature.forms.items():
+        verdict = _verdict(ex, ex.rule.serialize(written(expected), None), p, others)
+        if not verdict["passed"]:
+            forms[form] = verdict
+    commitment["forms"] = forms
+    return commitment
+
+
+# --- student side -----------------------------------------------------------------------------
+
+
+def _lookup(ex: Exercise, blocks: dict, commitment: dict, key: bytes) -> set[int]:
+    """The labels whose cells in every block lie wholly inside the answer's ball (±q are
+    both committed: the student's own sign suffices)."""
+    found = None
+    for name in commitment["blocks"]:
+        x = blocks[name]
+        stretched = x.size < 3
+        h, r = _grid(ex, x.size, stretched)
+        hasher = _Hasher(key, name, stretched)
+        here = _matches(hasher, _inside(x, h, r), commitment["cells"].get(name, {}))
+        found = here if found is None else found & here
+        if not found:
+            return set()
+    return found or set()
+
+
+def _matches(hasher: _Hasher, cells: list[bytes], table: dict) -> set[int]:
+    here: set[int] = set()
+    if hasher.stretched:
+        for cell in cells:
+            here.update(table.get(hasher(cell), ()))
+        return here
+    wanted = {bytes.fromhex(d): labels for d, labels in table.items()}
+    base = hasher.base
+    for cell in cells:  # the hot loop of a lookup: keyed BLAKE2b, no hex
+        h = base.copy()
+        h.update(cell)
+        labels = wanted.get(h.digest())
+        if labels is not None:
+            here.update(labels)
+    return here
+
+
+def _near(ex: Exercise, blocks: dict, commitment: dict, key: bytes) -> bool:
+    near = commitment.get("near")
+    if not near:
+        return False
+    for name, digests in near.items():
+        x = blocks[name]
+        h, r = _grid(ex, x.size, False, near=True)
+        hasher = _Hasher(key, "near " + name, False)
+        if not _matches(hasher, _inside(x, h, r), {d: (0,) for d in digests}):
+            return False
+    return True
+
+
+def judge(ex: Exercise, answer_data, params: dict, commitment: dict, *, salt: str) -> Feedback:
+    """Student side (no key): the Feedback the self-check shows for ``answer_data`` (what
+    ``ex.serialize(answer)`` returns) against ``commitment`` (:func:`commit` of the same
+    exercise, draw and ``salt``). Never ✓ where the trusted grader says ✗ (the module
+    docstring's proof); a mistake the grader names is named with the grader's code and
+    message, in the current language; an answer that matches nothing is ✗ with a generic
+    message, or the local diagnosis of its form (not a rotation, not unit, wrong shape).
+    A choice, a function, or no commitment: :class:`Unchecked`."""
+    ok_record = commitment and commitment.get("version") == VERSION
+    if not ok_record or commitment.get("exercise") != ex.id:
+        return _unchecked(_(MISSING))
+    feature = FEATURES.get(ex.kind)
+    if commitment.get("checked") == "grading" or feature is None:
+        return _unchecked(_(CHECKED_AT_GRADING))
+    key = _key(salt, ex.id)
+    try:
+        got, parts = feature.read(answer_data, commitment.get("shape"), commitment.get("symbols"))
+    except Invalid as invalid:
+        return _invalid(invalid)
+    except _Bad as bad:
+        return bad.feedback or fail(feature.mismatch, _(NO_MATCH))
+    labels = commitment["labels"]
+    if feature.axis is not None:
+        norm = float(np.linalg.norm(parts[0]))
+        if norm < 1e-12 or abs(norm - 1.0) > UNIT_TOL:
+            return feature.axis(norm, 0 in _lookup(ex, got, commitment, key))
+    found = _lookup(ex, got, commitment, key)
+    # the right answer, another variant's, the key's own mistakes; then the forms of the
+    # right answer (degrees…); then the mistakes made from the expected answer: the
+    # trusted check's order
+    if found and min(found) < commitment["derived"]:
+        return _message(labels[min(found)])
+    for form, verdict in commitment.get("forms", {}).items():
+        _written, back = feature.forms[form]
+        turned, _parts = feature.read(ex.rule.serialize(back(parts), None), None, None)
+        if 0 in _lookup(ex, turned, commitment, key):
+            return _message(verdict)
+    if found:
+        return _message(labels[min(found)])
+    if feature.near and _near(ex, got, commitment, key):
+        return near_miss()
+    return feature.local(got, ex.options.atol) or fail(feature.mismatch, _(NO_MATCH))
+
+
+__all__ = ["FEATURES", "KINDS_COMMITTED", "Unchecked", "commit", "judge"]

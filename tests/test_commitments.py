@@ -1,0 +1,412 @@
+"""The self-check without the key (rotkit/grading/commitments.py): the right answer passes,
+the grader's mistakes get the grader's codes, nothing passes that the grader refuses, and the
+student's side runs with the key modules absent."""
+
+from __future__ import annotations
+
+import functools
+import json
+import os
+import random
+import subprocess
+import sys
+import textwrap
+
+import numpy as np
+import pytest
+
+import rotkit as rk
+from rotkit.grading import catalog
+from rotkit.grading import commitments as C
+from rotkit.grading.diagnose import factor_candidates, normalize_factors
+from rotkit.grading.exprtree import to_tree
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+IDS = [f"s{k:03d}" for k in range(3)]
+LECTURE = "the lecture's numbers"
+SALT = "course-salt"
+
+
+def _committed():
+    return [i for i in catalog.ids() if catalog.get(i).kind in C.KINDS_COMMITTED]
+
+
+@functools.cache
+def _commitment(exercise_id: str, student: str) -> tuple[dict, dict]:
+    ex = catalog.get(exercise_id)
+    p = ex.params_for(student)
+    cm = C.commit(ex, p, salt=SALT + student, others=[(LECTURE, dict(ex.params))])
+    return json.loads(json.dumps(cm)), p
+
+
+def _data(ex, answer):
+    return to_tree(answer) if ex.kind == "symbolic" else ex.rule.serialize(answer, None)
+
+
+def _both(ex, student, data):
+    cm, p = _commitment(ex.id, student)
+    trusted = ex.judge(data, p, [(LECTURE, dict(ex.params))])
+    mine = C.judge(ex, data, p, cm, salt=SALT + student)
+    return trusted, mine
+
+
+def test_every_kind_with_numbers_is_committed():
+    kinds = {catalog.get(i).kind for i in catalog.ids()}
+    assert kinds - set(C.KINDS_COMMITTED) == {"choice", "function"}
+
+
+@pytest.mark.parametrize("exercise_id", _committed())
+def test_the_right_answer_passes_for_every_student(exercise_id):
+    ex = catalog.get(exercise_id)
+    for student in IDS:
+        _cm, p = _commitment(exercise_id, student)
+        trusted, mine = _both(ex, student, _data(ex, ex.expected_for(p)))
+        assert trusted.passed
+        assert mine.passed, (student, mine)
+
+
+def _mistakes(ex, p):
+    """Every wrong answer the key makes: its known mistakes, its factors' mistakes, the
+    kind's generic ones."""
+    expected = ex.expected_for(p)
+    found = [m.answer for m in ex.mistakes_for(p)]
+    factors = ex.factors_for(p)
+    if factors is not None and ex.rule.from_rotation is not None:
+        rep = "quaternion" if ex.kind == "quaternion" else "matrix"
+        for _code, _message, M in factor_candidates(normalize_factors(factors), ex.options.frame,
+                                                    rep):  # fmt: skip
+            try:
+                found.append(ex.rule.from_rotation(M))
+            except ValueError:
+                continue
+    if ex.kind != "symbolic":
+        found += [a for a, _code in ex.rule.generic(expected)]
+    if ex.kind == "axis_angle":
+        n, theta = expected
+        found += [(n, np.degrees(theta)), (n, theta / 2), (n, 2 * theta), (-np.asarray(n), theta)]
+    if ex.kind == "quaternion":
+        found += [np.roll(np.asarray(expected, dtype=float), -1)]
+    return found
+
+
+@pytest.mark.parametrize("exercise_id", [i for i in _committed()
+                                         if catalog.get(i).kind != "symbolic"])  # fmt: skip
+def test_each_mistake_of_the_key_gets_the_graders_code(exercise_id):
+    ex = catalog.get(exercise_id)
+    checked = 0
+    for student in IDS[:2]:
+        _cm, p = _commitment(exercise_id, student)
+        for answer in _mistakes(ex, p):
+            data = _data(ex, answer)
+            trusted, mine = _both(ex, student, data)
+            if trusted.passed:
+                continue
+            assert not mine.passed
+            assert mine.code == trusted.code, (student, answer, trusted, mine)
+            assert mine.message == trusted.message
+            checked += 1
+    assert checked > 0
+
+
+@pytest.mark.parametrize(
+    "exercise_id",
+    [i for i in _committed() if catalog.get(i).has_key],  # fmt: skip
+)
+def test_the_lectures_numbers_are_told_another_variant(exercise_id):
+    ex = catalog.get(exercise_id)
+    if not ex.tells_other_variants():
+        pytest.skip("this kind never tells another variant")
+    student = IDS[0]
+    _cm, p = _commitment(exercise_id, student)
+    data = _data(ex, ex.expected_for(dict(ex.params)))
+    trusted, mine = _both(ex, student, data)
+    assert (mine.code, mine.passed) == (trusted.code, trusted.passed)
+
+
+@pytest.mark.parametrize("exercise_id", _committed())
+def test_a_random_wrong_answer_fails(exercise_id):
+    ex = catalog.get(exercise_id)
+    rng = np.random.default_rng(7)
+    for student in IDS[:2]:
+        _cm, p = _commitment(exercise_id, student)
+        expected = ex.expected_for(p)
+        if ex.kind == "symbolic":
+            import sympy
+
+            wrong = sympy.Matrix(expected) + sympy.ones(*sympy.Matrix(expected).shape) / 7
+        elif ex.kind in ("matrix",):
+            wrong = rk.rodrigues(rng.normal(size=3) / 2, 1.0) @ np.asarray(expected, float)
+        elif ex.kind == "quaternion":
+            wrong = rk.quat_from_matrix(
+                rk.rodrigues([0.3, 0.5, 0.8] / np.linalg.norm([0.3, 0.5, 0.8]), 0.7)
+                @ rk.quat_to_matrix(np.asarray(expected, float))
+            )
+        elif ex.kind == "axis_angle":
+            wrong = (expected[0], float(expected[1]) + 0.3)
+        elif ex.kind == "screw":
+            n, point, theta, d = expected
+            wrong = (n, point, float(theta) + 0.3, d + 0.2)
+        else:
+            e = np.asarray(expected, dtype=float)
+            wrong = e + rng.uniform(0.1, 1.0, size=e.shape)
+        trusted, mine = _both(ex, student, _data(ex, wrong))
+        assert not trusted.passed
+        assert not mine.passed
+
+
+# --- never ✓ where the grader says ✗ -----------------------------------------------------------
+
+
+def _perturbed(ex, expected, factor: float, rng, on_manifold: bool):
+    """The expected answer moved in a random direction by ``factor`` × its tolerance, in the
+    numbers the trusted check compares (max entry difference)."""
+    tol = ex.options.atol
+    if ex.kind == "matrix":
+        E = np.asarray(expected, dtype=float)
+        if on_manifold:
+            w = rng.normal(size=3)
+            w /= np.linalg.norm(w)
+            # a rotation δ away changes the entries by about δ: scale δ to the wanted max
+            delta = 1e-3 * factor * tol / np.abs(rk.rodrigues(w, 1e-3) @ E - E).max()
+            return rk.rodrigues(w, delta) @ E
+        step = rng.normal(size=(3, 3))
+        return E + factor * tol * step / np.abs(step).max()
+    if ex.kind == "quaternion":
+        e = np.asarray(expected, dtype=float)
+        step = rng.normal(size=4)
+        q = e + factor * tol * step / np.abs(step).max()
+        return q / np.linalg.norm(q) if on_manifold else q
+    if ex.kind == "axis_angle":
+        n, theta = np.asarray(expected[0], float), float(expected[1])
+        return (n, theta + factor * tol * rng.choice([-1, 1]) / 1.0)
+    if ex.kind == "transform":
+        E = np.asarray(expected, dtype=float)
+        step = rng.normal(size=(4, 4))
+        step[3] = 0 if on_manifold else step[3]
+        return E + factor * tol * step / np.abs(step).max()
+    if ex.kind == "screw":
+        n, point, theta, d = expected
+        return (n, point, float(theta), float(d) + factor * tol * rng.choice([-1, 1]))
+    if ex.kind in ("number", "vector"):
+        e = np.asarray(expected, dtype=float)
+        step = rng.normal(size=e.shape)
+        return e + factor * tol * step / np.abs(step).max()
+    return None
+
+
+@pytest.mark.parametrize("exercise_id", [i for i in _committed()
+                                         if catalog.get(i).kind != "symbolic"])  # fmt: skip
+def test_never_a_pass_the_grader_refuses_near_the_tolerance(exercise_id):
+    ex = catalog.get(exercise_id)
+    rng = np.random.default_rng(11)
+    seen = {f: [0, 0] for f in (0.5, 0.9, 1.1, 2.0)}
+    for student in IDS[:1]:
+        _cm, p = _commitment(exercise_id, student)
+        expected = ex.expected_for(p)
+        for factor in seen:
+            for trial in range(6):
+                answer = _perturbed(ex, expected, factor, rng, on_manifold=trial % 2 == 0)
+                data = _data(ex, answer)
+                cm, p = _commitment(exercise_id, student)
+                mine = C.judge(ex, data, p, cm, salt=SALT + student)
+                try:
+                    trusted = ex.judge(data, p, [(LECTURE, dict(ex.params))])
+                except ValueError:
+                    # the trusted check itself raises on a matrix orthogonal within 1e-5
+                    # but not 1e-6 (diagnose._axis_angle_hint → rk.axis_angle): never ✓
+                    assert not mine.passed, (factor, answer)
+                    continue
+                assert not (mine.passed and not trusted.passed), (factor, answer)
+                seen[factor][0] += trusted.passed
+                seen[factor][1] += mine.passed
+    # the test can fail: at 2 × the tolerance the grader refuses some of them
+    assert seen[2.0][0] < 6
+
+
+@pytest.mark.parametrize("kind", ["matrix", "quaternion", "vector", "transform"])
+def test_every_answer_well_within_the_tolerance_passes(kind):
+    """Within atol (1 − 1/k) of the expected answer the cell of the expected lies inside the
+    ball: a match, whatever the direction."""
+    ids = [i for i in _committed() if catalog.get(i).kind == kind]
+    rng = np.random.default_rng(3)
+    for exercise_id in ids[:3]:
+        ex = catalog.get(exercise_id)
+        _cm, p = _commitment(exercise_id, IDS[0])
+        expected = np.asarray(ex.expected_for(p), dtype=float)
+        d = 9 if kind in ("matrix", "transform") else expected.size
+        k = C._k(d, d < 3)
+        for _ in range(20):
+            step = rng.normal(size=expected.shape)
+            if kind == "transform":
+                step[3] = 0
+            answer = expected + 0.95 * (1 - 1 / k) * ex.options.atol * step / np.abs(step).max()
+            trusted, mine = _both(ex, IDS[0], _data(ex, answer))
+            assert trusted.passed and mine.passed, (exercise_id, mine)
+
+
+def test_a_naive_grid_would_pass_what_the_grader_refuses():
+    """The tests above can fail: a lookup that takes the cells *meeting* the ball (the
+    neighbours of the answer's cell) instead of those wholly inside it says ✓ at 1.2 × the
+    tolerance, where the grader says ✗."""
+    ex = catalog.get("ex3_2a")
+    cm, p = _commitment(ex.id, IDS[0])
+    E = np.asarray(ex.expected_for(p), dtype=float).reshape(9)
+    key = C._key(SALT + IDS[0], ex.id)
+    h, r = C._grid(ex, 9, False)
+    hasher = C._Hasher(key, "R", False)
+    wanted = set(cm["cells"]["R"])
+    A = E.copy()
+    A[0] += 1.2 * ex.options.atol
+    own = np.floor(E / h).astype(np.int64)
+    meeting = range(int(np.floor((A[0] - r) / h)), int(np.floor((A[0] + r) / h)) + 1)
+    naive = [np.concatenate([[j], own[1:]]).astype(np.int64).tobytes() for j in meeting]
+    assert any(hasher(c) in wanted for c in naive)
+    data = _data(ex, A.reshape(3, 3))
+    assert not ex.judge(data, p).passed
+    assert not C.judge(ex, data, p, cm, salt=SALT + IDS[0]).passed
+
+
+# --- symbolic, choices, functions, records -----------------------------------------------------
+
+
+def test_a_symbolic_answer_is_judged_by_its_values():
+    import sympy
+
+    ex = catalog.get("ex3_1")
+    cm, p = _commitment(ex.id, IDS[0])
+    expected = ex.expected_for(p)
+    phi = sorted(expected.free_symbols, key=str)[0]
+    rewritten = expected.applyfunc(lambda e: e.rewrite(sympy.tan))
+    assert rewritten != expected
+    assert C.judge(ex, to_tree(rewritten), p, cm, salt=SALT + IDS[0]).passed
+    wrong = expected.subs(phi, phi / 2)
+    feedback = C.judge(ex, to_tree(wrong), p, cm, salt=SALT + IDS[0])
+    assert not feedback.passed and feedback.code == "not_equivalent"
+
+
+@pytest.mark.parametrize(
+    "exercise_id", [i for i in catalog.ids() if catalog.get(i).kind in ("choice", "function")]
+)
+def test_a_choice_or_a_function_is_checked_at_grading(exercise_id):
+    ex = catalog.get(exercise_id)
+    p = ex.params_for(IDS[0])
+    cm = C.commit(ex, p, salt=SALT)
+    assert cm["checked"] == "grading"
+    feedback = C.judge(ex, ["A"], p, cm, salt=SALT)
+    assert not feedback.passed and isinstance(feedback, C.Unchecked)
+    assert not str(feedback).startswith(("✓", "✗"))
+
+
+def test_another_salt_or_no_record_never_passes():
+    ex = catalog.get("ex3_2a")
+    cm, p = _commitment(ex.id, IDS[0])
+    data = _data(ex, ex.expected_for(p))
+    assert not C.judge(ex, data, p, cm, salt="another").passed
+    assert isinstance(C.judge(ex, data, p, {}, salt=SALT + IDS[0]), C.Unchecked)
+
+
+@pytest.mark.parametrize("exercise_id", _committed())
+def test_a_commitment_holds_no_digits_of_the_answer(exercise_id):
+    ex = catalog.get(exercise_id)
+    cm, p = _commitment(exercise_id, IDS[0])
+    expected = ex.expected_for(p)
+    text = json.dumps(cm)
+    if ex.kind == "symbolic":
+        assert str(expected) not in text
+        return
+    numbers = np.abs(np.concatenate([np.ravel(np.asarray(x, dtype=float))
+                                     for x in (expected if ex.kind in ("axis_angle", "screw")
+                                               else [expected])]))  # fmt: skip
+    for x in numbers:
+        if x > 1e-3 and abs(x - round(x)) > 1e-6:
+            assert f"{x:.5f}"[:-1] not in text, x
+
+
+# --- the student's side without the key modules ------------------------------------------------
+
+HIDDEN = textwrap.dedent(
+    """
+    import importlib.abc, json, sys
+
+    class NoKey(importlib.abc.MetaPathFinder):
+        def find_spec(self, name, path=None, target=None):
+            if name.startswith("rotkit.grading.catalog.") and name.endswith("_key"):
+                raise ModuleNotFoundError(f"no module named {name!r}", name=name)
+            return None
+
+    sys.meta_path.insert(0, NoKey())
+    from rotkit.grading import catalog
+    from rotkit.grading import commitments as C
+
+    cases = json.load(sys.stdin)
+    catalog.ids()  # loads every public part, and every key there is
+    out = []
+    for case in cases:
+        ex = catalog.get(case["id"])
+        assert not ex.has_key, ex.id
+        feedback = C.judge(ex, case["data"], case["params"], case["commitment"], salt=case["salt"])
+        out.append([feedback.passed, feedback.code])
+    loaded = sorted(m for m in sys.modules if m.endswith("_key"))
+    print(json.dumps({"verdicts": out, "keys": loaded}))
+    """
+)
+
+
+def test_the_students_side_runs_without_the_key_modules():
+    from rotkit.grading.exercises import plain_params
+
+    cases, want = [], []
+    for exercise_id in _committed():
+        ex = catalog.get(exercise_id)
+        for student in IDS[:2]:
+            cm, p = _commitment(exercise_id, student)
+            answers = [ex.expected_for(p)] + (_mistakes(ex, p)[:4] if ex.kind != "symbolic"
+                                              else [])  # fmt: skip
+            for answer in answers:
+                data = json.loads(json.dumps(_data(ex, answer)))
+                cases.append({"id": ex.id, "data": data, "params": plain_params(p),
+                              "commitment": cm, "salt": SALT + student})  # fmt: skip
+                mine = C.judge(ex, data, p, cm, salt=SALT + student)
+                want.append([mine.passed, mine.code])
+    done = subprocess.run(
+        [sys.executable, "-c", HIDDEN],
+        input=json.dumps(cases),
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+        timeout=600,
+        env={**os.environ, "PYTHONPATH": ROOT},
+    )
+    assert done.returncode == 0, done.stderr[-3000:]
+    result = json.loads(done.stdout)
+    assert result["keys"] == []
+    assert result["verdicts"] == want
+    assert [v for v in result["verdicts"] if v[0]]  # the right answers passed there too
+
+
+def test_the_hidden_key_finder_really_hides_the_key():
+    """The subprocess above can fail: without the finder, the keys load."""
+    probe = HIDDEN.replace("sys.meta_path.insert(0, NoKey())", "")
+    done = subprocess.run(
+        [sys.executable, "-c", probe], input="[]", capture_output=True, text=True, cwd=ROOT,
+        timeout=300, env={**os.environ, "PYTHONPATH": ROOT},
+    )  # fmt: skip
+    assert json.loads(done.stdout)["keys"] != []
+
+
+def test_many_students_right_answers_never_rejected():
+    """0 false rejects over many roster ids, on one exercise of each cheap kind."""
+    rng = random.Random(5)
+    picked = {}
+    for i in _committed():
+        picked.setdefault(catalog.get(i).kind, i)
+    for kind, exercise_id in sorted(picked.items()):
+        if kind in ("number", "symbolic", "screw"):
+            continue
+        ex = catalog.get(exercise_id)
+        for _ in range(15):
+            student = f"r{rng.randrange(10**6):06d}"
+            p = ex.params_for(student)
+            cm = C.commit(ex, p, salt=SALT, near=False)
+            feedback = C.judge(ex, _data(ex, ex.expected_for(p)), p, cm, salt=SALT)
+            assert feedback.passed, (exercise_id, student, feedback)
