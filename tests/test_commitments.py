@@ -410,3 +410,24 @@ def test_many_students_right_answers_never_rejected():
             cm = C.commit(ex, p, salt=SALT, near=False)
             feedback = C.judge(ex, _data(ex, ex.expected_for(p)), p, cm, salt=SALT)
             assert feedback.passed, (exercise_id, student, feedback)
+
+
+@pytest.mark.parametrize("kind", ["matrix", "quaternion", "axis_angle"])
+def test_a_rounded_answer_is_told_as_the_grader_tells_it(kind):
+    """Three decimals: "close, but rounded" (the coarse grid) where the grader says so."""
+    near = 0
+    for exercise_id in [i for i in _committed() if catalog.get(i).kind == kind][:4]:
+        ex = catalog.get(exercise_id)
+        _cm, p = _commitment(exercise_id, IDS[0])
+        expected = ex.expected_for(p)
+        if kind == "axis_angle":
+            answer = (np.round(np.asarray(expected[0], float), 3), round(float(expected[1]), 3))
+        else:
+            answer = np.round(np.asarray(expected, float), 3)
+        trusted, mine = _both(ex, IDS[0], _data(ex, answer))
+        assert not trusted.passed and not mine.passed
+        assert mine.code == trusted.code, (exercise_id, trusted, mine)
+        if trusted.message.startswith("Close"):
+            assert mine.message == trusted.message
+            near += 1
+    assert near or kind != "matrix"

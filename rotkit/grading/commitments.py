@@ -43,8 +43,14 @@ in floating point is then rejected only when it straddles a cell face, with prob
 ``d · 10⁻¹⁵ / h`` (≈ 10⁻⁸).
 
 *Close, but rounded.* For the kinds whose check says so (matrix, quaternion, axis–angle), the
-right answer is also committed on a grid of side ``NEAR_TOL / 2``, looked up the same way
-(wholly inside ``NEAR_TOL``) when no fine cell matched.
+right answer is also committed as its unit quaternion (±q) on a grid of side ``NEAR_TOL / 4``,
+looked up (cells wholly inside ``NEAR_TOL / 2`` of the quaternion of the rotation nearest to
+the answer) when no fine cell matched: a hint, never a ✓, so its chart need not be the
+grader's metric (‖ΔR‖ ≈ 2‖Δq‖ for nearby rotations).
+
+*Two stages.* A lookup first hashes the answer's own cell alone (inside the ball, as sound):
+an answer computed in floating point matches there in one hash; only an answer that does not
+pays for the whole ball.
 
 *The other forms.* The kind's forms that the check names from the student's answer rather
 than from a fixed wrong rotation (an axis–angle or a screw angle in degrees, a halved or
@@ -57,7 +63,7 @@ fewer than three degrees of freedom is committed alone (no entry, no row: a grid
 one number at ``h`` = 2.5·10⁻⁷ is 10⁷ hashes). Every block of a rotation kind has 3 dof; its
 fine cells on the 3-dimensional set of rotations number about vol(SO(3)) / h³ ≈ 2·10²¹
 (h = 5·10⁻⁷, vol = 16√2 π² in the entries' metric): out of reach. The coarse grid
-(``NEAR_TOL / 2`` = 10⁻³) is the weak point: ≈ 10¹⁰–10¹¹ cells, a few CPU-hours of keyed
+(quaternions at 5·10⁻⁴) is the weak point: 2π² / h³ ≈ 10¹¹ cells, a few CPU-hours of keyed
 BLAKE2b (GPU: minutes) to find the rotation to 10⁻³, then a fine search around it of
 ≈ 6·10¹⁰ more: about a CPU-day per exercise and student — more work than
 the exercise, but not out of reach; a course that wants none of it commits with
@@ -73,8 +79,10 @@ all, so a choice (and a function, whose outputs per input would need the referen
 comparison) is not committed: its self-check says "checked at grading" (:class:`Unchecked`,
 neither ✓ nor ✗), and the trusted grader judges it.
 
-**Cost of a lookup** (``benchmarks/bench_commitments.py``): at most
-:data:`BUDGET` keyed BLAKE2b per block, twice for the coarse grid: tens of milliseconds.
+**Cost of a lookup** (``benchmarks/bench_commitments.py``): one hash for an answer that
+matches in its own cell, at most :data:`BUDGET` keyed BLAKE2b per block otherwise, 81 more
+for the coarse grid, one per form: tens of milliseconds, a tenth of a second for a wrong
+matrix (the numbers are in the report of the benchmark).
 
 What depends on the kind of answer is its row of :data:`FEATURES` (how it is read as
 blocks, which wrong rotations apply, its forms, its local diagnosis), never ``if kind ==``.
@@ -417,8 +425,9 @@ class _Feature:
     factors)``: more wrong answers the check names; ``forms``: see :func:`_angle_forms`;
     ``near``: the check says "close, but rounded"; ``axis``: the not-unit verdict of an axis
     (axis–angle, screw); ``local(blocks, atol)``: the verdict of the answer's own form when
-    it matched nothing; ``mismatch``: the code of that; ``tol(ex)``: the tolerance of the
-    blocks."""
+    it matched nothing; ``mismatch``: the code of that; ``local_first``: that diagnosis comes
+    before "close, but rounded" (a quaternion not of norm 1, as the check orders them);
+    ``tol(ex)``: the tolerance of the blocks."""
 
     read: Callable
     rotation: Callable | None = None
@@ -430,6 +439,7 @@ class _Feature:
     axis: Callable | None = None
     local: Callable = _no_local
     mismatch: str = "wrong"
+    local_first: bool = False
     tol: Callable = lambda ex: ex.options.atol  # noqa: E731
 
 
@@ -448,6 +458,7 @@ FEATURES: dict[str, _Feature] = {
         rep="quaternion",
         near=True,
         local=_local_quaternion,
+        local_first=True,
     ),
     "axis_angle": _Feature(
         _read_axis_angle,
@@ -485,7 +496,8 @@ def _symbols(ex: Exercise, expected) -> dict | None:
 
 def _grid(ex: Exercise, d: int, stretched: bool, near: bool = False):
     """(h, r): the cell's side and the ball's radius of one block of ``d`` numbers."""
-    tol = NEAR_TOL if near else FEATURES[ex.kind].tol(ex)
+    # the coarse grid is on the quaternion: ‖ΔR‖ ≈ 2 ‖Δq‖ for nearby rotations
+    tol = NEAR_TOL / 2 if near else FEATURES[ex.kind].tol(ex)
     k = 2 if near else _k(d, stretched)
     r = tol * (1.0 - MARGIN)
     return r / k, r
@@ -615,12 +627,10 @@ def commit(ex: Exercise, params: dict, *, salt: str, others=(), near: bool = Tru
         "symbols": symbols,
     }
     if near and feature.near:
-        coarse = {}
-        for name, x in seen[0].items():
-            h, _r = _grid(ex, x.size, False, near=True)
-            hasher = _Hasher(key, "near " + name, False)
-            coarse[name] = sorted({hasher(_cell(s * x, h)) for s in (1.0, -1.0)})
-        commitment["near"] = coarse
+        q = _chart(seen[0])
+        h, _r = _grid(ex, 4, False, near=True)
+        hasher = _Hasher(key, "near q", False)
+        commitment["near"] = sorted({hasher(_cell(s * q, h)) for s in (1.0, -1.0)})
     forms = {}
     for form, (written, _back) in feature.forms.items():
         verdict = _verdict(ex, ex.rule.serialize(written(expected), None), p, others)
@@ -633,16 +643,19 @@ def commit(ex: Exercise, params: dict, *, salt: str, others=(), near: bool = Tru
 # --- student side -----------------------------------------------------------------------------
 
 
-def _lookup(ex: Exercise, blocks: dict, commitment: dict, key: bytes) -> set[int]:
+def _lookup(ex: Exercise, blocks: dict, commitment: dict, key: bytes, whole=True) -> set[int]:
     """The labels whose cells in every block lie wholly inside the answer's ball (±q are
-    both committed: the student's own sign suffices)."""
+    both committed: the student's own sign suffices); ``whole=False``: only the answer's own
+    cell (inside the ball too, since h ≤ r: as sound, one hash instead of thousands, and
+    enough for an answer computed in floating point)."""
     found = None
     for name in commitment["blocks"]:
         x = blocks[name]
         stretched = x.size < 3
         h, r = _grid(ex, x.size, stretched)
         hasher = _Hasher(key, name, stretched)
-        here = _matches(hasher, _inside(x, h, r), commitment["cells"].get(name, {}))
+        cells = _inside(x, h, r) if whole else [_cell(x, h)]
+        here = _matches(hasher, cells, commitment["cells"].get(name, {}))
         found = here if found is None else found & here
         if not found:
             return set()
@@ -666,17 +679,25 @@ def _matches(hasher: _Hasher, cells: list[bytes], table: dict) -> set[int]:
     return here
 
 
+def _chart(blocks: dict) -> np.ndarray | None:
+    """The unit quaternion of the rotation nearest to the answer (the coarse grid's chart:
+    4 numbers, 81 cells, instead of a matrix's 9 and 3⁹), None for no rotation."""
+    if "q" in blocks:
+        norm = float(np.linalg.norm(blocks["q"]))
+        return blocks["q"] / norm if norm > 1e-12 else None
+    U, _s, Vt = np.linalg.svd(blocks["R"].reshape(3, 3))
+    R = U @ Vt
+    return rk.quat_from_matrix(R) if np.linalg.det(R) > 0 else None
+
+
 def _near(ex: Exercise, blocks: dict, commitment: dict, key: bytes) -> bool:
     near = commitment.get("near")
-    if not near:
+    q = _chart(blocks) if near else None
+    if q is None:
         return False
-    for name, digests in near.items():
-        x = blocks[name]
-        h, r = _grid(ex, x.size, False, near=True)
-        hasher = _Hasher(key, "near " + name, False)
-        if not _matches(hasher, _inside(x, h, r), {d: (0,) for d in digests}):
-            return False
-    return True
+    h, r = _grid(ex, 4, False, near=True)
+    hasher = _Hasher(key, "near q", False)
+    return bool(_matches(hasher, _inside(q, h, r), {d: (0,) for d in near}))
 
 
 def judge(ex: Exercise, answer_data, params: dict, commitment: dict, *, salt: str) -> Feedback:
@@ -705,7 +726,7 @@ def judge(ex: Exercise, answer_data, params: dict, commitment: dict, *, salt: st
         norm = float(np.linalg.norm(parts[0]))
         if norm < 1e-12 or abs(norm - 1.0) > UNIT_TOL:
             return feature.axis(norm, 0 in _lookup(ex, got, commitment, key))
-    found = _lookup(ex, got, commitment, key)
+    found = _lookup(ex, got, commitment, key, whole=False) or _lookup(ex, got, commitment, key)
     # the right answer, another variant's, the key's own mistakes; then the forms of the
     # right answer (degrees…); then the mistakes made from the expected answer: the
     # trusted check's order
@@ -714,13 +735,16 @@ def judge(ex: Exercise, answer_data, params: dict, commitment: dict, *, salt: st
     for form, verdict in commitment.get("forms", {}).items():
         _written, back = feature.forms[form]
         turned, _parts = feature.read(ex.rule.serialize(back(parts), None), None, None)
-        if 0 in _lookup(ex, turned, commitment, key):
+        if 0 in _lookup(ex, turned, commitment, key, whole=False):
             return _message(verdict)
     if found:
         return _message(labels[min(found)])
+    local = feature.local(got, ex.options.atol)
+    if local is not None and feature.local_first:
+        return local
     if feature.near and _near(ex, got, commitment, key):
         return near_miss()
-    return feature.local(got, ex.options.atol) or fail(feature.mismatch, _(NO_MATCH))
+    return local or fail(feature.mismatch, _(NO_MATCH))
 
 
 __all__ = ["FEATURES", "KINDS_COMMITTED", "Unchecked", "commit", "judge"]
