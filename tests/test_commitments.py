@@ -431,3 +431,15 @@ def test_a_rounded_answer_is_told_as_the_grader_tells_it(kind):
             assert mine.message == trusted.message
             near += 1
     assert near or kind != "matrix"
+
+
+MALFORMED = [None, "x", [[1, 2], [3, 4]], [float("nan")] * 4, [[0.0] * 3] * 3, [[0, 0, 0], 1.0],
+             [[0, 0, 0], [0, 0, 0], 1.0, 1.0], 3.0, [1e308] * 3, [[1e308] * 3] * 3]  # fmt: skip
+
+
+@pytest.mark.parametrize("exercise_id", _committed())
+def test_a_malformed_answer_fails_without_a_crash(exercise_id):
+    ex = catalog.get(exercise_id)
+    cm, p = _commitment(exercise_id, IDS[0])
+    for data in MALFORMED:
+        assert not C.judge(ex, data, p, cm, salt=SALT + IDS[0]).passed, data

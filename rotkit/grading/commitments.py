@@ -192,14 +192,16 @@ class _Hasher:
 
 
 def _cell(x: np.ndarray, h: float) -> bytes:
-    return np.floor(np.asarray(x, dtype=np.float64) / h).astype(np.int64).tobytes()
+    with np.errstate(all="ignore"):  # an answer of 1e308: some cell, which matches nothing
+        return np.floor(np.asarray(x, dtype=np.float64) / h).astype(np.int64).tobytes()
 
 
 def _inside(x: np.ndarray, h: float, r: float) -> list[bytes]:
     """The cells wholly inside max_i |y_i − x_i| ≤ r, as bytes (the order of :func:`_cell`)."""
     x = np.asarray(x, dtype=np.float64)
-    lo = np.ceil((x - r) / h)
-    hi = np.floor((x + r) / h) - 1
+    with np.errstate(all="ignore"):
+        lo = np.ceil((x - r) / h)
+        hi = np.floor((x + r) / h) - 1
     if np.any(hi < lo) or not np.all(np.isfinite(lo)):
         return []
     axes = [np.arange(a, b + 1, dtype=np.int64) for a, b in zip(lo, hi, strict=True)]
@@ -252,6 +254,8 @@ def _read_axis_angle(data, shape, symbols):
     axis, angle = as_parts(data, 2, _("the answer (axis, angle)"))
     n = as_array(axis, (3,), _("the axis"))
     theta = float(as_array(angle, (), _("the angle")))
+    if float(np.linalg.norm(n)) < 1e-12:
+        raise _Bad(_not_unit_axis(0.0, False))
     return _matrix_blocks(rk.rodrigues(n, theta)), (n, theta)
 
 
@@ -265,6 +269,8 @@ def _read_screw(data, shape, symbols):
     p = as_array(parts[1], (3,), _("the point"))
     theta = float(as_array(parts[2], (), _("the angle")))
     d = float(as_array(parts[3], (), _("the translation")))
+    if float(np.linalg.norm(n)) < 1e-12:
+        raise _Bad(_not_unit_screw(0.0, False))
     return _transform_blocks(rk.screw_to_transform(n, p, theta, d)), (n, p, theta, d)
 
 
