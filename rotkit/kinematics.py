@@ -22,8 +22,8 @@ import numpy as np
 from rotkit._validate import as_float_array, as_quaternion, as_rotation_matrix, as_vectors
 from rotkit.axis_angle import skew
 from rotkit.elementary import FRAMES
-from rotkit.quaternions import quat_multiply
-from rotkit.so3 import SERIES_ANGLE, project_to_so3, quat_normalize, so3_exp, vee
+from rotkit.quaternions import quat_exp, quat_multiply
+from rotkit.so3 import project_to_so3, quat_normalize, so3_exp, vee
 
 METHODS = ("euler", "exact")
 
@@ -73,17 +73,6 @@ def quat_derivative(q, omega, frame: str = "fixed") -> np.ndarray:
     return 0.5 * product
 
 
-def _quat_exp(rotvec: np.ndarray) -> np.ndarray:
-    """The unit quaternion {cos(θ/2), sin(θ/2) v/θ} of a rotation vector v, exact near 0."""
-    theta = np.sqrt(np.einsum("...i,...i->...", rotvec, rotvec))
-    small = theta < SERIES_ANGLE
-    t2 = theta * theta
-    safe = np.where(small, 1.0, theta)
-    # sin(θ/2)/θ = ½ (1 − θ²/24 + θ⁴/1920 − …)
-    half_sinc = np.where(small, 0.5 - t2 / 48.0 + t2 * t2 / 3840.0, np.sin(0.5 * safe) / safe)
-    return np.concatenate([np.cos(0.5 * theta)[..., None], half_sinc[..., None] * rotvec], -1)
-
-
 def integrate_step(
     state, omega, dt, method: str = "exact", frame: str = "fixed", normalize: bool = False
 ) -> np.ndarray:
@@ -123,7 +112,7 @@ def integrate_step(
         if method == "euler":
             new = state + dt[..., None] * quat_derivative(state, omega, frame)
         else:
-            increment = _quat_exp(dt[..., None] * omega)
+            increment = quat_exp(dt[..., None] * omega)
             new = (
                 quat_multiply(increment, state)
                 if frame == "fixed"

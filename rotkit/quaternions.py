@@ -224,3 +224,68 @@ def slerp(q0, q1, t) -> np.ndarray:
     wb = np.where(near, t, np.sin(t * omega) / safe)
     q = wa * a + wb * b
     return q / np.linalg.norm(q, axis=-1, keepdims=True)
+
+
+#: Below this angle, sin(θ/2)/θ is taken from its Taylor series (first omitted term θ⁶/322560).
+SERIES_ANGLE = 1e-4
+
+
+def quat_exp(rotvec) -> np.ndarray:
+    """Exp(v) = {cos(θ/2), sin(θ/2) v/θ}, θ = ‖v‖: the unit quaternion of a rotation vector
+    v = θ n (beyond the slides), (..., 3) → (..., 4).
+
+    The quaternion exponential of the pure quaternion {0, v/2}: since {0, n}² = −1 for a unit
+    n, its series sums to cos(θ/2) + sin(θ/2) n (:func:`rotkit.sym.quat_exp_derivation`), the
+    quaternion of (11b') for the rotation :func:`rotkit.so3_exp` makes of v. Capital Exp is
+    the map from rotation vectors (Solà, "Quaternion kinematics for the error-state Kalman
+    filter", 2017, §4.3; Modern Robotics §3.2.3.3 for SO(3)). sin(θ/2)/θ comes from its series
+    near θ = 0, so Exp(0) = {1, 0, 0, 0} exactly and a tiny v gives {1, v/2} to full precision.
+    Not made canonical: θ > π gives λ0 < 0, as the lecture's (11b') does.
+    """
+    v = as_vectors(rotvec, 3, "rotvec")
+    theta = np.sqrt(np.einsum("...i,...i->...", v, v))
+    small = theta < SERIES_ANGLE
+    t2 = theta * theta
+    safe = np.where(small, 1.0, theta)
+    # sin(θ/2)/θ = ½ (1 − θ²/24 + θ⁴/1920 − …)
+    half_sinc = np.where(small, 0.5 - t2 / 48.0 + t2 * t2 / 3840.0, np.sin(0.5 * safe) / safe)
+    return np.concatenate([np.cos(0.5 * theta)[..., None], half_sinc[..., None] * v], axis=-1)
+
+
+def quat_log(q) -> np.ndarray:
+    """Log(q) = θ n with θ ∈ [0, π]: the rotation vector of a unit quaternion (beyond the
+    slides), (..., 4) → (..., 3); the inverse of :func:`quat_exp`.
+
+    q and −q are the same rotation, so q is made canonical (λ0 ≥ 0) first; then
+    θ = 2·atan2(‖λ‖, λ0) ∈ [0, π] and v = θ λ/‖λ‖. Without that step, q with λ0 < 0 gives
+    ‖v‖ = 2π − θ > π about −n: the same rotation, not the principal logarithm. The
+    quaternion logarithm proper, log q = {0, θ n/2}, is half of it. At θ = π (λ0 = 0) v and
+    −v are both logarithms; the one of the canonical quaternion is returned (as
+    :func:`rotkit.so3_log` does). Near θ = 0, θ/‖λ‖ = 2 atan2(s, c)/s is taken from its series
+    (s = ‖λ‖, c = λ0), so Log(1) = 0 and Log({1, v/2}) = v to full precision.
+    """
+    q = _canonical(as_quaternion(q))
+    vector = q[..., 1:]
+    s = np.sqrt(np.einsum("...i,...i->...", vector, vector))
+    c = q[..., 0]
+    small = s < 1e-8
+    safe = np.where(small, 1.0, s)
+    # 2 atan2(s, c)/s = (2/c)(1 − s²/(3c²) + …) for s ≪ c
+    factor = np.where(small, 2.0 / np.where(small, c, 1.0), 2.0 * np.arctan2(s, c) / safe)
+    return factor[..., None] * vector
+
+
+def quat_distance(q1, q2) -> np.ndarray:
+    """The angle of the rotation between two orientations, (..., 4), (..., 4) → (...), in
+    [0, π] (beyond the slides): ‖Log(q1* ⊗ q2)‖ = 2·acos|q1·q2|, the geodesic distance
+    on SO(3), equal to ‖log(R1ᵀR2)‖ of :func:`rotkit.so3_log`.
+
+    The absolute value is q ≡ −q: without it, q2 and −q2 (one orientation) would be θ and
+    2π − θ away. Computed as 2·atan2(‖vec(q1* ⊗ q2)‖, |q1·q2|), which keeps its digits near 0
+    and near π where acos is flat.
+    """
+    a = as_quaternion(q1, "q1")
+    b = as_quaternion(q2, "q2")
+    relative = quat_multiply(quat_conjugate(a), b)
+    s = np.sqrt(np.einsum("...i,...i->...", relative[..., 1:], relative[..., 1:]))
+    return 2.0 * np.arctan2(s, np.abs(relative[..., 0]))

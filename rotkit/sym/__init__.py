@@ -24,6 +24,7 @@ from .axis_angle import (
     slide_matrix,
 )
 from .composition import compose
+from .conventions import jpl_identities, jpl_matrix, jpl_product
 from .counts import (
     OpCount,
     cost_matrix_composition,
@@ -51,12 +52,14 @@ from .kinematics import (
     AngularVelocity,
     ExpDerivation,
     LogDerivation,
+    QuatExpDerivation,
     QuatRate,
     angular_velocity,
     exp_coefficients,
     exp_derivation,
     log_derivation,
     quat_derivative,
+    quat_exp_derivation,
     quat_rate_derivation,
     rate_symbols,
     so3_log,
@@ -128,6 +131,9 @@ __all__ = [
     "gimbal_lock",
     "homogeneous",
     "is_zero_modulo",
+    "jpl_identities",
+    "jpl_matrix",
+    "jpl_product",
     "latex",
     "log_derivation",
     "matrix_symbols",
@@ -136,7 +142,9 @@ __all__ = [
     "pure",
     "quadratic_products",
     "quat_conjugate",
+    "QuatExpDerivation",
     "quat_derivative",
+    "quat_exp_derivation",
     "quat_from_axis_angle",
     "quat_from_matrix_branches",
     "quat_from_matrix_sgn",

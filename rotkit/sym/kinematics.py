@@ -250,3 +250,43 @@ def log_derivation(axis=None, theta=None):
     cos_theta = sp.expand((R.trace() - 1) / 2)
     log = (theta / (2 * sp.sin(theta)) * (R - R.T)).applyfunc(sp.simplify)
     return LogDerivation(R, antisymmetric, cos_theta, log, vee(log))
+
+
+@dataclass
+class QuatExpDerivation:
+    """exp of the pure quaternion u = {0, θn/2}, summed from its series.
+
+    ``u``; ``square`` = u ⊗ u = {−θ²|n|²/4, 0} (so u² = −(θ/2)² for |n| = 1, and every power
+    of u is ±(θ/2)^k or ±(θ/2)^k {0, n}); ``series`` = Σ_{k ≤ order} u^k / k! (4x1, with
+    |n| = 1 substituted in the even powers: the Taylor polynomials of cos(θ/2) and
+    sin(θ/2) n); ``closed_form`` = {cos(θ/2), sin(θ/2) n}, the quaternion (11b') of the
+    rotation by θ about n: Exp(θn) of :func:`rotkit.quat_exp`."""
+
+    axis: sp.Matrix
+    theta: sp.Expr
+    u: sp.Matrix
+    square: sp.Matrix
+    series: sp.Matrix
+    closed_form: sp.Matrix
+
+
+def quat_exp_derivation(axis=None, theta=None, order=9):
+    """Derive Exp(θn) = exp({0, θn/2}) = {cos(θ/2), sin(θ/2) n} from the exponential series.
+
+    The pure quaternion {0, n} squares to −|n|² (Hamilton's i² = j² = k² = −1 and the cross
+    terms cancel), so for a unit axis it behaves as the imaginary unit: e^{(θ/2){0,n}} =
+    cos(θ/2) + sin(θ/2){0, n}, Euler's formula. The series is summed with the derived
+    product (11g) to ``order`` terms, each power reduced with |n|² = 1.
+    """
+    n = as_column(sp.Matrix(sp.symbols("n_x n_y n_z", real=True)) if axis is None else axis, 3)
+    theta = sp.Symbol("theta", real=True) if theta is None else sp.sympify(theta)
+    u = pure(theta * n / 2)
+    square = quat_product(u, u)
+    unit = {n[0] ** 2: 1 - n[1] ** 2 - n[2] ** 2}
+    power = sp.Matrix([1, 0, 0, 0])
+    series = sp.Matrix([1, 0, 0, 0])
+    for k in range(1, order + 1):
+        power = quat_product(power, u).applyfunc(lambda e: sp.expand(sp.expand(e).subs(unit)))
+        series += power / sp.factorial(k)
+    closed_form = sp.Matrix([sp.cos(theta / 2), *(sp.sin(theta / 2) * n)])
+    return QuatExpDerivation(n, theta, u, square, series.applyfunc(sp.expand), closed_form)
