@@ -61,6 +61,9 @@ CALLS = {
     "euler_extraction_figure": lambda: rp.euler_extraction_figure([1e-9, 1e-3], {"a": [1e-7, 0]}),
     "angular_velocity_figure": lambda: rp.angular_velocity_figure(rk.rot_z(0.5), [0.3, 0, 1]),
     "drift_figure": lambda: rp.drift_figure([0, 1], {"euler": ([1, 1.01], [0, 0.01])}),
+    "gyro_lab_figure": lambda: rp.gyro_lab_figure(
+        [0, 1], {"exp": ([0, 0.1], [0, 0])}, {"exp": ([0.2, 0.1], [0.1, 0.05])}
+    ),
 }
 
 

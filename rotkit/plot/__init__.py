@@ -45,7 +45,8 @@ The map (every name is re-exported here, ``rp.<name>``):
     ``rotation_about_point_figure``, ``screw_figure``, ``axial_vector_figure``.
 ``kinematics`` — assignment ``kinematics`` (solutions/kinematics/, beyond the slides)
     ``gimbal_figure`` (and ``gimbal_slider``), ``jacobian_conditioning_figure``,
-    ``euler_extraction_figure``, ``angular_velocity_figure``, ``drift_figure``.
+    ``euler_extraction_figure``, ``angular_velocity_figure``, ``drift_figure``,
+    ``gyro_lab_figure``.
 
 A module per assignment: a new assignment (e.g. ``kinematics``) adds its module beside these
 and its names to ``__all__`` below. Successive rotations are composed by the kernels
@@ -62,6 +63,7 @@ from rotkit.plot.kinematics import (
     euler_extraction_figure,
     gimbal_figure,
     gimbal_slider,
+    gyro_lab_figure,
     jacobian_conditioning_figure,
 )
 from rotkit.plot.primitives import (
@@ -144,6 +146,7 @@ FIGURES = (
     "euler_extraction_figure",
     "angular_velocity_figure",
     "drift_figure",
+    "gyro_lab_figure",
 )
 
 __all__ = [
@@ -175,6 +178,7 @@ __all__ = [
     "frames_figure",
     "gimbal_figure",
     "gimbal_slider",
+    "gyro_lab_figure",
     "is_live",
     "jacobian_conditioning_figure",
     "kinematics",

@@ -173,3 +173,46 @@ def drift_figure(steps, series: dict):
     fig.suptitle("Integrating a constant ω: explicit Euler leaves SO(3)")
     fig.tight_layout()
     return fig
+
+
+def gyro_lab_figure(times, series: dict, convergence: dict):
+    """The gyro lab: ``series`` maps a method's label to (orientation error (N,) in rad,
+    constraint error |‖q‖ − 1| (N,)) at the ``times`` (N,) of one run, and ``convergence``
+    maps a label to (Δt (M,), final error (M,)) over several runs, all computed in the
+    notebook. Left the orientation error against t, middle the constraint beside it (a
+    normalised method sits at rounding level there whatever its error on the left), right
+    the final error against Δt on log–log axes, where a method of order p is a line of slope
+    p. 0 is drawn at 1e-17. Returns the figure."""
+    t = np.asarray(times, dtype=np.float64)
+    fig, (left, middle, right) = plt.subplots(1, 3, figsize=(13.5, 3.9))
+    colours = ("tab:red", "tab:blue", "tab:green", "tab:purple", "tab:orange", "tab:brown")
+    for (label, (error, constraint)), colour in zip(series.items(), colours, strict=False):
+        left.semilogy(
+            t, np.maximum(np.asarray(error, dtype=np.float64), 1e-17), label=label, color=colour
+        )
+        middle.semilogy(
+            t,
+            np.maximum(np.asarray(constraint, dtype=np.float64), 1e-17),
+            label=label,
+            color=colour,
+        )
+    for (label, (dts, errors)), colour in zip(convergence.items(), colours, strict=False):
+        right.loglog(
+            np.asarray(dts, dtype=np.float64),
+            np.maximum(np.asarray(errors, dtype=np.float64), 1e-17),
+            "o-",
+            label=label,
+            color=colour,
+        )
+    left.set_title("orientation error (rad)")
+    left.set_xlabel("t (s)")
+    middle.set_title("constraint |‖q‖ − 1|")
+    middle.set_xlabel("t (s)")
+    right.set_title("error at T against Δt")
+    right.set_xlabel("Δt (s)")
+    for ax in (left, middle, right):
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize="small")
+    fig.suptitle("A varying ω: normalising restores the constraint, not the accuracy")
+    fig.tight_layout()
+    return fig

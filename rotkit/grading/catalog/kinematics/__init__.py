@@ -1,7 +1,9 @@
 """Part 3, the assignment ``kinematics`` (``solutions/kinematics/``), beyond the slides:
 Euler angles and roll–pitch–yaw with gimbal lock (01-euler-angles), angular velocity, the
-quaternion rate and Rodrigues as exp/log (02-angular-velocity), and integration with its
-drift off SO(3) (03-integration-drift).
+quaternion rate and Rodrigues as exp/log (02-angular-velocity), integration with its
+drift off SO(3) (03-integration-drift), the gyro lab (04-gyro-lab: a varying body-frame ω,
+the order of convergence read off the student's runs) and quaternion Exp/Log, distances
+between orientations and other libraries' conventions (05-distances-and-conventions).
 
 One module per scenario (the numbers an exercise draws; here each exercise has its own), its
 key beside it (``<scenario>_key.py``); :data:`SCENARIOS` lists them so that, notebook by
@@ -31,4 +33,8 @@ SCENARIOS = (
     "quat_drift",
     "exact_step",
     "project",
+    "gyro_lab",
+    "quat_log_pi",
+    "distance",
+    "conventions",
 )
