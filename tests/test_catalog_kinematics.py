@@ -32,7 +32,8 @@ def drawn(exercise_id: str, student: str) -> dict:
 
 
 def test_ids_in_notebook_order_and_20_points():
-    assert IDS == (
+    # a floor, in notebook order: a new exercise edits no test
+    floor = (
         "ex_euler_zyx",
         "ex_euler_zyz",
         "ex_gimbal_lock",
@@ -47,6 +48,7 @@ def test_ids_in_notebook_order_and_20_points():
         "ex_exact_step",
         "ex_project",
     )
+    assert [i for i in IDS if i in floor] == list(floor)
     assert total("kinematics") == sum(exercise(i).points for i in IDS)
     assert set(DRAWN) == set(IDS) - {"ex_matrix_to_euler"}
 

@@ -182,14 +182,15 @@ def gyro_lab_figure(times, series: dict, convergence: dict):
     notebook. Left the orientation error against t, middle the constraint beside it (a
     normalised method sits at rounding level there whatever its error on the left), right
     the final error against Δt on log–log axes, where a method of order p is a line of slope
-    p. 0 is drawn at 1e-17. Returns the figure."""
+    p. An error of exactly 0 is not drawn on the left, a constraint of 0 is drawn at 1e-17.
+    Returns the figure."""
     t = np.asarray(times, dtype=np.float64)
     fig, (left, middle, right) = plt.subplots(1, 3, figsize=(13.5, 3.9))
     colours = ("tab:red", "tab:blue", "tab:green", "tab:purple", "tab:orange", "tab:brown")
     for (label, (error, constraint)), colour in zip(series.items(), colours, strict=False):
-        left.semilogy(
-            t, np.maximum(np.asarray(error, dtype=np.float64), 1e-17), label=label, color=colour
-        )
+        error = np.asarray(error, dtype=np.float64)
+        # the start, exact by construction, is left out rather than drawn at 1e-17
+        left.semilogy(t, np.where(error > 0, error, np.nan), label=label, color=colour)
         middle.semilogy(
             t,
             np.maximum(np.asarray(constraint, dtype=np.float64), 1e-17),

@@ -5,7 +5,7 @@ drift off SO(3) (03-integration-drift), the gyro lab (04-gyro-lab: a varying bod
 the order of convergence read off the student's runs) and quaternion Exp/Log, distances
 between orientations and other libraries' conventions (05-distances-and-conventions).
 
-One module per scenario (the numbers an exercise draws; here each exercise has its own), its
+One module per scenario (the numbers one exercise, or several, draw), its
 key beside it (``<scenario>_key.py``); :data:`SCENARIOS` lists them so that, notebook by
 notebook, the exercises come in the order of the notebooks' graded cells. ``params`` are the
 numbers of the notebook's worked example; each student draws their own (whole degrees, not
