@@ -108,6 +108,24 @@ def cases():
             1.0,
         ),
         (
+            "quat_exp (rotvec → quaternion)",
+            lambda: rotkit.quat_exp(rv),
+            lambda: Rotation.from_rotvec(rv).as_quat(),
+            1.0,
+        ),
+        (
+            "quat_log (quaternion → rotvec)",
+            lambda: rotkit.quat_log(qa),
+            lambda: Rotation.from_quat(sa).as_rotvec(),
+            1.0,
+        ),
+        (
+            "quat_distance (SciPy: magnitude)",
+            lambda: rotkit.quat_distance(qa, qb),
+            lambda: (Rotation.from_quat(sa).inv() * Rotation.from_quat(sb)).magnitude(),
+            1.0,
+        ),
+        (
             "project_to_so3 (SciPy: from_matrix)",
             lambda: rotkit.project_to_so3(M),
             lambda: Rotation.from_matrix(M).as_matrix(),

@@ -242,14 +242,22 @@ def quat_exp(rotvec) -> np.ndarray:
     near θ = 0, so Exp(0) = {1, 0, 0, 0} exactly and a tiny v gives {1, v/2} to full precision.
     Not made canonical: θ > π gives λ0 < 0, as the lecture's (11b') does.
     """
-    v = as_vectors(rotvec, 3, "rotvec")
-    theta = np.sqrt(np.einsum("...i,...i->...", v, v))
+    return blockwise(_exp_rows, [(as_vectors(rotvec, 3, "rotvec"), 1)], (4,))
+
+
+def _exp_rows(v: np.ndarray, out: np.ndarray) -> None:
+    x, y, z = columns(v)
+    theta = np.sqrt(x * x + y * y + z * z)
+    half = 0.5 * theta
+    np.cos(half, out=out[:, 0])
+    # sin(θ/2)/θ, from its series ½ (1 − θ²/24 + θ⁴/1920 − …) below SERIES_ANGLE
+    half_sinc = np.sin(half)
+    half_sinc /= np.maximum(theta, SERIES_ANGLE)
     small = theta < SERIES_ANGLE
-    t2 = theta * theta
-    safe = np.where(small, 1.0, theta)
-    # sin(θ/2)/θ = ½ (1 − θ²/24 + θ⁴/1920 − …)
-    half_sinc = np.where(small, 0.5 - t2 / 48.0 + t2 * t2 / 3840.0, np.sin(0.5 * safe) / safe)
-    return np.concatenate([np.cos(0.5 * theta)[..., None], half_sinc[..., None] * v], axis=-1)
+    if small.any():
+        t2 = theta[small] ** 2
+        half_sinc[small] = 0.5 - t2 / 48.0 + t2 * t2 / 3840.0
+    np.multiply(half_sinc[:, None], v, out=out[:, 1:])
 
 
 def quat_log(q) -> np.ndarray:
