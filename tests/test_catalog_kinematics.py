@@ -166,7 +166,12 @@ def test_each_known_mistake_gets_its_own_code_and_message(exercise_id):
             if message is not None:
                 assert feedback.message == message, (student, code)
             codes.add(code)
-    assert codes - {"wrong"} or exercise_id in ("ex_drift_det", "ex_project")
+    assert codes - {"wrong"} or exercise_id in (
+        "ex_drift_det",
+        "ex_project",
+        "ex_gyro_order",
+        "ex_gyro_drift",
+    )
 
 
 def test_the_likely_mistakes_are_named():
@@ -189,6 +194,12 @@ def test_the_likely_mistakes_are_named():
     )
 
 
+#: Exercises whose answer many students share with the lecture's by their nature (a choice
+#: among a few sets; an order of convergence, right within a tolerance for every method of
+#: the same order): how many of the 200 must still be told another variant.
+AGREE_WITH_THE_LECTURE = {"ex_gimbal_lock": 50, "ex_gyro_order": 100, "ex_gyro_drift": 100}
+
+
 @pytest.mark.parametrize("exercise_id", DRAWN)
 def test_the_lectures_answer_is_another_variant(exercise_id):
     ex = exercise(exercise_id)
@@ -200,7 +211,7 @@ def test_the_lectures_answer_is_another_variant(exercise_id):
         if not feedback.passed:
             assert feedback.code == "other_variant", (student, feedback)
             told += 1
-    assert told >= (50 if exercise_id == "ex_gimbal_lock" else 195)
+    assert told >= AGREE_WITH_THE_LECTURE.get(exercise_id, 195)
 
 
 # --- tools --------------------------------------------------------------------------------------
@@ -272,6 +283,45 @@ SHORTCUTS = {
         'R_near = rk.project_to_so3(p["M"])',
         'U, S, Vt = np.linalg.svd(np.asarray(p["M"]))\nR_near = U @ Vt',
         "R_near",
+    ),
+    "ex_gyro_order": (
+        "order = rk.integrate_step(np.array([1.0, 0, 0, 0]), [1.0, 0, 0], 0.1)[0]",
+        "order = np.polyfit(np.log([0.2, 0.1]), np.log([0.4, 0.1]), 1)[0]",
+        "order",
+    ),
+    "ex_gyro_drift": (
+        "from scipy.integrate import solve_ivp\n"
+        "sol = solve_ivp(lambda t, q: q, (0, 1), [1.0])\n"
+        'drift = {"halves"} if sol.success else set()',
+        'drift = {"halves"}',
+        "drift",
+    ),
+    "ex_quat_log": (
+        'v = rk.quat_log(p["q"])',
+        'q = np.asarray(p["q"])\nv = 2 * np.arctan2(np.linalg.norm(q[1:]), abs(q[0])) * q[1:]',
+        "v",
+    ),
+    "ex_orientation_distance": (
+        'd = rk.quat_distance(p["q1"], p["q2"])',
+        'd = 2 * np.arccos(abs(np.dot(p["q1"], p["q2"])))',
+        "d",
+    ),
+    "ex_ros_quaternion": (
+        "from scipy.spatial.transform import Rotation\n"
+        'R_ros = Rotation.from_quat(p["q_ros"]).as_matrix()',
+        'x, y, z, w = p["q_ros"]\nR_ros = rk.quat_to_matrix([w, x, y, z])',
+        "R_ros",
+    ),
+    "ex_scipy_euler": (
+        'R_euler = rk.euler_to_matrix(np.radians(p["angles_deg"]), p["sequence"])',
+        "R_euler = rk.rot_z(1.0) @ rk.rot_y(0.5) @ rk.rot_x(0.2)",
+        "R_euler",
+    ),
+    "ex_jpl_product": (
+        "from scipy.spatial.transform import Rotation\n"
+        'q_c = Rotation.from_quat(p["qa_jpl"]).as_quat()',
+        'q_c = rk.quat_multiply(np.roll(p["qb_jpl"], 1), np.roll(p["qa_jpl"], 1))',
+        "q_c",
     ),
     "ex_matrix_to_euler": (
         "def matrix_to_euler(R):\n    return rk.matrix_to_euler(R)",

@@ -21,17 +21,17 @@ from rotkit.grading.tools import Tools
 ORDERS = {"euler": 1, "exp": 1, "exp_mid": 2, "midpoint": 2, "rk4": 4}
 #: How the statement names each method.
 METHOD_NAMES = {
-    "euler": N_("explicit Euler, q ← q + Δt·½ q ⊗ {0, ω_b(t_k)}, then q/‖q‖"),
+    "euler": N_("explicit Euler, q ← q + Δt·½ q ⊗ (0, ω_b(t_k)), then q/‖q‖"),
     "exp": N_("the exponential step q ← q ⊗ Exp(ω_b(t_k) Δt), ω read at the start of the step"),
     "exp_mid": N_(
         "the exponential step q ← q ⊗ Exp(ω_b(t_k + Δt/2) Δt), ω read at the middle of the step"
     ),
     "midpoint": N_(
-        "the midpoint rule on q̇ = ½ q ⊗ {0, ω_b(t)} (k₁ at t_k, k₂ at t_k + Δt/2 from "
+        "the midpoint rule on q̇ = ½ q ⊗ (0, ω_b(t)) (k₁ at t_k, k₂ at t_k + Δt/2 from "
         "q + Δt/2·k₁, q ← q + Δt·k₂), then q/‖q‖"
     ),
     "rk4": N_(
-        "classical RK4 on q̇ = ½ q ⊗ {0, ω_b(t)} (k₁ … k₄ at t_k, t_k + Δt/2 twice, t_k + Δt), "
+        "classical RK4 on q̇ = ½ q ⊗ (0, ω_b(t)) (k₁ … k₄ at t_k, t_k + Δt/2 twice, t_k + Δt), "
         "then q/‖q‖"
     ),
 }
@@ -121,11 +121,7 @@ ex_gyro_drift = register(
         options={"choices": DRIFT_CHOICES},
         statement=lambda axis_a, rate_a, axis_b, rate_b, duration, steps, method, other: _(
             "{motion}Your second method: {other}. Run it as you ran the first, and give "
-            "`drift`, the set of the options true of it: halving Δt divides its error by "
-            "about 2 (`halves`), 4 (`quarters`) or 16 (`sixteenths`); its error is at "
-            "rounding level at every Δt (`exact`); its update keeps ‖q‖ = 1 without the "
-            "normalisation (`unit by itself`); at 8N steps it is more accurate than your "
-            "first method (`beats first`)."
+            "`drift`, the set of the options of the exercise that are true of it."
         ).format(
             motion=motion(axis_a, rate_a, axis_b, rate_b, duration, steps),
             other=_(METHOD_NAMES[other]),
