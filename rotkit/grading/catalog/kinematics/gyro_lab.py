@@ -73,10 +73,10 @@ SCENARIO = Scenario("ex_gyro_order", GYRO_EXAMPLE, _draw)
 def motion(axis_a, rate_a, axis_b, rate_b, duration, steps) -> str:
     """The drawn motion and runs, as the statements give them."""
     return _(
-        "The body turns as $R(t) = \\mathrm{{Exp}}(a t\\,u)\\,\\mathrm{{Exp}}(b t\\,v)$ with "
+        "The body turns as R(t) = Exp(a t u) Exp(b t v) with "
         "$u = {u}$, $a = {a}$ rad/s, $v = {v}$, $b = {b}$ rad/s, from $q(0) = 1$ to "
-        "$T = {T}$ s; the gyro reads $\\omega_b(t) = \\mathrm{{Exp}}(-b t\\,v)\\,(a u) + b v$ "
-        "(body frame). Your runs: $N = {N}$, $2N$, $4N$ and $8N$ steps ($\\Delta t = T/N$ …), "
+        "$T = {T}$ s; the gyro reads ω_b(t) = Exp(−b t v) (a u) + b v (body frame). "
+        "Your runs: $N = {N}$, $2N$, $4N$ and $8N$ steps ($\\Delta t = T/N$ …), "
         "each error the angle between your $q(T)$ and the true one. "
     ).format(
         u=vec(axis_a, 3), a=num(rate_a), v=vec(axis_b, 3), b=num(rate_b), T=num(duration), N=steps

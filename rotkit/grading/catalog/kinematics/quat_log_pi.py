@@ -37,7 +37,7 @@ ex_quat_log = register(
         statement=lambda q: _(
             "$q = {q}$ (scalar first; exact values in `p`). Give `v = Log q`, its rotation "
             "vector $v = \\vartheta\\,n$ with $\\vartheta \\in [0, \\pi]$, so that "
-            "$\\mathrm{{Exp}}(v) = \\pm q$."
+            "Exp(v) = ±q."
         ).format(q=vec(q, 4)),
         tools=Tools(
             (
