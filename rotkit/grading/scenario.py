@@ -14,6 +14,14 @@ by more than :data:`SEPARATION` entry-wise (q ≡ −q), and every condition its
 (:attr:`rotkit.grading.exercises.Key.condition`). Otherwise the same generator draws again.
 This is the one check of the course; no catalog module carries its own.
 
+**Variant families.** ``families(params)`` names the draw's categorical features (which
+axes, which angle band, which order: a dict feature → a short string), so that the report's
+item statistics (:mod:`rotkit.classroom.items`) can tell whether one kind of variant is
+harder than the others. The values are a few categories shared by many students, never a
+number that singles one out; :func:`angle_band`, :func:`dominant_axis`,
+:func:`rotation_angle`, :func:`rotation_axis` and :func:`quaternion_angle` make them
+from the drawn numbers.
+
 Layer 4 of :mod:`rotkit.grading`, beside :mod:`~rotkit.grading.exercises` (whose exercises
 join a scenario when they are defined).
 """
@@ -62,6 +70,50 @@ def collisions(
     return found
 
 
+def angle_band(theta: float, edges=(0, 90, 180), *, signed: bool = True) -> str:
+    """The band of ``edges`` (degrees, increasing) that holds the angle ``theta`` (radians),
+    e.g. ``"90–180°"``; with ``signed`` a negative angle is a band of its own
+    (``"−90–0°"``). Outside the edges: the first or last band."""
+    deg = float(np.degrees(theta))
+    negative = signed and deg < 0
+    deg = abs(deg) if signed else deg
+    lo, hi = edges[0], edges[1]
+    for a, b in zip(edges, edges[1:], strict=False):
+        lo, hi = a, b
+        if deg < b:
+            break
+    if negative:
+        return f"−{hi:g}–{'−' if lo else ''}{lo:g}°"
+    return f"{lo:g}–{hi:g}°"
+
+
+def dominant_axis(v) -> str:
+    """``"x"``, ``"y"`` or ``"z"``: the coordinate axis closest to the direction ``v`` (3,)
+    (its largest component in size)."""
+    return "xyz"[int(np.argmax(np.abs(np.asarray(v, dtype=np.float64)[:3])))]
+
+
+def rotation_angle(R) -> float:
+    """The angle (radians, in [0, π]) of the rotation matrix ``R`` (3, 3), or of the
+    rotation part of a homogeneous transform (4, 4): arccos((tr R − 1)/2) (Rodrigues (11))."""
+    m = np.asarray(R, dtype=np.float64)[:3, :3]
+    return float(np.arccos(np.clip((np.trace(m) - 1) / 2, -1.0, 1.0)))
+
+
+def rotation_axis(R) -> np.ndarray:
+    """The direction (3,) of the axis of ``R`` (3, 3) or (4, 4), not normalised, from the
+    antisymmetric part of R (sign: the rotation is positive about it)."""
+    m = np.asarray(R, dtype=np.float64)[:3, :3]
+    return np.array([m[2, 1] - m[1, 2], m[0, 2] - m[2, 0], m[1, 0] - m[0, 1]])
+
+
+def quaternion_angle(q, *, fold: bool = True) -> float:
+    """The angle (radians) of the unit quaternion ``q`` (4,), scalar first: 2 arccos q₀, in
+    [0, 2π]; with ``fold`` the angle of q or −q in [0, π] (the same rotation)."""
+    w = float(np.clip(abs(q[0]) if fold else q[0], -1.0, 1.0))
+    return 2 * float(np.arccos(w))
+
+
 class Scenario:
     """The numbers a group of exercises shares.
 
@@ -69,8 +121,10 @@ class Scenario:
     student keeps the numbers that exercise drew); ``params``: the lecture's numbers, a dict
     of plain data (angles in radians, axes as names or tuples); ``draw(rng)``: one candidate
     of a student's own (a ``random.Random`` in, the parameters that differ from ``params``
-    out), or None when everyone has the lecture's numbers. :attr:`exercises` lists the
-    exercises defined on it, in order.
+    out), or None when everyone has the lecture's numbers; ``families(params)``: the
+    draw's variant families, feature → category (short strings, see the module's
+    docstring), for every scenario with a draw. :attr:`exercises` lists the exercises
+    defined on it, in order.
     """
 
     def __init__(
@@ -78,12 +132,14 @@ class Scenario:
         id: str,
         params: Mapping[str, Any] | None = None,
         draw: Callable[[random.Random], Mapping[str, Any]] | None = None,
+        families: Callable[[Mapping[str, Any]], Mapping[str, str]] | None = None,
     ):
         if not isinstance(id, str) or not id:
             raise ValueError(f"Scenario: id must be a non-empty string, got {id!r}")
         self.id = id
         self.params = dict(params or {})
         self.draw = draw
+        self.families = families
         self.exercises: list = []
         self._drawn: OrderedDict = OrderedDict()
 
@@ -124,10 +180,28 @@ class Scenario:
                 return drawn
         raise RuntimeError(f"scenario {self.id}: no well-posed variant in {MAX_DRAWS} draws")
 
+    def family(self, params) -> dict[str, str]:
+        """The variant families of these numbers (feature → category); ``{}`` for a
+        scenario that declares none."""
+        if self.families is None:
+            return {}
+        return {str(k): str(v) for k, v in self.families(params).items()}
+
     def problems(self, params) -> list[str]:
         """Why these numbers make a poor variant for one of the scenario's exercises
         (:meth:`rotkit.grading.exercises.Exercise.ambiguities`); empty when well posed."""
         return [f"{e.id}: {why}" for e in self.exercises for why in e.ambiguities(params)]
 
 
-__all__ = ["CACHE_SIZE", "MAX_DRAWS", "SEPARATION", "Scenario", "collisions"]
+__all__ = [
+    "CACHE_SIZE",
+    "MAX_DRAWS",
+    "SEPARATION",
+    "Scenario",
+    "angle_band",
+    "collisions",
+    "dominant_axis",
+    "quaternion_angle",
+    "rotation_angle",
+    "rotation_axis",
+]

@@ -7,6 +7,7 @@ from __future__ import annotations
 import math
 import random
 
+from rotkit.grading import scenario as sc
 from rotkit.grading.catalog.kinematics import register
 from rotkit.grading.catalog.kinematics.common import omega
 from rotkit.grading.exercises import Exercise
@@ -33,7 +34,12 @@ def drift_statement(omega, dt, steps, what) -> str:
     ).format(omega=vec(omega, 1), dt=num(dt), steps=steps, start=what)
 
 
-SCENARIO = Scenario("ex_drift_det", DRIFT_EXAMPLE, draw_drift)
+SCENARIO = Scenario(
+    "ex_drift_det",
+    DRIFT_EXAMPLE,
+    draw_drift,
+    families=lambda p: {"dt": f"{p['dt']:g} s", "omega": sc.dominant_axis(p["omega"])},
+)
 
 ex_drift_det = register(
     Exercise(

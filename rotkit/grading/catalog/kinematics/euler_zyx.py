@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import random
 
+from rotkit.grading import scenario as sc
 from rotkit.grading import variants
 from rotkit.grading.catalog.kinematics import register
 from rotkit.grading.catalog.kinematics.common import EULER_TOOLS
@@ -32,7 +33,16 @@ def _draw(rng: random.Random) -> dict:
     }
 
 
-SCENARIO = Scenario("ex_euler_zyx", ZYX_EXAMPLE, _draw)
+SCENARIO = Scenario(
+    "ex_euler_zyx",
+    ZYX_EXAMPLE,
+    _draw,
+    families=lambda p: {
+        "psi": sc.angle_band(p["psi"]),
+        "theta": sc.angle_band(p["theta"], (0, 45, 90)),
+        "phi": sc.angle_band(p["phi"]),
+    },
+)
 
 ex_euler_zyx = register(
     Exercise(

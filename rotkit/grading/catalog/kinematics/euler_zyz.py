@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import random
 
+from rotkit.grading import scenario as sc
 from rotkit.grading import variants
 from rotkit.grading.catalog.kinematics import register
 from rotkit.grading.catalog.kinematics.common import EULER_TOOLS
@@ -31,7 +32,16 @@ def _draw(rng: random.Random) -> dict:
     }
 
 
-SCENARIO = Scenario("ex_euler_zyz", ZYZ_EXAMPLE, _draw)
+SCENARIO = Scenario(
+    "ex_euler_zyz",
+    ZYZ_EXAMPLE,
+    _draw,
+    families=lambda p: {
+        "alpha": sc.angle_band(p["alpha"]),
+        "beta": sc.angle_band(p["beta"], signed=False),
+        "gamma": sc.angle_band(p["gamma"]),
+    },
+)
 
 ex_euler_zyz = register(
     Exercise(

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import random
 
+from rotkit.grading import scenario as sc
 from rotkit.grading import variants
 from rotkit.grading.catalog.kinematics import register
 from rotkit.grading.catalog.kinematics.common import omega
@@ -32,7 +33,12 @@ def _draw(rng: random.Random) -> dict:
     }
 
 
-SCENARIO = Scenario("ex_exact_step", STEP_EXAMPLE, _draw)
+SCENARIO = Scenario(
+    "ex_exact_step",
+    STEP_EXAMPLE,
+    _draw,
+    families=lambda p: {"theta0": sc.angle_band(p["theta0"], signed=False), "dt": f"{p['dt']:g} s"},
+)
 
 ex_exact_step = register(
     Exercise(

@@ -26,6 +26,10 @@ SCENARIO = Scenario(
     "ex_gimbal_lock",
     {"convention": "ZYX"},
     lambda rng: {"convention": rng.choice(TAIT_BRYAN[:-1] + PROPER_EULER[:-1])},
+    families=lambda p: {
+        "convention": p["convention"],
+        "kind": "Tait–Bryan" if len(set(p["convention"])) == 3 else "proper Euler",
+    },
 )
 
 ex_gimbal_lock = register(

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import random
 
+from rotkit.grading import scenario as sc
 from rotkit.grading import variants
 from rotkit.grading.catalog.kinematics import register
 from rotkit.grading.catalog.kinematics.common import omega
@@ -29,7 +30,16 @@ def _draw(rng: random.Random) -> dict:
     }
 
 
-SCENARIO = Scenario("ex_gimbal_rates", RATES_EXAMPLE, _draw)
+SCENARIO = Scenario(
+    "ex_gimbal_rates",
+    RATES_EXAMPLE,
+    _draw,
+    families=lambda p: {
+        "psi": sc.angle_band(p["psi"]),
+        "theta": "near +90°" if p["theta"] > 0 else "near −90°",
+        "phi": sc.angle_band(p["phi"]),
+    },
+)
 
 ex_gimbal_rates = register(
     Exercise(

@@ -8,13 +8,14 @@ from rotkit.grading.catalog.kinematics.omega_fixed import (
     OMEGA_EXAMPLE,
     OMEGA_TOOLS,
     draw_motion,
+    motion_families,
     motion_statement,
 )
 from rotkit.grading.exercises import Exercise
 from rotkit.grading.i18n import N_, _
 from rotkit.grading.scenario import Scenario
 
-SCENARIO = Scenario("ex_omega_body", OMEGA_EXAMPLE, draw_motion)
+SCENARIO = Scenario("ex_omega_body", OMEGA_EXAMPLE, draw_motion, families=motion_families)
 
 ex_omega_body = register(
     Exercise(

@@ -8,6 +8,7 @@ import random
 import numpy as np
 
 import rotkit as rk
+from rotkit.grading import scenario as sc
 from rotkit.grading import variants
 from rotkit.grading.catalog.kinematics import register
 from rotkit.grading.catalog.kinematics.common import omega
@@ -26,6 +27,15 @@ def draw_motion(rng: random.Random) -> dict:
     R = rk.rodrigues(axis, variants.angle(rng, 20, 160, signed=False))
     w = np.array(omega(rng))
     return {"R": variants.plain(R), "R_dot": variants.plain(rk.skew(w) @ R)}
+
+
+def motion_families(p) -> dict:
+    """The angle band of R and the axis closest to ω (from Ṙ Rᵀ = [ω]×)."""
+    w = sc.rotation_axis(np.asarray(p["R_dot"]) @ np.asarray(p["R"]).T)
+    return {
+        "angle": sc.angle_band(sc.rotation_angle(p["R"]), signed=False),
+        "omega": sc.dominant_axis(w),
+    }
 
 
 _R_EXAMPLE = rk.euler_to_matrix([rad(30), rad(20), rad(10)], "ZYX")
@@ -50,7 +60,7 @@ OMEGA_TOOLS = Tools(
     ),
 )
 
-SCENARIO = Scenario("ex_omega_fixed", OMEGA_EXAMPLE, draw_motion)
+SCENARIO = Scenario("ex_omega_fixed", OMEGA_EXAMPLE, draw_motion, families=motion_families)
 
 ex_omega_fixed = register(
     Exercise(

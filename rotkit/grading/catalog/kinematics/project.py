@@ -8,6 +8,7 @@ import random
 import numpy as np
 
 import rotkit as rk
+from rotkit.grading import scenario as sc
 from rotkit.grading import variants
 from rotkit.grading.catalog.kinematics import register
 from rotkit.grading.catalog.kinematics.common import omega
@@ -44,7 +45,12 @@ def _draw(rng: random.Random) -> dict:
     return {"M": variants.plain(M)}
 
 
-SCENARIO = Scenario("ex_project", PROJECT_EXAMPLE, _draw)
+SCENARIO = Scenario(
+    "ex_project",
+    PROJECT_EXAMPLE,
+    _draw,
+    families=lambda p: {"angle": sc.angle_band(sc.rotation_angle(p["M"]), signed=False)},
+)
 
 ex_project = register(
     Exercise(

@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+from rotkit.grading import scenario as sc
 from rotkit.grading.catalog.kinematics import register
 from rotkit.grading.catalog.kinematics.drift_det import draw_drift, drift_statement
 from rotkit.grading.exercises import Exercise
@@ -12,7 +13,12 @@ from rotkit.grading.tools import Tools
 
 QUAT_DRIFT_EXAMPLE = {"omega": (0.5, -1.0, 2.0), "dt": 0.05, "steps": 200}
 
-SCENARIO = Scenario("ex_quat_drift", QUAT_DRIFT_EXAMPLE, draw_drift)
+SCENARIO = Scenario(
+    "ex_quat_drift",
+    QUAT_DRIFT_EXAMPLE,
+    draw_drift,
+    families=lambda p: {"dt": f"{p['dt']:g} s", "omega": sc.dominant_axis(p["omega"])},
+)
 
 ex_quat_drift = register(
     Exercise(

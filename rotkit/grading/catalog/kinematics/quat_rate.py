@@ -5,6 +5,7 @@ from __future__ import annotations
 import random
 
 import rotkit as rk
+from rotkit.grading import scenario as sc
 from rotkit.grading import variants
 from rotkit.grading.catalog.kinematics import register
 from rotkit.grading.catalog.kinematics.common import omega
@@ -27,7 +28,15 @@ def _draw(rng: random.Random) -> dict:
     return {"q": variants.plain(q), "omega": omega(rng)}
 
 
-SCENARIO = Scenario("ex_quat_rate", QUAT_RATE_EXAMPLE, _draw)
+SCENARIO = Scenario(
+    "ex_quat_rate",
+    QUAT_RATE_EXAMPLE,
+    _draw,
+    families=lambda p: {
+        "angle": sc.angle_band(sc.quaternion_angle(p["q"]), signed=False),
+        "omega": sc.dominant_axis(p["omega"]),
+    },
+)
 
 ex_quat_rate = register(
     Exercise(

@@ -6,6 +6,7 @@ from __future__ import annotations
 import random
 
 import rotkit as rk
+from rotkit.grading import scenario as sc
 from rotkit.grading import variants
 from rotkit.grading.catalog.kinematics import register
 from rotkit.grading.exercises import Exercise
@@ -24,7 +25,15 @@ def _draw(rng: random.Random) -> dict:
     return {"R": variants.plain(rk.rodrigues(variants.unit_axis(rng), angle))}
 
 
-SCENARIO = Scenario("ex_so3_log", LOG_EXAMPLE, _draw)
+SCENARIO = Scenario(
+    "ex_so3_log",
+    LOG_EXAMPLE,
+    _draw,
+    families=lambda p: {
+        "axis": sc.dominant_axis(sc.rotation_axis(p["R"])),
+        "angle": sc.angle_band(sc.rotation_angle(p["R"]), signed=False),
+    },
+)
 
 ex_so3_log = register(
     Exercise(

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from math import pi
 
+from rotkit.grading import scenario as sc
 from rotkit.grading import variants
 from rotkit.grading.catalog.quaternions import register
 from rotkit.grading.catalog.quaternions.common import not_allowed, rk_names
@@ -22,6 +23,7 @@ SCENARIO = Scenario(
     "ex3_5",
     EX3_5_PARAMS,
     lambda rng: {"phi": variants.angle(rng, 20, 160), "theta": variants.angle(rng, 20, 160)},
+    families=lambda p: {"phi": sc.angle_band(p["phi"]), "theta": sc.angle_band(p["theta"])},
 )
 
 ex3_5 = register(

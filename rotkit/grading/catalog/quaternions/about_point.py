@@ -5,6 +5,7 @@ from __future__ import annotations
 
 from math import pi
 
+from rotkit.grading import scenario as sc
 from rotkit.grading import variants
 from rotkit.grading.catalog.quaternions import register
 from rotkit.grading.catalog.quaternions.common import not_allowed, offset, rk_names
@@ -21,6 +22,7 @@ SCENARIO = Scenario(
         "theta": variants.angle(rng),
         "p": tuple(offset(rng) for _ in range(3)),
     },
+    families=lambda p: {"axis": sc.dominant_axis(p["axis"]), "theta": sc.angle_band(p["theta"])},
 )
 
 ex_rotation_about_point = register(

@@ -56,7 +56,12 @@ def _draw(rng):
     return {"quantities": tuple(chosen)}
 
 
-SCENARIO = Scenario("ex_axial_vectors", {"quantities": AXIAL_CHOICES}, _draw)
+SCENARIO = Scenario(
+    "ex_axial_vectors",
+    {"quantities": AXIAL_CHOICES},
+    _draw,
+    families=lambda p: {"axial": f"{sum(q in AXIAL for q in p['quantities'])} axial"},
+)
 
 ex_axial_vectors = register(
     Exercise(

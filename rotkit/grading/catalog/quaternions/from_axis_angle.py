@@ -9,6 +9,7 @@ from math import pi
 
 import numpy as np
 
+from rotkit.grading import scenario as sc
 from rotkit.grading import variants
 from rotkit.grading.catalog.quaternions import register
 from rotkit.grading.catalog.quaternions.common import CONVERTERS, not_converter
@@ -34,7 +35,12 @@ def _draw(rng):
     return {"w": w, "theta": variants.angle(rng)}
 
 
-SCENARIO = Scenario("ex_quat_axis_angle", {"w": (1.0, 1.0, 1.0), "theta": 2 * pi / 3}, _draw)
+SCENARIO = Scenario(
+    "ex_quat_axis_angle",
+    {"w": (1.0, 1.0, 1.0), "theta": 2 * pi / 3},
+    _draw,
+    families=lambda p: {"axis": sc.dominant_axis(p["w"]), "theta": sc.angle_band(p["theta"])},
+)
 
 ex_quat_axis_angle = register(
     Exercise(

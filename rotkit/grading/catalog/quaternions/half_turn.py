@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from rotkit.grading import scenario as sc
 from rotkit.grading import variants
 from rotkit.grading.catalog.quaternions import register
 from rotkit.grading.catalog.quaternions.common import CONVERTERS, not_converter
@@ -35,6 +36,7 @@ SCENARIO = Scenario(
     "ex_matrix_to_quat_half_turn",
     {"axis": HALF_TURN_AXIS, "R": variants.plain(half_turn_matrix(HALF_TURN_AXIS))},
     _draw,
+    families=lambda p: {"axis": sc.dominant_axis(p["axis"])},
 )
 
 ex_matrix_to_quat_half_turn = register(

@@ -6,6 +6,7 @@ from __future__ import annotations
 from math import pi
 
 import rotkit as rk
+from rotkit.grading import scenario as sc
 from rotkit.grading import variants
 from rotkit.grading.catalog.quaternions import register
 from rotkit.grading.catalog.quaternions.common import CONVERTERS, EX3_2_PARAMS, not_converter
@@ -26,7 +27,10 @@ def _draw(rng):
 
 
 SCENARIO = Scenario(
-    "ex_matrix_to_quat_3_2b", {**EX3_2_PARAMS, "R": given_matrix(pi / 2, pi / 2)}, _draw
+    "ex_matrix_to_quat_3_2b",
+    {**EX3_2_PARAMS, "R": given_matrix(pi / 2, pi / 2)},
+    _draw,
+    families=lambda p: {"alpha": sc.angle_band(p["alpha"]), "beta": sc.angle_band(p["beta"])},
 )
 
 ex_matrix_to_quat_3_2b = register(

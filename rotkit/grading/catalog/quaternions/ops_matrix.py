@@ -13,7 +13,12 @@ ex_ops_matrix = register(
         kind="vector",
         title=N_("Composing k rotations as matrices: (multiplications, additions)"),
         notebook="03-cost-and-transforms",
-        scenario=Scenario("ex_ops_matrix", {"k": 2}, draw_chain),
+        scenario=Scenario(
+            "ex_ops_matrix",
+            {"k": 2},
+            draw_chain,
+            families=lambda p: {"k": "3–5" if p["k"] <= 5 else "6–9"},
+        ),
         statement=chain_statement(N_("3×3 matrices, $R_k \\cdots R_2 R_1$")),
         tools=COUNT_RULE,
         points=1,

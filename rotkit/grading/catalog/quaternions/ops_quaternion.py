@@ -13,7 +13,12 @@ ex_ops_quaternion = register(
         kind="vector",
         title=N_("Composing k rotations as quaternions: (multiplications, additions)"),
         notebook="03-cost-and-transforms",
-        scenario=Scenario("ex_ops_quaternion", {"k": 2}, draw_chain),
+        scenario=Scenario(
+            "ex_ops_quaternion",
+            {"k": 2},
+            draw_chain,
+            families=lambda p: {"k": "3–5" if p["k"] <= 5 else "6–9"},
+        ),
         statement=chain_statement(N_("quaternions, $Q_k \\cdots Q_2 Q_1$ written out from (11g)")),
         tools=COUNT_RULE,
         points=1,

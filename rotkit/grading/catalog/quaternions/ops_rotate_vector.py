@@ -13,7 +13,12 @@ ex_ops_rotate_vector = register(
         kind="vector",
         title=N_("Rotating m vectors with a matrix, R v: (multiplications, additions)"),
         notebook="03-cost-and-transforms",
-        scenario=Scenario("ex_ops_rotate_vector", {"m": 1}, lambda rng: {"m": rng.randint(2, 12)}),
+        scenario=Scenario(
+            "ex_ops_rotate_vector",
+            {"m": 1},
+            lambda rng: {"m": rng.randint(2, 12)},
+            families=lambda p: {"m": "2–6" if p["m"] <= 6 else "7–12"},
+        ),
         statement=lambda m: _(
             "rotating $m = {m}$ vectors with one 3×3 matrix, $v' = R\\,v$ for each (general "
             "entries): (multiplications, additions) in all."

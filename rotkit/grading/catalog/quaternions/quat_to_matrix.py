@@ -10,6 +10,7 @@ from __future__ import annotations
 from math import pi
 
 import rotkit as rk
+from rotkit.grading import scenario as sc
 from rotkit.grading import variants
 from rotkit.grading.catalog.quaternions import register
 from rotkit.grading.catalog.quaternions.common import CONVERTERS, EX3_2_PARAMS, not_converter
@@ -30,7 +31,10 @@ def _draw(rng):
 
 
 SCENARIO = Scenario(
-    "ex_quat_to_matrix_3_2a", {**EX3_2_PARAMS, "q": given_quaternion(pi / 2, pi / 2)}, _draw
+    "ex_quat_to_matrix_3_2a",
+    {**EX3_2_PARAMS, "q": given_quaternion(pi / 2, pi / 2)},
+    _draw,
+    families=lambda p: {"alpha": sc.angle_band(p["alpha"]), "beta": sc.angle_band(p["beta"])},
 )
 
 ex_quat_to_matrix_3_2a = register(

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 from math import pi
 
+from rotkit.grading import scenario as sc
 from rotkit.grading import variants
 from rotkit.grading.catalog.quaternions import register
 from rotkit.grading.catalog.quaternions.common import not_allowed, quaternion, rk_names
@@ -24,6 +25,10 @@ SCENARIO = Scenario(
     "ex_quat_rotate_vector",
     {"q": variants.plain(quaternion([1, 1, 1], 2 * pi / 3)), "v": (1.0, 2.0, 3.0)},
     _draw,
+    families=lambda p: {
+        "axis": sc.dominant_axis(p["q"][1:]),
+        "angle": sc.angle_band(sc.quaternion_angle(p["q"]), signed=False),
+    },
 )
 
 ex_quat_rotate_vector = register(

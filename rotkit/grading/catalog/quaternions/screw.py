@@ -8,6 +8,7 @@ from math import pi
 import numpy as np
 
 import rotkit as rk
+from rotkit.grading import scenario as sc
 from rotkit.grading import variants
 from rotkit.grading.catalog.quaternions import register
 from rotkit.grading.catalog.quaternions.common import not_allowed, offset, rk_names
@@ -39,7 +40,16 @@ def _draw(rng):
 
 
 _LECTURE = {"axis": (0.0, 0.0, 1.0), "point": (1.0, 0.0, 0.0), "theta": pi / 2, "d": 0.5}
-SCENARIO = Scenario("ex_screw", {**_LECTURE, "T": screw_transform(**_LECTURE)}, _draw)
+SCENARIO = Scenario(
+    "ex_screw",
+    {**_LECTURE, "T": screw_transform(**_LECTURE)},
+    _draw,
+    families=lambda p: {
+        "axis": sc.dominant_axis(p["axis"]),
+        "theta": sc.angle_band(p["theta"], signed=False),
+        "d": "d > 0" if p["d"] > 0 else "d < 0",
+    },
+)
 
 ex_screw = register(
     Exercise(

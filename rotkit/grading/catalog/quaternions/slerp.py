@@ -45,6 +45,7 @@ SCENARIO = Scenario(
         "t": 0.25,
     },
     _draw,
+    families=lambda p: {"t": "t < 0.5" if p["t"] < 0.5 else "t > 0.5"},
 )
 
 ex_slerp = register(

@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+from rotkit.grading import scenario as sc
 from rotkit.grading import variants
 from rotkit.grading.catalog.quaternions import register
 from rotkit.grading.catalog.quaternions.common import CONVERTERS, not_converter, quaternion
@@ -19,7 +20,17 @@ def _draw(rng):
 
 
 # the lecture's: 300° about (0, 0.6, 0.8)
-SCENARIO = Scenario("ex_quat_to_axis_angle", {"q": (-(3**0.5) / 2, 0.0, 0.3, 0.4)}, _draw)
+SCENARIO = Scenario(
+    "ex_quat_to_axis_angle",
+    {"q": (-(3**0.5) / 2, 0.0, 0.3, 0.4)},
+    _draw,
+    families=lambda p: {
+        "axis": sc.dominant_axis(p["q"][1:]),
+        "angle": sc.angle_band(
+            sc.quaternion_angle(p["q"], fold=False), (180, 270, 360), signed=False
+        ),
+    },
+)
 
 ex_quat_to_axis_angle = register(
     Exercise(

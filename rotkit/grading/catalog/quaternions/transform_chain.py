@@ -6,6 +6,7 @@ from __future__ import annotations
 from math import pi
 
 import rotkit as rk
+from rotkit.grading import scenario as sc
 from rotkit.grading import variants
 from rotkit.grading.catalog.quaternions import register
 from rotkit.grading.catalog.quaternions.common import not_allowed, random_transform, rk_names
@@ -23,6 +24,10 @@ SCENARIO = Scenario(
     lambda rng: {
         "T01": variants.plain(random_transform(rng)),
         "T02": variants.plain(random_transform(rng)),
+    },
+    families=lambda p: {
+        "T01": sc.angle_band(sc.rotation_angle(p["T01"]), signed=False),
+        "T02": sc.angle_band(sc.rotation_angle(p["T02"]), signed=False),
     },
 )
 

@@ -6,6 +6,7 @@ from __future__ import annotations
 from math import pi
 
 import rotkit as rk
+from rotkit.grading import scenario as sc
 from rotkit.grading import variants
 from rotkit.grading.catalog.quaternions import register
 from rotkit.grading.catalog.quaternions.common import not_allowed, random_transform
@@ -18,6 +19,10 @@ SCENARIO = Scenario(
     "ex_transform_inverse",
     {"T": variants.plain(rk.homogeneous(rk.rodrigues([1, 1, 1], 2 * pi / 3), [1.0, 0.0, 0.5]))},
     lambda rng: {"T": variants.plain(random_transform(rng))},
+    families=lambda p: {
+        "axis": sc.dominant_axis(sc.rotation_axis(p["T"])),
+        "angle": sc.angle_band(sc.rotation_angle(p["T"]), signed=False),
+    },
 )
 
 ex_transform_inverse = register(

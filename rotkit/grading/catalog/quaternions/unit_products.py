@@ -89,7 +89,14 @@ def _statement(products) -> str:
     )
 
 
-SCENARIO = Scenario("ex_unit_products", {"products": UNIT_PRODUCTS}, _draw)
+SCENARIO = Scenario(
+    "ex_unit_products",
+    {"products": UNIT_PRODUCTS},
+    _draw,
+    families=lambda p: {
+        "triples": f"{sum(len(set(t.split('·'))) < 3 for t in p['products'][:2])} with a repeat"
+    },
+)
 
 ex_unit_products = register(
     Exercise(

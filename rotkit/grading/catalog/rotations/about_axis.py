@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from math import pi
 
+from rotkit.grading import scenario as sc
 from rotkit.grading import variants
 from rotkit.grading.catalog.rotations import register
 from rotkit.grading.catalog.rotations.common import CONJUGATION_BY_HAND
@@ -21,6 +22,7 @@ SCENARIO = Scenario(
     "ex3_4",
     {"phi": pi / 4, "theta": pi / 3},
     lambda rng: {"phi": variants.angle(rng, 20, 160), "theta": variants.angle(rng, 20, 160)},
+    families=lambda p: {"phi": sc.angle_band(p["phi"]), "theta": sc.angle_band(p["theta"])},
 )
 
 ex3_4 = register(

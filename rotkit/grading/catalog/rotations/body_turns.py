@@ -4,6 +4,7 @@ axis; cas b: the turns in the other order."""
 
 from __future__ import annotations
 
+from rotkit.grading import scenario as sc
 from rotkit.grading.catalog.rotations import register
 from rotkit.grading.catalog.rotations.common import PRODUCT_BY_HAND
 from rotkit.grading.catalog.rotations.two_turns import (
@@ -17,7 +18,16 @@ from rotkit.grading.exercises import Exercise
 from rotkit.grading.i18n import N_, _
 from rotkit.grading.scenario import Scenario
 
-SCENARIO = Scenario("ex3_3a", TWO_TURNS, draw_two_turns)
+SCENARIO = Scenario(
+    "ex3_3a",
+    TWO_TURNS,
+    draw_two_turns,
+    families=lambda p: {
+        "axes": p["first"] + p["second"],
+        "alpha": sc.angle_band(p["alpha"]),
+        "beta": sc.angle_band(p["beta"]),
+    },
+)
 
 ex3_3a = register(
     Exercise(

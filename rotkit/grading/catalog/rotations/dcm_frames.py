@@ -10,6 +10,7 @@ from math import sqrt
 import numpy as np
 
 import rotkit as rk
+from rotkit.grading import scenario as sc
 from rotkit.grading import variants
 from rotkit.grading.catalog.rotations import register
 from rotkit.grading.catalog.rotations.common import GRADING_INSIDES, OTHER_LIBRARIES
@@ -51,7 +52,15 @@ def _statement(frame1, frame2):
     ).format(x1=x1, y1=y1, z1=z1, x2=x2, y2=y2, z2=z2)
 
 
-SCENARIO = Scenario("ex_dcm_frames", FRAMES, _draw)
+SCENARIO = Scenario(
+    "ex_dcm_frames",
+    FRAMES,
+    _draw,
+    families=lambda p: {
+        "frame1": sc.angle_band(sc.rotation_angle(p["frame1"]), signed=False),
+        "frame2": sc.angle_band(sc.rotation_angle(p["frame2"]), signed=False),
+    },
+)
 
 ex_dcm_frames = register(
     Exercise(

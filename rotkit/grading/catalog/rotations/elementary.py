@@ -78,7 +78,9 @@ SYMBOLIC_BY_HAND = Tools(
 )
 
 # the slide's R_y(φ): axis "y", k = 1 by default
-SCENARIO = Scenario("ex3_1_angles", {}, _draw)
+SCENARIO = Scenario(
+    "ex3_1_angles", {}, _draw, families=lambda p: {"axis": p["axis"], "turn": f"{p['k']:+d}φ"}
+)
 
 ex3_1_angles = register(
     Exercise(

@@ -73,7 +73,10 @@ def _statement(**p):
 
 _LECTURE = {**TWO_TURNS, "truth": 0, "labels": "0123"}
 SCENARIO = Scenario(
-    "ex3_3_order", {**_LECTURE, "M": variants.plain(order_matrix(**_LECTURE))}, _draw
+    "ex3_3_order",
+    {**_LECTURE, "M": variants.plain(order_matrix(**_LECTURE))},
+    _draw,
+    families=lambda p: {"truth": ORDER_KINDS[p["truth"]], "axes": p["first"] + p["second"]},
 )
 
 ex3_3_order = register(

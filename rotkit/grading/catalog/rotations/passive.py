@@ -5,6 +5,7 @@ from __future__ import annotations
 
 from math import pi
 
+from rotkit.grading import scenario as sc
 from rotkit.grading import variants
 from rotkit.grading.catalog.rotations import register
 from rotkit.grading.catalog.rotations.common import GRADING_INSIDES, OTHER_LIBRARIES
@@ -19,6 +20,10 @@ SCENARIO = Scenario(
     "ex_passive",
     {"angle": pi / 6},
     lambda rng: {"axis": rng.choice("xyz"), "angle": variants.angle(rng, 20, 70)},
+    families=lambda p: {
+        "axis": p.get("axis", "z"),
+        "angle": sc.angle_band(p["angle"], (0, 45, 90)),
+    },
 )
 
 ex_passive = register(

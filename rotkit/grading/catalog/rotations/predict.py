@@ -94,7 +94,15 @@ def three_turns_text(turns, frame="fixed"):
     return text.format(angle1=deg(t1), axis1=a1, angle2=deg(t2), axis2=a2, angle3=deg(t3), axis3=a3)
 
 
-SCENARIO = Scenario("ex3_3_predict", THREE_TURNS, _draw)
+SCENARIO = Scenario(
+    "ex3_3_predict",
+    THREE_TURNS,
+    _draw,
+    families=lambda p: {
+        "axes": p["first"] + p["second"] + p["third"],
+        "sign_turn": f"turn {p['sign_turn'] + 1}",
+    },
+)
 
 ex3_3_predict = register(
     Exercise(

@@ -29,7 +29,12 @@ def _draw(rng):
 
 
 THREE_BODY = {k: THREE_TURNS[k] for k in ("first", "alpha", "second", "beta", "third", "gamma")}
-SCENARIO = Scenario("ex3_3_three", THREE_BODY, _draw)
+SCENARIO = Scenario(
+    "ex3_3_three",
+    THREE_BODY,
+    _draw,
+    families=lambda p: {"axes": p["first"] + p["second"] + p["third"]},
+)
 
 ex3_3_three = register(
     Exercise(

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from math import pi
 
+from rotkit.grading import scenario as sc
 from rotkit.grading import variants
 from rotkit.grading.catalog.rotations import register
 from rotkit.grading.catalog.rotations.common import CONJUGATION_BY_HAND
@@ -23,6 +24,11 @@ SCENARIO = Scenario(
         "phi": variants.angle(rng, 20, 160),
         "psi": variants.angle(rng, 15, 70),
         "theta": variants.angle(rng, 20, 160),
+    },
+    families=lambda p: {
+        "phi": sc.angle_band(p["phi"]),
+        "psi": sc.angle_band(p["psi"], (0, 45, 90)),
+        "theta": sc.angle_band(p["theta"]),
     },
 )
 

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from math import pi
 
+from rotkit.grading import scenario as sc
 from rotkit.grading import variants
 from rotkit.grading.catalog.rotations import register
 from rotkit.grading.catalog.rotations.common import (
@@ -63,7 +64,16 @@ def two_turns_text(turns, frame="fixed"):
     return text.format(angle1=deg(t1), axis1=a1, angle2=deg(t2), axis2=a2)
 
 
-SCENARIO = Scenario("ex3_2a", TWO_TURNS, draw_two_turns)
+SCENARIO = Scenario(
+    "ex3_2a",
+    TWO_TURNS,
+    draw_two_turns,
+    families=lambda p: {
+        "axes": p["first"] + p["second"],
+        "alpha": sc.angle_band(p["alpha"]),
+        "beta": sc.angle_band(p["beta"]),
+    },
+)
 
 ex3_2a = register(
     Exercise(
