@@ -13,7 +13,12 @@ writes
   codes and the histogram of the scores (matplotlib, embedded as PNG); per student a row of
   codes; the codes explained (:data:`rotkit.grading.feedback.CODES`);
 - ``reports/<assignment>.csv``: one row per student × exercise (student, exercise, points,
-  max, code).
+  max, code);
+- ``reports/<assignment>-items.csv``: the item statistics (:mod:`rotkit.classroom.items`:
+  difficulty, discrimination, per variant family the share right and its flag), also on the
+  page.
+
+The page is made from the Jinja2 templates of ``templates/`` (autoescape on).
 
 Everything is computed from those records, never parsed back out of the feedback's prose.
 The page is for the instructor (it holds the diagnoses in words, never the expected
@@ -34,6 +39,7 @@ from pathlib import Path
 from rotkit.grading.feedback import CODES
 
 from . import course, submissions
+from . import items as itemstats
 from .records import read as read_records
 from .records import recorded_verdicts
 
@@ -363,10 +369,6 @@ def _g(x: float) -> str:
     return f"{x:.4g}"
 
 
-def _e(x) -> str:
-    return html.escape(str(x))
-
-
 STYLE = """
 body { font-family: system-ui, sans-serif; margin: 2em; max-width: 75em; color: #222; }
 table { border-collapse: collapse; margin: 0.5em 0 1.5em; }
@@ -386,84 +388,76 @@ def _cell_class(r: Result | None) -> str:
     return "ok" if r.code == "ok" else "bad"
 
 
-def render_html(rep: Report) -> str:
-    n = len(rep.students)
+_ENV = None
+
+
+def _environment():
+    """The templates of ``templates/`` (autoescape on; every value is escaped as
+    :func:`html.escape` does, quotes included, so the page's bytes do not depend on the
+    template engine's own escaping)."""
+    global _ENV
+    if _ENV is None:
+        import jinja2
+        from markupsafe import Markup
+
+        def finalize(value):
+            if isinstance(value, Markup):
+                return value
+            return Markup(html.escape("" if value is None else str(value)))
+
+        env = jinja2.Environment(
+            loader=jinja2.FileSystemLoader(str(Path(__file__).parent / "templates")),
+            autoescape=True,
+            trim_blocks=True,
+            lstrip_blocks=True,
+            keep_trailing_newline=True,
+            undefined=jinja2.StrictUndefined,
+            finalize=finalize,
+        )
+        env.filters.update(
+            g=lambda x: "–" if x is None else _g(x),
+            pct=_pct,
+            explain=explain,
+            distribution=lambda points: ", ".join(f"{_g(p)}: {k}" for p, k in points.items()),
+        )
+        _ENV = env
+    return _ENV
+
+
+def render_html(rep: Report, items=None) -> str:
+    """The page (``templates/report.html``); ``items``: the item statistics
+    (:func:`rotkit.classroom.items.item_stats`) to show, if any."""
+    from markupsafe import Markup
+
     scores = [rep.scores[s] for s in rep.students]
-    out = [
-        "<!DOCTYPE html>",
-        '<html lang="en"><head><meta charset="utf-8">',
-        f"<title>{_e(rep.assignment)}: what the class got wrong</title>",
-        f"<style>{STYLE}</style></head><body>",
-        f"<h1>{_e(rep.assignment)}: what the class got wrong</h1>",
-        f"<p>{n} students; score mean {_g(statistics.fmean(scores)) if scores else '–'}, "
-        f"median {_g(statistics.median(scores)) if scores else '–'} of {_g(rep.max_score)}. "
-        "For the instructor: the diagnoses below are the grader's, from its recorded codes; "
-        "this page is not handed to students.</p>",
-    ]
-    if any(st.codes and st.codes[0][0] != "ok" for st in rep.stats):
-        out.append("<h2>In one line per exercise</h2><ul>")
-        out += [f"<li>{_e(headline(st))}</li>" for st in rep.stats]
-        out.append("</ul>")
-    out += [
-        "<h2>Per exercise</h2>",
-        "<table><tr><th>exercise</th><th>students</th><th>mean</th><th>max</th>"
-        "<th>points: students</th><th>full</th><th>zero</th><th>blank</th>"
-        "<th>other variant</th><th>crashes</th><th>time-outs</th></tr>",
-    ]
-    for st in rep.stats:
-        dist = ", ".join(f"{_g(p)}: {k}" for p, k in st.points.items())
-        out.append(
-            f"<tr><td><code>{_e(st.exercise)}</code><br>{_e(st.title)}</td>"
-            f'<td class="num">{st.students}</td><td class="num">{_g(st.mean)}</td>'
-            f'<td class="num">{_g(st.max)}</td><td>{_e(dist)}</td>'
-            f'<td class="num">{_pct(st.full)}</td><td class="num">{_pct(st.zero)}</td>'
-            f'<td class="num">{_pct(st.blank)}</td><td class="num">{st.other_variant}</td>'
-            f'<td class="num">{st.crashes}</td><td class="num">{st.timeouts}</td></tr>'
-        )
-    out.append("</table>")
-    out.append("<h2>Diagnoses per exercise</h2>")
-    for st in rep.stats:
-        out.append(f"<h3><code>{_e(st.exercise)}</code> {_e(st.title)}</h3>")
-        out.append(
-            "<table><tr><th>code</th><th>students</th><th>share</th><th>what it means</th>"
-            "<th>a message the grader gave</th></tr>"
-        )
-        for c, k, share, msg in st.codes:
-            out.append(
-                f'<tr><td><code>{_e(c)}</code></td><td class="num">{k}</td>'
-                f'<td class="num">{_pct(share)}</td><td>{_e(explain(c))}</td>'
-                f"<td>{_e(msg)}</td></tr>"
-            )
-        out.append("</table>")
-    out += [
-        "<h2>Plots</h2>",
-        f'<p><img alt="heat map of exercises and codes" '
-        f'src="data:image/png;base64,{heatmap_png(rep)}"></p>',
-        f'<p><img alt="histogram of the scores" '
-        f'src="data:image/png;base64,{histogram_png(rep)}"></p>',
-        "<h2>Per student</h2>",
-        "<table><tr><th>student</th><th>score</th>"
-        + "".join(f"<th>{_e(e)}</th>" for e in rep.exercises)
-        + "<th>run</th></tr>",
-    ]
+    students = []
     for s in rep.students:
         cells = []
         for e in rep.exercises:
             r = rep.results.get((s, e))
             text = "–" if r is None else ("✓" if r.code == "ok" else r.code)
-            tip = "" if r is None else f' title="{_e(r.message)}"'
-            cells.append(f'<td class="{_cell_class(r)}"{tip}>{_e(text)}</td>')
-        out.append(
-            f'<tr><td>{_e(s)}</td><td class="num">{_g(rep.scores[s])}</td>'
-            + "".join(cells)
-            + f"<td>{_e(rep.stopped.get(s, ''))}</td></tr>"
+            cells.append({"css": _cell_class(r), "tip": None if r is None else r.message,
+                          "text": text})  # fmt: skip
+        students.append({"student": s, "score": rep.scores[s], "cells": cells,
+                         "stopped": rep.stopped.get(s, "")})  # fmt: skip
+    wrong = any(st.codes and st.codes[0][0] != "ok" for st in rep.stats)
+    return (
+        _environment()
+        .get_template("report.html")
+        .render(
+            rep=rep,
+            style=Markup(STYLE),
+            n=len(rep.students),
+            mean=_g(statistics.fmean(scores)) if scores else "–",
+            median=_g(statistics.median(scores)) if scores else "–",
+            headlines=[headline(st) for st in rep.stats] if wrong else [],
+            heatmap=heatmap_png(rep),
+            histogram=histogram_png(rep),
+            students=students,
+            items=items or [],
+            alpha=itemstats.ALPHA,
         )
-    out.append("</table>")
-    used = rep.codes()
-    out.append("<h2>The codes</h2><table><tr><th>code</th><th>meaning</th></tr>")
-    out += [f"<tr><td><code>{_e(c)}</code></td><td>{_e(explain(c))}</td></tr>" for c in used]
-    out.append("</table></body></html>")
-    return "\n".join(out) + "\n"
+    )
 
 
 def csv_rows(rep: Report) -> list[dict]:
@@ -475,30 +469,47 @@ def csv_rows(rep: Report) -> list[dict]:
     ]
 
 
-def write(rep: Report, folder: Path) -> tuple[Path, Path]:
+def write(rep: Report, folder: Path, items=None) -> tuple[Path, Path]:
+    """The page and the CSV of ``rep`` into ``folder``; with ``items`` (the item
+    statistics) also ``<assignment>-items.csv``, and the page shows them."""
     folder.mkdir(parents=True, exist_ok=True)
     page = folder / f"{rep.assignment}.html"
-    submissions.write_atomic(page, render_html(rep))
+    submissions.write_atomic(page, render_html(rep, items))
     buf = io.StringIO()
     w = csv.DictWriter(buf, fieldnames=CSV_COLUMNS, lineterminator="\n")
     w.writeheader()
     w.writerows(csv_rows(rep))
     table = folder / f"{rep.assignment}.csv"
     submissions.write_atomic(table, buf.getvalue())
+    if items is not None:
+        submissions.write_atomic(items_csv(folder, rep.assignment), itemstats.csv_text(items))
     return page, table
 
 
-def report(cfg, assignments=None, to: str | None = None) -> list[tuple[str, Path, Path]]:
+def items_csv(folder: Path, assignment: str) -> Path:
+    return Path(folder) / f"{assignment}-items.csv"
+
+
+def report(
+    cfg, assignments=None, to: str | None = None, params_of=None
+) -> list[tuple[str, Path, Path]]:
     """Write the report of each assignment (default: every assignment of the course) into
-    ``to`` (default ``<course>/reports``); returns (assignment, html, csv) of each written."""
+    ``to`` (default ``<course>/reports``), with its item statistics
+    (:mod:`rotkit.classroom.items`, ``<assignment>-items.csv``); returns (assignment, html,
+    csv) of each written. ``params_of(student, exercise)``: a student's released parameters
+    (``None``: the ones the course's salt draws)."""
     cd = course.coursedir(cfg)
     folder = Path(to) if to else Path(cd.root) / REPORTS
     done = []
     if cd.db_url.startswith("sqlite:///") and not Path(cd.db_url[len("sqlite:///") :]).exists():
         return done  # nothing graded yet (and opening it would create an empty gradebook)
+    from .settings import RotkitCourse
+
+    salt = RotkitCourse(config=cfg).salt
     for a in assignments or course.source_assignments(cd):
         rep = collect(cd, a)
         if rep is None or not rep.students:
             continue
-        done.append((a, *write(rep, folder)))
+        items = itemstats.item_stats(rep, salt, params_of)
+        done.append((a, *write(rep, folder, items)))
     return done
