@@ -135,7 +135,7 @@ def main(argv=None) -> int:
         cfg = course.load_config(args.root, args.db_url)
         done = report.report(cfg, args.assignments or None, args.to)
         for a, page, table in done:
-            print(f"{a}: {page} (and {table.name})")
+            print(f"{a}: {page} (and {table.name}, {report.items_csv(page.parent, a).name})")
         if not done:
             print("no graded submissions: nothing to report (run make grade first)")
         return 0
