@@ -34,6 +34,7 @@ from __future__ import annotations
 
 from math import pi
 
+from rotkit.grading import scenario as sc
 from rotkit.grading import variants
 from rotkit.grading.catalog.ASSIGNMENT import register
 from rotkit.grading.exercises import Exercise
@@ -48,6 +49,8 @@ SCENARIO = Scenario(
     "ID",
     {"alpha": pi / 3},
     lambda rng: {"alpha": variants.angle(rng, 20, 160)},
+    # the variant families, for make report's item statistics: a few categories
+    families=lambda p: {"alpha": sc.angle_band(p["alpha"])},
 )
 
 ID = register(
