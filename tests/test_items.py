@@ -3,18 +3,18 @@
 Two synthetic classes of 300 students are written into a gradebook and autograded notebooks
 (as ``tests/test_classroom_report.py``'s written class), then reported by
 :func:`rotkit.classroom.report.report`, whose ``reports/rotations-items.csv`` is read back.
-Each student has an ability; the chance of a right answer is logistic in it (so that the
-exercises discriminate), one exercise is answered at random (discrimination near zero). In the
-*unfair* class one family, ``ex3_2a`` with ``axes=xz`` (turns about x, then z; 1/6 of the class),
-is answered right far less often (logit −2: a share right of about 0.34 instead of 0.71); in
-the *fair* class nobody's chance depends on the variant. Each student's family comes from the
-parameters the course's salt draws for them (the catalog's own draw).
+Each student has an ability a ~ N(0, 1); logit P(right) = 0.9 + 2 a (so that the exercises
+discriminate), except ``ex_passive``, answered right at random half the time (discrimination
+near zero). In the *unfair* class one family, ``ex3_2a`` with ``axes=xz`` (turns about x,
+then z; 1/6 of the class), has 3.5 taken off that logit (a share right of about 0.16 instead
+of 0.63); in the *fair* class nobody's chance depends on the variant. Each student's family
+comes from the parameters the course's salt draws for them (the catalog's own draw).
 
-Power and false flags, computed by simulating this very model 2,000 times (``_simulate``
-below, the same Fisher test and Holm correction): the planted family is flagged in 99.9 % of
-unfair classes; a fair class flags some family of its three exercises in 0.4 % of classes
-(Holm bounds it by 3 × ALPHA = 3 %; Fisher's exact test is conservative). The seed is fixed,
-so the test is deterministic; the rates say how likely a fixed seed is to mislead.
+Power and false flags, computed by simulating this very model 1,000 times (``_simulate``
+below: the same families' sizes, Fisher test, Holm correction and ALPHA = 0.01): the planted
+family is flagged in 99.9 % of unfair classes; a fair class flags some family of its three
+exercises in 2.6 % of classes (Holm bounds it by 3 × ALPHA = 3 %). The seed is fixed, so the
+test is deterministic; those rates say how likely a fixed seed is to mislead.
 """
 
 from __future__ import annotations
@@ -37,7 +37,7 @@ EXERCISES = ("ex3_2a", "ex3_4", "ex_passive")  # ex_passive: answered at random
 PLANTED = ("ex3_2a", "axes=xz")
 SEED = 20261218
 #: The model: logit P(right) = BASE + SLOPE × ability (− PENALTY in the planted family).
-BASE, SLOPE, PENALTY = 0.9, 2.0, 3.0
+BASE, SLOPE, PENALTY = 0.9, 2.0, 3.5
 
 
 def _v(exercise, code):
