@@ -10,6 +10,7 @@ import random
 import numpy as np
 
 import rotkit as rk
+from rotkit.grading import scenario as sc
 from rotkit.grading import variants
 from rotkit.grading.catalog.kinematics import register
 from rotkit.grading.exercises import Exercise
@@ -48,7 +49,16 @@ def _draw(rng: random.Random) -> dict:
     }
 
 
-SCENARIO = Scenario("ex_ros_quaternion", CONVENTIONS_EXAMPLE, _draw)
+SCENARIO = Scenario(
+    "ex_ros_quaternion",
+    CONVENTIONS_EXAMPLE,
+    _draw,
+    families=lambda p: {
+        "sequence": p["sequence"],
+        "frame": "intrinsic" if p["sequence"].isupper() else "extrinsic",
+        "angle": sc.angle_band(sc.quaternion_angle(np.roll(p["q_ros"], 1)), signed=False),
+    },
+)
 
 _SCIPY = N_("Reading the convention is the exercise: SciPy's Rotation would read it for you.")
 

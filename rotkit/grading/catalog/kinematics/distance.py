@@ -9,6 +9,7 @@ import random
 import numpy as np
 
 import rotkit as rk
+from rotkit.grading import scenario as sc
 from rotkit.grading import variants
 from rotkit.grading.catalog.kinematics import register
 from rotkit.grading.exercises import Exercise
@@ -40,7 +41,16 @@ def _draw(rng: random.Random) -> dict:
     )
 
 
-SCENARIO = Scenario("ex_orientation_distance", DISTANCE_EXAMPLE, _draw)
+SCENARIO = Scenario(
+    "ex_orientation_distance",
+    DISTANCE_EXAMPLE,
+    _draw,
+    families=lambda p: {
+        "distance": sc.angle_band(
+            2 * float(np.arccos(min(1.0, abs(float(np.dot(p["q1"], p["q2"])))))), signed=False
+        )
+    },
+)
 
 ex_orientation_distance = register(
     Exercise(

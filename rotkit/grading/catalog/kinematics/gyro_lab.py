@@ -67,7 +67,12 @@ def _draw(rng: random.Random) -> dict:
     }
 
 
-SCENARIO = Scenario("ex_gyro_order", GYRO_EXAMPLE, _draw)
+SCENARIO = Scenario(
+    "ex_gyro_order",
+    GYRO_EXAMPLE,
+    _draw,
+    families=lambda p: {"method": p["method"], "other": p["other"]},
+)
 
 
 def motion(axis_a, rate_a, axis_b, rate_b, duration, steps) -> str:

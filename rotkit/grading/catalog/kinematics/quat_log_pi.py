@@ -7,6 +7,7 @@ from __future__ import annotations
 import random
 
 import rotkit as rk
+from rotkit.grading import scenario as sc
 from rotkit.grading import variants
 from rotkit.grading.catalog.kinematics import register
 from rotkit.grading.exercises import Exercise
@@ -25,7 +26,15 @@ def _draw(rng: random.Random) -> dict:
     return {"q": variants.plain(-rk.quat_from_axis_angle(variants.unit_axis(rng), angle))}
 
 
-SCENARIO = Scenario("ex_quat_log", QUAT_LOG_EXAMPLE, _draw)
+SCENARIO = Scenario(
+    "ex_quat_log",
+    QUAT_LOG_EXAMPLE,
+    _draw,
+    families=lambda p: {
+        "axis": sc.dominant_axis(p["q"][1:]),
+        "angle": sc.angle_band(sc.quaternion_angle(p["q"]), edges=(150, 165, 180), signed=False),
+    },
+)
 
 ex_quat_log = register(
     Exercise(
