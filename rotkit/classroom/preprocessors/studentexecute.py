@@ -25,7 +25,7 @@ from rotkit.grading.payload import MIME
 
 from .._kernel_client import SteadyKernelClient
 from ..judge import feedback_language, stopped
-from ..sandbox import SandboxKernelManager, kill_user_processes
+from ..sandbox import SandboxKernelManager, grader_path_env, kill_user_processes
 
 #: How often (seconds) a running cell's time is looked at, and the notebook's.
 POLL = 0.25
@@ -127,7 +127,10 @@ class StudentExecute(SteadyKernelClient, Execute):
 
         box = self.sandbox or Sandbox()
         workdir = box.make_workdir(self.support_files)
-        self._variant_env = variant_env(self.config, (resources or {}).get("nbgrader", {}))
+        self._variant_env = {
+            **grader_path_env(),  # the kernel imports the grader's rotkit, not the venv's
+            **variant_env(self.config, (resources or {}).get("nbgrader", {})),
+        }
         self._spec = box.spec(workdir)
         self._spec["env"] = {**self._spec["env"], **self._variant_env}
         resources = resources if resources is not None else {}

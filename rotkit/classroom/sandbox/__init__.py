@@ -35,7 +35,7 @@ One module per job:
 - :mod:`.probe` — the course's private paths, the chmod fallback, :func:`probe`.
 """
 
-from .box import DEFAULT_LIMITS, KERNEL_ENV, Sandbox, font_list
+from .box import DEFAULT_LIMITS, KERNEL_ENV, Sandbox, font_list, grader_path_env
 from .cmdline import (
     ETC_FILES,
     TMPFS_SIZE,
@@ -66,6 +66,7 @@ __all__ = [
     "bwrap_args",
     "bwrap_path",
     "font_list",
+    "grader_path_env",
     "kill_user_processes",
     "lock_down",
     "make_reachable",

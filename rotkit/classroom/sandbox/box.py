@@ -35,6 +35,18 @@ KERNEL_ENV = {
 }
 
 
+def grader_path_env() -> dict:
+    """The kernel's ``PYTHONPATH``: the folder of the rotkit this grader imported, first, so
+    that the kernel imports the very same rotkit whatever the venv has installed (an editable
+    install from another folder would otherwise win, a folder the sandbox does not show);
+    ``ROTKIT_GRADER_ROTKIT``: that package's directory, for the kernel to check
+    (:data:`rotkit.classroom.canary.PROBE`)."""
+    import rotkit
+
+    here = os.path.dirname(os.path.realpath(rotkit.__file__))
+    return {"PYTHONPATH": os.path.dirname(here), "ROTKIT_GRADER_ROTKIT": here}
+
+
 @dataclass
 class Sandbox:
     """One worker slot's identity: who the kernel runs as and with which limits."""
