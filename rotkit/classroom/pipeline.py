@@ -36,7 +36,7 @@ from traitlets.config import Config
 
 from rotkit.grading import i18n
 
-from . import course, jobs, runlock, sandbox, submissions
+from . import canary, course, jobs, runlock, runs, sandbox, submissions
 from .gradebook import GradebookUnavailable, GradebookWriter, unreachable
 from .judge import feedback_language
 from .progress import Progress, format_summary, summary
@@ -56,6 +56,7 @@ class Options:
     overrides: dict = field(default_factory=dict)  # extra nbgrader/traitlets config
     progress: bool = True
     export_to: str | None = None  # default <root>/grades.csv
+    canary: bool = True  # False (--no-canary) only for the tests' speed: never for a real run
 
     def config(self) -> Config:
         return course.load_config(self.root, self.db_url, Config(self.overrides))
@@ -114,6 +115,7 @@ class _Run:
         self.inflight = {}  # future -> (job, attempts)
         self.errors = []
         self.retried = []  # (assignment, student): a notebook timed out and was run again
+        self.run_id = None  # this run in runs.jsonl: each grading record names it
 
     def _error(self, job_or_pair, tb):
         a, s = job_or_pair
@@ -157,6 +159,7 @@ class _Run:
         if result is None:
             self._error((job.assignment, job.student), tb)
         else:
+            job.state["run"] = self.run_id
             self.writer.mark_done(job)
         running = [j.student for j, _ in self.inflight.values() if isinstance(j, jobs.ExecuteJob)]
         self.progress.step(job.label, running)
@@ -216,7 +219,6 @@ def grade(opts: Options) -> dict:
 def _grade(opts: Options, writer: GradebookWriter) -> dict:
     cd = writer.cd
     assignments = opts.assignments or course.source_assignments(cd)
-    course.register(writer.cfg, assignments)
     locked = sandbox.lock_down(cd) if os.geteuid() == 0 else []
 
     subs = submissions.find(cd, assignments, opts.students)
@@ -239,6 +241,20 @@ def _grade(opts: Options, writer: GradebookWriter) -> dict:
     pool = _Pool(opts, boxes, n)
     run = _Run(writer, pool, todo, progress)
     try:
+        checked = None
+        if opts.canary and todo:  # before the gradebook is written at all
+            checked = canary.run(
+                pool, writer.cfg, cd, sorted({a for a, _ in todo}), canary.student_for(todo)
+            )
+            if opts.progress:
+                print(
+                    f"canary: the solutions got full marks as student {checked['student']} "
+                    f"in {checked['seconds']:.1f} s",
+                    file=sys.stderr,
+                )
+        course.register(writer.cfg, assignments)
+        if todo:
+            run.run_id = runs.record(cd.root, sorted({a for a, _ in todo}), checked)["run"]
         run.run()
     finally:
         pool.shutdown()
@@ -260,4 +276,6 @@ def _grade(opts: Options, writer: GradebookWriter) -> dict:
         "seconds": time.monotonic() - progress.start,
         "workers": n,
         "isolated": boxes[0].isolated,
+        "canary": checked,
+        "run": run.run_id,
     }
