@@ -106,4 +106,9 @@ feedback-zip: $(STAMP)
 
 report: $(STAMP)
 	$(CLASSROOM) report $(ASSIGNMENT)
+
+# make regrade-diff [ASSIGNMENT=...]: what make grade GRADE_ARGS=--force would change (nothing changed)
+.PHONY: regrade-diff
+regrade-diff: $(STAMP)
+	$(CLASSROOM) regrade-diff $(ASSIGNMENT)
 # --- end class grading ---

@@ -1,5 +1,5 @@
-"""``python -m rotkit.classroom {release,grade,collect,export,feedback-zip,report}``: the
-instructor's commands.
+"""``python -m rotkit.classroom {release,grade,collect,export,feedback-zip,report,regrade-diff}``:
+the instructor's commands.
 
 Run from the course folder (or pass ``--root``). ``--db-url`` (or ``ROTKIT_DB_URL``) points the
 gradebook at PostgreSQL; the default is nbgrader's SQLite ``gradebook.db`` in the course.
@@ -11,7 +11,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from . import collect, course, lms, pipeline, report
+from . import collect, course, lms, pipeline, regrade, report
 
 
 def main(argv=None) -> int:
@@ -71,7 +71,19 @@ def main(argv=None) -> int:
     rp.add_argument("assignments", nargs="*")
     rp.add_argument("--to", default=None, help="the folder (default: <root>/reports)")
 
+    rd = sub.add_parser(
+        "regrade-diff",
+        help="what a regrade would change: the graded answers judged again, "
+        "reports/regrade-diff.csv; nothing changed",
+    )
+    rd.add_argument("assignments", nargs="*")
+    rd.add_argument("--to", default=None, help="the CSV (default: <root>/reports/regrade-diff.csv)")
+
     args = p.parse_args(argv)
+    if args.cmd == "regrade-diff":
+        cfg = course.load_config(args.root, args.db_url)
+        print(regrade.format_summary(regrade.diff(cfg, args.assignments or None, args.to)))
+        return 0
     if args.cmd == "release":
         cfg = course.load_config(args.root, args.db_url)
         for a in course.release(cfg, args.assignments or None):

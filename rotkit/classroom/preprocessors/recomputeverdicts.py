@@ -12,7 +12,7 @@ from nbgrader.preprocessors.base import NbGraderPreprocessor
 from traitlets import Any as AnyTrait
 from traitlets import Float, Integer, List, Unicode
 
-from rotkit.grading.payload import MAX_PAYLOAD
+from rotkit.grading.payload import MAX_PAYLOAD, MIME
 
 from ..judge import Context, feedback_language, judge_cell
 
@@ -86,6 +86,12 @@ class RecomputeVerdicts(NbGraderPreprocessor):
         if cell.cell_type != "code" or not utils.is_grade(cell) or utils.is_solution(cell):
             return cell, resources
         gid = cell.metadata.nbgrader["grade_id"]
+        payloads = [
+            out["data"][MIME]
+            for out in cell.get("outputs", [])
+            if out.get("output_type") in ("display_data", "execute_result")
+            and MIME in out.get("data", {})
+        ]
         judged = judge_cell(
             cell.source,
             cell.get("outputs", []),
@@ -101,6 +107,7 @@ class RecomputeVerdicts(NbGraderPreprocessor):
         for note in judged.identity:
             if note not in info["identity"]:
                 info["identity"].append(note)
-        cell.metadata["rotkit"] = {"verdicts": judged.verdicts}
+        # the answers kept beside their verdicts: make regrade-diff judges them again
+        cell.metadata["rotkit"] = {"verdicts": judged.verdicts, "payloads": payloads}
         info["verdicts"][gid] = judged.verdicts
         return cell, resources
