@@ -129,9 +129,9 @@ def problems(results) -> tuple[float, float, list[str]]:
                 if any(o.get("output_type") == "error" for o in cell.outputs):
                     found.append(f"{item.name}.ipynb, cell {index}: {_text(cell.outputs)}")
                 continue
-            got, most = nbutils.determine_grade(cell)
-            if got is None:  # graded by hand: not the canary's
+            if nbutils.is_solution(cell):  # an answer graded by hand: not the canary's
                 continue
+            got, most = nbutils.determine_grade(cell)
             score, total = score + got, total + most
             if got < most:
                 gid = cell.metadata.nbgrader["grade_id"]
