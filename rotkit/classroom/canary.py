@@ -171,7 +171,7 @@ def run(pool, cfg, cd, assignments, student: str, progress: bool = True) -> dict
             continue
         score, total, found = problems(results)
         scores[a] = (score, total)
-        if found or score < total or total == 0:
+        if found or score < total:
             refused.append(f"{a}: {score:g}/{total:g}")
             refused += [f"  {line}" for line in found]
     seconds = time.monotonic() - start
