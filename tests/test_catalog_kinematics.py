@@ -140,11 +140,12 @@ def test_statements_render_with_the_numbers_but_without_the_answer(exercise_id):
 def _diagnosable(ex, p) -> list:
     """What ``ex`` names for these numbers: its known mistakes, and for an exercise defined
     by its factors each distinct rotation its factors' mistakes make (the first explanation
-    of one, the one its check names)."""
+    of one, the one its check names), unless a known mistake names that rotation itself (its
+    message then says what the student did: ω read in the body frame, not "the wrong order")."""
     out = list(ex.mistakes_for(p))
     factors = ex.factors_for(p)
     if factors is not None:
-        seen = []
+        seen = [np.asarray(m.answer, dtype=float) for m in out if np.ndim(m.answer) == 2]
         for code, message, M in factor_candidates(normalize_factors(factors), ex.options.frame):
             if not any(np.abs(M - S).max() <= 1e-9 for S in seen):
                 seen.append(M)

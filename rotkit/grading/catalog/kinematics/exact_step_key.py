@@ -23,9 +23,21 @@ def _factors(axis0, theta0, omega, dt):
 
 
 def _mistakes(axis0, theta0, omega, dt):
+    R0 = rk.rodrigues(axis0, theta0)
     return [
+        # the same product as the factors' "other order": the code stays, the message says
+        # what the student did (the core's message would be about the order of turns)
         Mistake(
-            (np.eye(3) + dt * rk.skew(omega)) @ rk.rodrigues(axis0, theta0),
+            R0 @ rk.so3_exp(dt * np.asarray(omega)),
+            "wrong_order",
+            N_(
+                "This is R₀ exp(Δt[ω]×): it reads ω as a body-frame vector (axes liés au "
+                "corps), the update for Ṙ = R[ω]×. This ω is given in the fixed frame (repère "
+                "fixe), Ṙ = [ω]× R: the turn goes on the left."
+            ),
+        ),
+        Mistake(
+            (np.eye(3) + dt * rk.skew(omega)) @ R0,
             "not_orthogonal",
             N_(
                 "This is one explicit Euler step, (I + Δt[ω]×) R₀: not a rotation. The "

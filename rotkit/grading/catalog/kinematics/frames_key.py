@@ -1,5 +1,5 @@
 """What the keys of part 3 share: the messages of ω read in the other frame (shared by
-:mod:`.gimbal_rates_key` and :mod:`.omega_key`)."""
+:mod:`.omega_fixed_key` and :mod:`.omega_body_key`)."""
 
 from rotkit.grading.i18n import N_
 

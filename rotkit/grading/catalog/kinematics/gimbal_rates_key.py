@@ -7,10 +7,17 @@ import math
 import numpy as np
 
 import rotkit as rk
-from rotkit.grading.catalog.kinematics.frames_key import FRAME_BODY
 from rotkit.grading.catalog.kinematics.gimbal_rates import ex_gimbal_rates
 from rotkit.grading.exercises import Mistake, answer_key
 from rotkit.grading.i18n import N_
+
+#: The rates solved with the body-frame Jacobian: the answer is rates, not an ω, so the
+#: message of ω read in the other frame would not fit.
+BODY_JACOBIAN = N_(
+    "These rates give the wanted ω as a body-frame vector (axes liés au corps): they solve "
+    "ω = J_body · (ψ̇, θ̇, φ̇) with J_body = RᵀJ. The ω asked is in the fixed frame (repère "
+    "fixe): solve with J, whose columns are the turn axes in the fixed frame."
+)
 
 
 def _rates(psi, theta, phi, omega, frame="fixed", scale=1.0):
@@ -30,7 +37,7 @@ def _mistakes(psi, theta, phi, omega):
                 "are the solution of that linear system (np.linalg.solve)."
             ),
         ),
-        Mistake(_rates(psi, theta, phi, omega, "body"), "wrong_order", FRAME_BODY),
+        Mistake(_rates(psi, theta, phi, omega, "body"), "wrong_order", BODY_JACOBIAN),
         Mistake(
             right[::-1],
             "wrong_order",

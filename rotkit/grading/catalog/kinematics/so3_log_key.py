@@ -29,6 +29,15 @@ def _mistakes(R):
             ),
         ),
         Mistake(
+            axis * (float(angle) - 2 * math.pi),
+            "wrong",
+            N_(
+                "This is a rotation vector of the same rotation, of length 2π − θ: its angle "
+                "is outside [0, π]. Take θ = arccos((tr R − 1)/2) in [0, π] and the axis with "
+                "the sign that goes with it."
+            ),
+        ),
+        Mistake(
             axis, "wrong", N_("This is the unit axis n alone; the rotation vector is v = θ n.")
         ),
         Mistake(

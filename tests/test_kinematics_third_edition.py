@@ -1,0 +1,63 @@
+"""The third edition's corrections of part 3 (assignment ``kinematics``): each wrong answer
+the second edition misdiagnosed gets the diagnosis of its real mistake, ω is drawn so that
+roundness tells nothing, the log is drawn near π too, the q-drift hint does not state the
+answer, and the reasoning exercises (ω_body from Euler angles of time, the direction no
+rates produce at the lock) are diagnosed."""
+
+from __future__ import annotations
+
+import functools
+import math
+
+import numpy as np
+import pytest
+
+import rotkit as rk
+from rotkit.grading import exercise
+
+STUDENTS = [f"{100000 + 7919 * k % 900000:06d}" for k in range(120)]
+
+
+@functools.cache
+def drawn(exercise_id: str, student: str) -> dict:
+    return exercise(exercise_id).params_for(student)
+
+
+# --- §1.2: three diagnoses that said the wrong thing --------------------------------------------
+
+
+@pytest.mark.parametrize("student", STUDENTS[:40])
+def test_rates_from_the_body_jacobian_are_told_they_are_rates(student):
+    ex = exercise("ex_gimbal_rates")
+    p = drawn("ex_gimbal_rates", student)
+    angles = [p["psi"], p["theta"], p["phi"]]
+    rates = np.linalg.solve(rk.euler_rates_matrix(angles, "ZYX", "body"), p["omega"])
+    feedback = ex.check(rates, p)
+    assert feedback.code == "wrong_order"
+    assert "This is ω in the body frame" not in feedback.message
+    assert "J_body = RᵀJ" in feedback.message and "rates" in feedback.message
+
+
+@pytest.mark.parametrize("student", STUDENTS[:40])
+def test_the_exact_step_with_omega_read_in_the_body_frame_is_told_so(student):
+    ex = exercise("ex_exact_step")
+    p = drawn("ex_exact_step", student)
+    R0 = rk.rodrigues(p["axis0"], p["theta0"])
+    feedback = ex.check(R0 @ rk.so3_exp(p["dt"] * np.asarray(p["omega"])), p)
+    assert feedback.code == "wrong_order"
+    assert "body-frame vector" in feedback.message, feedback.message
+    assert "wrong order" not in feedback.message
+
+
+@pytest.mark.parametrize("student", STUDENTS[:40])
+def test_the_log_of_the_same_rotation_beyond_pi_is_told_so(student):
+    ex = exercise("ex_so3_log")
+    p = drawn("ex_so3_log", student)
+    v = ex.expected_for(p)
+    theta = float(np.linalg.norm(v))
+    beyond = (theta - 2 * math.pi) * v / theta  # ‖·‖ = 2π − θ, the same rotation
+    assert np.allclose(rk.so3_exp(beyond), p["R"], atol=1e-9)
+    feedback = ex.check(beyond, p)
+    assert feedback.code == "wrong"
+    assert "same rotation" in feedback.message and "[0, π]" in feedback.message
+    assert "numbers are not right" not in feedback.message
