@@ -61,3 +61,60 @@ def test_the_log_of_the_same_rotation_beyond_pi_is_told_so(student):
     assert feedback.code == "wrong"
     assert "same rotation" in feedback.message and "[0, π]" in feedback.message
     assert "numbers are not right" not in feedback.message
+
+
+# --- §1.4: one angle symbol per assignment (ϑ in the quaternion chapter, as the lecture) -------
+
+SYMBOL = {"rotations": "θ", "quaternions": "ϑ", "kinematics": "θ"}
+
+
+def _symbols(text: str) -> set[str]:
+    found = set()
+    if "ϑ" in text or "\\vartheta" in text:
+        found.add("ϑ")
+    if "θ" in text or "\\theta" in text.replace("\\vartheta", ""):
+        found.add("θ")
+    return found
+
+
+def _texts(exercise_id: str):
+    """What the student reads of one exercise: its title, its statement (the lecture's numbers
+    and one student's) and its key's messages."""
+    ex = exercise(exercise_id)
+    yield "title", ex.shown_title()
+    for p in (None, ex.params_for(STUDENTS[0])):
+        yield "statement", ex.statement_for(p)
+        if ex.has_key:
+            for m in ex.mistakes_for(p):
+                if m.message is not None:
+                    yield f"mistake {m.code}", m.message
+
+
+@pytest.mark.parametrize("assignment", sorted(SYMBOL))
+def test_an_assignment_writes_its_angle_with_one_symbol(assignment):
+    from rotkit.grading.catalog import assignment_ids
+
+    wrong = []
+    for exercise_id in assignment_ids(assignment):
+        for where, text in _texts(exercise_id):
+            other = _symbols(text) - {SYMBOL[assignment]}
+            if other:
+                wrong.append((exercise_id, where, text[:90]))
+    assert not wrong, wrong
+
+
+def test_the_quaternion_notebook_prints_the_angle_it_names():
+    """quaternions/01 promises ϑ everywhere: no cell prints a θ (only the erratum's remark
+    and the check that there is none may name it)."""
+    import json
+    from pathlib import Path
+
+    nb = json.loads(
+        (Path(__file__).parents[1] / "solutions/quaternions/01-quaternions.ipynb").read_text()
+    )
+    for cell in nb["cells"]:
+        if cell["cell_type"] != "code":
+            continue
+        for line in "".join(cell["source"]).splitlines():
+            if "print(" in line and "θ" in line:
+                assert "a θ beside it" in line, line

@@ -146,15 +146,15 @@ def _half_message(rep: str, doubled: bool, which: str) -> str:
     if rep == "quaternion":
         if doubled:
             return _(
-                "The full angle θ is used where the half angle belongs: "
-                "λ0 = cos(θ/2), λ = sin(θ/2) n (eq. 11b')."
+                "The full angle ϑ is used where the half angle belongs: "
+                "λ0 = cos(ϑ/2), λ = sin(ϑ/2) n (eq. 11b')."
             )
-        return _("The angle is halved twice: λ0 = cos(θ/2), λ = sin(θ/2) n, not θ/4 (eq. 11b').")
+        return _("The angle is halved twice: λ0 = cos(ϑ/2), λ = sin(ϑ/2) n, not ϑ/4 (eq. 11b').")
     if doubled:
-        return _("{which} is doubled (2θ where θ belongs).").format(which=which)
-    return _("{which} is halved: θ/2 belongs in a quaternion, not in a rotation matrix.").format(
-        which=which
-    )
+        return _("{which} is doubled: twice the angle where the angle belongs.").format(which=which)
+    return _(
+        "{which} is halved: the half angle belongs in a quaternion, not in a rotation matrix."
+    ).format(which=which)
 
 
 def factor_candidates(
@@ -391,7 +391,7 @@ def diagnose_quaternion(
             "scalar_last",
             _(
                 "The quaternion is written scalar last (λ1, λ2, λ3, λ0), as SciPy does; this "
-                "course puts the scalar first: (λ0, λ1, λ2, λ3) with λ0 = cos(θ/2)."
+                "course puts the scalar first: (λ0, λ1, λ2, λ3) with λ0 = cos(ϑ/2)."
             ),
         )
     norm = float(np.linalg.norm(q))
@@ -425,7 +425,7 @@ def diagnose_quaternion(
                         "not_unit",
                         _(
                             "The axis is not a unit vector: normalise it (n = w / ‖w‖) before "
-                            "λ = sin(θ/2) n (eq. 11b')."
+                            "λ = sin(ϑ/2) n (eq. 11b')."
                         ),
                     )
         return fail(

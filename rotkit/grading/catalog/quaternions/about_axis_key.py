@@ -39,7 +39,7 @@ def _mistakes(phi, theta):
             m(qz_back, m(qx, qz)),
             "wrong_order",
             N_(
-                "This is Q_z(−φ) Q_x(θ) Q_z(φ), the factors in the other order: it turns about "
+                "This is Q_z(−φ) Q_x(ϑ) Q_z(φ), the factors in the other order: it turns about "
                 "(cos φ, −sin φ, 0), not about w (erratum 3). The rightmost factor acts first."
             ),
         ),
@@ -49,7 +49,7 @@ def _mistakes(phi, theta):
             "half_angle",
             N_(
                 "Each elementary quaternion has the full angle: (11b') takes the half angle, "
-                "{cos(θ/2), sin(θ/2) n}."
+                "{cos(ϑ/2), sin(ϑ/2) n}."
             ),
         ),
         Mistake(np.roll(right, -1), "scalar_last"),

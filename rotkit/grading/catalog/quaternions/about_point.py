@@ -27,7 +27,7 @@ ex_rotation_about_point = register(
     Exercise(
         id="ex_rotation_about_point",
         kind="transform",
-        title=N_("Rotation by θ about the axis along n through p (eq. 13)"),
+        title=N_("Rotation by ϑ about the axis along n through p (eq. 13)"),
         notebook="03-cost-and-transforms",
         scenario=SCENARIO,
         statement=lambda axis, theta, p: _(

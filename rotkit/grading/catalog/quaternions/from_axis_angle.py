@@ -40,7 +40,7 @@ ex_quat_axis_angle = register(
     Exercise(
         id="ex_quat_axis_angle",
         kind="quaternion",
-        title=N_("Quaternion of the rotation by θ about w (11b')"),
+        title=N_("Quaternion of the rotation by ϑ about w (11b')"),
         notebook="01-quaternions",
         scenario=SCENARIO,
         statement=lambda w, theta: _(

@@ -41,7 +41,7 @@ ex_matrix_to_quat_half_turn = register(
     Exercise(
         id="ex_matrix_to_quat_half_turn",
         kind="quaternion",
-        title=N_("Matrix → quaternion of a half turn (θ = 180°)"),
+        title=N_("Matrix → quaternion of a half turn (ϑ = 180°)"),
         notebook="02-combined-rotations",
         scenario=SCENARIO,
         statement=lambda axis, R: _(

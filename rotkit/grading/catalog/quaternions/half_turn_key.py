@@ -14,7 +14,7 @@ from rotkit.grading.exercises import Mistake, answer_key
 from rotkit.grading.i18n import N_
 
 _SGN = N_(
-    "This is what the slide's sgn formula gives at θ = 180°: λ0 = 0 and the differences "
+    "This is what the slide's sgn formula gives at ϑ = 180°: λ0 = 0 and the differences "
     "r32 − r23, r13 − r31, r21 − r12 are all 0, so their signs carry no information (erratum "
     "6). Take the largest of λ0², λ1², λ2², λ3² from the diagonal first, then the others "
     "from the off-diagonal sums."

@@ -21,7 +21,7 @@ OTHER_ORDER = N_(
 _DIAGONAL = N_("The diagonal is off by one: it is 2(λ0² + λ1²) − 1, not 2(λ0² + λ1²).")
 _Q_SCALAR_LAST = N_(
     "This is the matrix of the given numbers read scalar last (λ1, λ2, λ3, λ0): the course "
-    "writes Q scalar first, λ0 = cos(θ/2) is the first number."
+    "writes Q scalar first, λ0 = cos(ϑ/2) is the first number."
 )
 
 

@@ -17,7 +17,7 @@ def sandwich(a, v, b) -> np.ndarray:
 
 ROTATE_MISTAKES = {
     "inverse": N_(
-        "This is Q* {0, v} Q, the rotation by −θ: the conjugate goes on the right, "
+        "This is Q* {0, v} Q, the rotation by −ϑ: the conjugate goes on the right, "
         "v' = Q {0, v} Q*."
     ),
     "wrong": N_("The second factor is Q again: it must be the conjugate Q* = {λ0, −λ}."),

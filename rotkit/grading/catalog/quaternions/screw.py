@@ -18,7 +18,7 @@ from rotkit.grading.scenario import Scenario
 
 
 def screw_transform(axis, point, theta, d) -> tuple:
-    """The motion T (4, 4) the student is given, of the screw (axis, point, θ, d)."""
+    """The motion T (4, 4) the student is given, of the screw (axis, point, ϑ, d)."""
     return variants.plain(rk.screw_to_transform(axis, point, theta, d))
 
 

@@ -18,7 +18,7 @@ def _expected(q):
 def _mistakes(q):
     n, theta = _expected(q)
     return [
-        Mistake((n, theta / 2), "half_angle"),  # θ = arccos(λ0), the factor 2 forgotten
+        Mistake((n, theta / 2), "half_angle"),  # ϑ = arccos(λ0), the factor 2 forgotten
         Mistake((n, np.degrees(theta)), "degrees"),
         Mistake((n, 2 * math.pi - theta), "inverse"),  # the sign of λ0 ignored: 2 arccos |λ0|
     ]
