@@ -118,3 +118,93 @@ def test_the_quaternion_notebook_prints_the_angle_it_names():
         for line in "".join(cell["source"]).splitlines():
             if "print(" in line and "θ" in line:
                 assert "a θ beside it" in line, line
+
+
+# --- §1.5: give-aways and plug-ins ---------------------------------------------------------------
+
+#: The exercises that draw an ω (rad/s) with :func:`catalog.kinematics.common.omega`.
+OMEGA_DRAWN = ("ex_gimbal_rates", "ex_quat_rate", "ex_drift_det", "ex_quat_drift", "ex_exact_step")
+
+
+def _decimals(x: float) -> int:
+    for k in range(8):
+        if abs(x * 10**k - round(x * 10**k)) < 1e-9:
+            return k
+    return 8
+
+
+@pytest.mark.parametrize("exercise_id", OMEGA_DRAWN)
+def test_omega_is_drawn_with_three_decimals(exercise_id):
+    places = [_decimals(c) for s in STUDENTS for c in drawn(exercise_id, s)["omega"]]
+    assert max(places) == 3 and places.count(3) > len(places) / 2
+
+
+def _round(v, places=3) -> bool:
+    return all(_decimals(float(c)) <= places for c in np.asarray(v, dtype=float))
+
+
+def test_the_roundness_of_omega_does_not_tell_the_frame():
+    """ex_omega_fixed: the drawn ω is given in either frame, so the right answer is the round
+    one for about half of the students, the other frame's for the others."""
+    ex = exercise("ex_omega_fixed")
+    round_right = 0
+    for student in STUDENTS:
+        p = drawn("ex_omega_fixed", student)
+        R, R_dot = np.array(p["R"]), np.array(p["R_dot"])
+        right, other = ex.expected_for(p), rk.vee(R.T @ R_dot)
+        assert _round(right) != _round(other), student  # exactly one is the drawn ω
+        round_right += _round(right)
+    assert 0.3 * len(STUDENTS) < round_right < 0.7 * len(STUDENTS)
+
+
+def test_the_log_is_drawn_near_pi_too_and_stays_well_posed():
+    ex = exercise("ex_so3_log")
+    angles = []
+    for student in STUDENTS:
+        p = drawn("ex_so3_log", student)
+        assert ex.ambiguities(p) == []
+        angles.append(math.degrees(float(np.linalg.norm(ex.expected_for(p)))))
+    near = [a for a in angles if a >= 170]
+    assert len(near) > len(STUDENTS) / 5 and max(near) <= 179.9 + 1e-9
+    assert all(20 - 1e-9 <= a <= 160 + 1e-9 or 170 - 1e-9 <= a <= 179.9 + 1e-9 for a in angles)
+
+
+def test_near_pi_the_inverse_and_the_same_rotation_beyond_pi_are_told_apart():
+    """Near π the inverse (−θ n) and the same rotation beyond π ((θ − 2π) n) are close: both
+    are named, each with its own message, for every near-π draw."""
+    ex = exercise("ex_so3_log")
+    seen = 0
+    for student in STUDENTS:
+        p = drawn("ex_so3_log", student)
+        v = ex.expected_for(p)
+        theta = float(np.linalg.norm(v))
+        if theta < math.radians(170):
+            continue
+        seen += 1
+        inverse, beyond = ex.check(-v, p), ex.check((theta - 2 * math.pi) * v / theta, p)
+        assert inverse.code == "inverse" and beyond.code == "wrong"
+        assert inverse.message != beyond.message
+    assert seen > 0
+
+
+def _notebook(name: str) -> list[dict]:
+    import json
+    from pathlib import Path
+
+    path = Path(__file__).parents[1] / "solutions" / "kinematics" / f"{name}.ipynb"
+    return json.loads(path.read_text())["cells"]
+
+
+def test_the_q_drift_hint_does_not_state_the_one_step_factor():
+    cells = _notebook("03-integration-drift")
+    end = next(i for i, c in enumerate(cells) if c.get("id") == "ex-qnorm-answer")
+    start = max(i for i, c in enumerate(cells[:end]) if "grade(" in "".join(c["source"]))
+    above = "".join("".join(c["source"]) for c in cells[start:end] if c["cell_type"] == "markdown")
+    squeezed = above.replace(" ", "").replace("\\,", "").replace("\n", "")
+    for giveaway in (
+        "\\{1,\\tfrac12\\Deltat",
+        "\\{1,\\frac12\\Deltat",
+        "{1,½Δtω}",
+        "normsmultiply",
+    ):
+        assert giveaway not in squeezed, giveaway

@@ -10,10 +10,11 @@ from rotkit.grading.tools import Tools
 
 
 def omega(rng: random.Random, low: float = 0.3, high: float = 2.0) -> tuple:
-    """An angular velocity in rad/s: three components of one decimal, ``low`` ≤ |c| ≤ ``high``,
-    of different sizes (no swap of components gives it back)."""
+    """An angular velocity in rad/s: three components of three decimals, ``low`` ≤ |c| ≤
+    ``high``, of different sizes (no swap of components gives it back). Three decimals, not
+    one: an answer that is ω itself is then no rounder than one that is Rᵀω."""
     while True:
-        w = tuple(rng.choice((-1, 1)) * round(rng.uniform(low, high), 1) for _ in range(3))
+        w = tuple(rng.choice((-1, 1)) * round(rng.uniform(low, high), 3) for _ in range(3))
         if len({abs(c) for c in w}) == 3:
             return w
 

@@ -30,7 +30,7 @@ def drift_statement(omega, dt, steps, what) -> str:
     return _(
         "$\\omega = {omega}$ rad/s (constant, fixed frame), $\\Delta t = {dt}$ s, "
         "$n = {steps}$ explicit Euler steps from {start}. "
-    ).format(omega=vec(omega, 1), dt=num(dt), steps=steps, start=what)
+    ).format(omega=vec(omega, 3), dt=num(dt), steps=steps, start=what)
 
 
 SCENARIO = Scenario("ex_drift_det", DRIFT_EXAMPLE, draw_drift)

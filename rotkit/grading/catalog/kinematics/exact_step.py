@@ -45,7 +45,7 @@ ex_exact_step = register(
             "$R_0$ = the rotation by ${theta0}$ about $n_0 = {axis0}$; "
             "$\\omega = {omega}$ rad/s in the fixed frame (repère fixe), constant over "
             "$\\Delta t = {dt}$ s. Give `R_1`, the orientation after $\\Delta t$."
-        ).format(theta0=deg(theta0), axis0=vec(axis0, 3), omega=vec(omega, 1), dt=num(dt)),
+        ).format(theta0=deg(theta0), axis0=vec(axis0, 3), omega=vec(omega, 3), dt=num(dt)),
         tools=Tools(
             ("rotkit.integrate_step", "scipy"),
             N_(

@@ -43,7 +43,7 @@ ex_gimbal_rates = register(
             "$\\varphi = {phi}$ (ZYX); the wanted angular velocity, in the fixed frame "
             "(repère fixe), $\\omega = {omega}$ rad/s. Give `rates`, the angle rates "
             "$(\\dot\\psi, \\dot\\theta, \\dot\\varphi)$ in rad/s that produce it."
-        ).format(psi=deg(psi), theta=deg(theta), phi=deg(phi), omega=vec(omega, 1)),
+        ).format(psi=deg(psi), theta=deg(theta), phi=deg(phi), omega=vec(omega, 3)),
         tools=Tools(
             ("rotkit.euler_rates_matrix", "rotkit.sym.euler_rates_jacobian", "scipy"),
             N_(

@@ -21,11 +21,14 @@ rad = variants.radians
 
 
 def draw_motion(rng: random.Random) -> dict:
-    """R (a rotation by a drawn angle about a drawn axis) and Ṙ = [ω]× R for a drawn ω."""
+    """R (a rotation by a drawn angle about a drawn axis) and Ṙ for a drawn ω of three
+    decimals, given in the fixed frame (Ṙ = [ω]× R) or in the body frame (Ṙ = R [ω]×), one
+    or the other at random: which of the two answers has three decimals tells nothing."""
     axis = variants.unit_axis(rng)
     R = rk.rodrigues(axis, variants.angle(rng, 20, 160, signed=False))
-    w = np.array(omega(rng))
-    return {"R": variants.plain(R), "R_dot": variants.plain(rk.skew(w) @ R)}
+    w = rk.skew(np.array(omega(rng)))
+    R_dot = w @ R if rng.random() < 0.5 else R @ w
+    return {"R": variants.plain(R), "R_dot": variants.plain(R_dot)}
 
 
 _R_EXAMPLE = rk.euler_to_matrix([rad(30), rad(20), rad(10)], "ZYX")

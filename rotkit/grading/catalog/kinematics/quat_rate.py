@@ -40,7 +40,7 @@ ex_quat_rate = register(
             "$q = {q}$ (scalar first; exact values in `p`), $\\omega = {omega}$ "
             "rad/s in the fixed frame (repère fixe). Give `q_dot`, the four components of "
             "$\\dot q$ (scalar first), in 1/s."
-        ).format(q=vec(q, 4), omega=vec(omega, 1)),
+        ).format(q=vec(q, 4), omega=vec(omega, 3)),
         tools=Tools(
             (
                 "rotkit.quat_derivative",

@@ -1,5 +1,8 @@
 """Rodrigues (11) as a logarithm: the rotation vector v = θ n = vee(log R) of a drawn R
-(02-angular-velocity)."""
+(02-angular-velocity). One student in three draws θ in the band 170°–179.9° (tenths of a
+degree), near the π branch, where R − Rᵀ is small and a vector of the same rotation of length
+2π − θ is close to −v; the well-posedness check keeps those apart. Not exactly π: there v and
+−v are both the logarithm, which a vector answer cannot accept."""
 
 from __future__ import annotations
 
@@ -20,7 +23,10 @@ LOG_EXAMPLE = {"R": variants.plain(rk.rodrigues([2.0, 3.0, 6.0], rad(100)))}
 
 
 def _draw(rng: random.Random) -> dict:
-    angle = variants.angle(rng, 20, 160, signed=False)
+    if rng.random() < 1 / 3:
+        angle = rad(rng.randint(1700, 1799) / 10)
+    else:
+        angle = variants.angle(rng, 20, 160, signed=False)
     return {"R": variants.plain(rk.rodrigues(variants.unit_axis(rng), angle))}
 
 
