@@ -37,6 +37,7 @@ def test_ids_in_notebook_order_and_20_points():
         "ex_euler_zyz",
         "ex_gimbal_lock",
         "ex_gimbal_rates",
+        "ex_lock_direction",
         "ex_matrix_to_euler",
         "ex_omega_fixed",
         "ex_omega_body",
@@ -231,10 +232,22 @@ SHORTCUTS = {
         "omega_fixed",
     ),
     "ex_omega_body": (
-        'from rotkit import angular_velocity as av\nomega_body = av(p["R"], p["R_dot"], "body")',
-        'W = np.asarray(p["R"]).T @ np.asarray(p["R_dot"])\n'
-        "omega_body = np.array([W[2, 1], W[0, 2], W[1, 0]])",
+        'from rotkit import euler_rates_matrix as jac\nt = p["t1"]\n'
+        'a = [p["psi0"] + p["a"] * t, p["theta0"] + p["b"] * t**2, p["phi0"] + p["c"] * t]\n'
+        'omega_body = jac(a, "ZYX", "body") @ np.array([p["a"], 2 * p["b"] * t, p["c"]])',
+        't = p["t1"]\npsi, theta = p["psi0"] + p["a"] * t, p["theta0"] + p["b"] * t**2\n'
+        'phi = p["phi0"] + p["c"] * t\ne_x, e_y, e_z = np.eye(3)\n'
+        "J = np.column_stack([e_z, rk.rot_z(psi) @ e_y, rk.rot_z(psi) @ rk.rot_y(theta) @ e_x])\n"
+        "R = rk.rot_z(psi) @ rk.rot_y(theta) @ rk.rot_x(phi)\n"
+        'omega_body = R.T @ J @ np.array([p["a"], 2 * p["b"] * t, p["c"]])',
         "omega_body",
+    ),
+    "ex_lock_direction": (
+        'J = rk.euler_rates_matrix([p["psi"], p["theta"], p["phi"]])\n'
+        "n_missing = np.linalg.svd(J)[0][:, 2]",
+        'e_x, e_y, e_z = np.eye(3)\nn_missing = np.cross(e_z, rk.rot_z(p["psi"]) @ e_y)\n'
+        "n_missing = n_missing if n_missing[0] > 0 else -n_missing",
+        "n_missing",
     ),
     "ex_quat_rate": (
         'q_dot = rk.quat_derivative(p["q"], p["omega"])',

@@ -208,3 +208,55 @@ def test_the_q_drift_hint_does_not_state_the_one_step_factor():
         "normsmultiply",
     ):
         assert giveaway not in squeezed, giveaway
+
+
+# --- §1.5: the reasoning exercises ---------------------------------------------------------------
+
+
+@pytest.mark.parametrize("student", STUDENTS[:30])
+def test_omega_body_from_euler_angles_of_time_and_its_mistakes(student):
+    ex = exercise("ex_omega_body")
+    p = drawn("ex_omega_body", student)
+    t = p["t1"]
+
+    def angles(s):
+        return np.array(
+            [p["psi0"] + p["a"] * s, p["theta0"] + p["b"] * s * s, p["phi0"] + p["c"] * s]
+        )
+
+    def R(s):
+        a = angles(s)
+        return rk.rot_z(a[0]) @ rk.rot_y(a[1]) @ rk.rot_x(a[2])
+
+    h = 1e-6  # an independent oracle: Rᵀ Ṙ by central differences
+    W = R(t).T @ (R(t + h) - R(t - h)) / (2 * h)
+    assert np.allclose(ex.expected_for(p), rk.vee(W), atol=1e-6)
+    rates = np.array([p["a"], 2 * p["b"] * t, p["c"]])
+    fixed = rk.euler_rates_matrix(angles(t)) @ rates
+    assert ex.check(fixed, p).code == "wrong_order"
+    assert "rates" in ex.check(rates, p).message
+    assert (
+        "2 b t"
+        in ex.check(
+            rk.euler_rates_matrix(angles(t), "ZYX", "body") @ (rates * [1, 0.5, 1]), p
+        ).message
+    )
+    assert "t = 0" in ex.check(rk.euler_rates_matrix(angles(0.0), "ZYX", "body") @ rates, p).message
+
+
+@pytest.mark.parametrize("student", STUDENTS[:30])
+def test_the_direction_no_rates_produce_at_the_lock(student):
+    ex = exercise("ex_lock_direction")
+    p = drawn("ex_lock_direction", student)
+    J = rk.euler_rates_matrix([p["psi"], p["theta"], p["phi"]])
+    assert abs(abs(math.degrees(p["theta"])) - 90) < 1e-9
+    n = ex.expected_for(p)
+    # an independent oracle: the left null vector of J, from the SVD
+    U, S, _Vt = np.linalg.svd(J)
+    assert S[2] < 1e-12 and np.isclose(abs(U[:, 2] @ n), 1.0) and n[0] > 0
+    assert np.allclose(n @ J, 0.0, atol=1e-12)
+    assert ex.check(-n, p).code == "inverse"
+    assert ex.check(np.array([0.0, 0.0, 1.0]), p).code == "wrong"
+    R = rk.euler_to_matrix([p["psi"], p["theta"], p["phi"]])
+    assert ex.check(R.T @ n, p).code == "wrong_order"
+    assert ex.check(-(R.T @ n), p).code == "wrong_order"

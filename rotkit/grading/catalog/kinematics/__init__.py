@@ -22,6 +22,7 @@ SCENARIOS = (
     "euler_zyz",
     "gimbal_lock",
     "gimbal_rates",
+    "lock_direction",
     "matrix_to_euler",
     "omega_fixed",
     "omega_body",
