@@ -90,16 +90,22 @@ def _texts(exercise_id: str):
                     yield f"mistake {m.code}", m.message
 
 
+@pytest.mark.parametrize("lang", ["en", "fr"])
 @pytest.mark.parametrize("assignment", sorted(SYMBOL))
-def test_an_assignment_writes_its_angle_with_one_symbol(assignment):
+def test_an_assignment_writes_its_angle_with_one_symbol(assignment, lang):
+    from rotkit.grading import i18n
     from rotkit.grading.catalog import assignment_ids
 
     wrong = []
-    for exercise_id in assignment_ids(assignment):
-        for where, text in _texts(exercise_id):
-            other = _symbols(text) - {SYMBOL[assignment]}
-            if other:
-                wrong.append((exercise_id, where, text[:90]))
+    i18n.set_language(lang)
+    try:
+        for exercise_id in assignment_ids(assignment):
+            for where, text in _texts(exercise_id):
+                other = _symbols(i18n._(text)) - {SYMBOL[assignment]}
+                if other:
+                    wrong.append((exercise_id, where, i18n._(text)[:90]))
+    finally:
+        i18n.set_language(None)
     assert not wrong, wrong
 
 
