@@ -38,6 +38,7 @@ def test_ids_in_notebook_order_and_20_points():
         "ex_euler_zyz",
         "ex_gimbal_lock",
         "ex_gimbal_rates",
+        "ex_lock_direction",
         "ex_matrix_to_euler",
         "ex_omega_fixed",
         "ex_omega_body",
@@ -142,11 +143,12 @@ def test_statements_render_with_the_numbers_but_without_the_answer(exercise_id):
 def _diagnosable(ex, p) -> list:
     """What ``ex`` names for these numbers: its known mistakes, and for an exercise defined
     by its factors each distinct rotation its factors' mistakes make (the first explanation
-    of one, the one its check names)."""
+    of one, the one its check names), unless a known mistake names that rotation itself (its
+    message then says what the student did: ω read in the body frame, not "the wrong order")."""
     out = list(ex.mistakes_for(p))
     factors = ex.factors_for(p)
     if factors is not None:
-        seen = []
+        seen = [np.asarray(m.answer, dtype=float) for m in out if np.ndim(m.answer) == 2]
         for code, message, M in factor_candidates(normalize_factors(factors), ex.options.frame):
             if not any(np.abs(M - S).max() <= 1e-9 for S in seen):
                 seen.append(M)
@@ -243,10 +245,22 @@ SHORTCUTS = {
         "omega_fixed",
     ),
     "ex_omega_body": (
-        'from rotkit import angular_velocity as av\nomega_body = av(p["R"], p["R_dot"], "body")',
-        'W = np.asarray(p["R"]).T @ np.asarray(p["R_dot"])\n'
-        "omega_body = np.array([W[2, 1], W[0, 2], W[1, 0]])",
+        'from rotkit import euler_rates_matrix as jac\nt = p["t1"]\n'
+        'a = [p["psi0"] + p["a"] * t, p["theta0"] + p["b"] * t**2, p["phi0"] + p["c"] * t]\n'
+        'omega_body = jac(a, "ZYX", "body") @ np.array([p["a"], 2 * p["b"] * t, p["c"]])',
+        't = p["t1"]\npsi, theta = p["psi0"] + p["a"] * t, p["theta0"] + p["b"] * t**2\n'
+        'phi = p["phi0"] + p["c"] * t\ne_x, e_y, e_z = np.eye(3)\n'
+        "J = np.column_stack([e_z, rk.rot_z(psi) @ e_y, rk.rot_z(psi) @ rk.rot_y(theta) @ e_x])\n"
+        "R = rk.rot_z(psi) @ rk.rot_y(theta) @ rk.rot_x(phi)\n"
+        'omega_body = R.T @ J @ np.array([p["a"], 2 * p["b"] * t, p["c"]])',
         "omega_body",
+    ),
+    "ex_lock_direction": (
+        'J = rk.euler_rates_matrix([p["psi"], p["theta"], p["phi"]])\n'
+        "n_missing = np.linalg.svd(J)[0][:, 2]",
+        'e_x, e_y, e_z = np.eye(3)\nn_missing = np.cross(e_z, rk.rot_z(p["psi"]) @ e_y)\n'
+        "n_missing = n_missing if n_missing[0] > 0 else -n_missing",
+        "n_missing",
     ),
     "ex_quat_rate": (
         'q_dot = rk.quat_derivative(p["q"], p["omega"])',
