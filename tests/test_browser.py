@@ -374,3 +374,112 @@ def test_released_notebook_answers_a_wrong_answer(assignment, lab, student):
     finally:
         shot = _screenshot(student, pick.release, "release")
         print(f"{pick.release}: {time.monotonic() - start:.1f} s {student.timings}; {shot}")
+
+
+# --- a frame the student turns with the mouse ------------------------------------------------
+
+FRAME_NOTEBOOK = Path("notebooks/rotations/02-successive-rotations.ipynb")
+FRAME_EXERCISE, FRAME_NAME = "ex3_3_turn_frame", "frame"
+
+
+def _frame_state(student, what: str) -> dict:
+    import json
+
+    from tests.browser.frame import STATE
+
+    return json.loads(student.kernel_output(STATE.format(name=FRAME_NAME), what))
+
+
+def _settled_frame(student, what: str, timeout: float = 10.0) -> dict:
+    deadline = time.monotonic() + timeout
+    last = _frame_state(student, what)
+    while True:
+        time.sleep(SETTLE)
+        now = _frame_state(student, what)
+        if now["R"] == last["R"]:
+            return now
+        assert time.monotonic() < deadline, f"the frame {what} was still turning"
+        last = now
+
+
+def _turn_by_hand(student, cell: int, target, what: str, rounds: int = 5) -> float:
+    """Drag the frame of cell ``cell`` with the mouse until it is within 0.5° of
+    ``target``, reading its orientation back from the kernel after each round (a hand looks
+    and corrects); returns the angle left (radians)."""
+    import math
+
+    from tests.browser import frame as plan
+    from tests.browser.page import LIVE_CANVAS
+
+    canvas = student.cell(cell).locator(LIVE_CANVAS).first
+    canvas.scroll_into_view_if_needed()
+    mouse = student.page.mouse
+    state = _settled_frame(student, f"before turning it to {what}")
+    for _round in range(rounds):
+        left = plan.angle_between(state["R"], target)
+        if left < math.radians(0.5):
+            return left
+        box = canvas.bounding_box()
+        assert box, f"the frame's canvas in cell {cell} has no box on the page"
+        for p0, p1 in plan.plan(state, target):
+            x0, y0 = plan.on_page(state, box, plan.pixel(state, p0))
+            x1, y1 = plan.on_page(state, box, plan.pixel(state, p1))
+            mouse.move(x0, y0)
+            mouse.down()
+            mouse.move(x1, y1, steps=8)
+            time.sleep(0.1)  # ipympl's last throttled move reaches the kernel
+            mouse.up()
+        state = _settled_frame(student, f"after dragging it towards {what}")
+    return plan.angle_between(state["R"], target)
+
+
+def test_the_student_turns_the_frame_by_hand(lab, student):
+    """In the released rotations/02: the student turns the frame of the body-axes exercise
+    with the mouse to their answer, and the self-check passes; then to the same turns about
+    fixed axes, and the self-check names that mistake."""
+    import math
+
+    import numpy as np
+
+    from rotkit.elementary import rotation_from_factors
+    from rotkit.grading import get
+
+    nb = course._read(course.ROOT / FRAME_NOTEBOOK)
+    ids = [c.get("id") for c in nb.cells]
+    answer, check = ids.index("turn-frame-answer"), ids.index("turn-frame-check")
+    assert f'check("{FRAME_EXERCISE}", {FRAME_NAME})' in nb.cells[check].source
+    exercise = get(FRAME_EXERCISE)
+    p = course._variant(exercise)
+    right = np.asarray(exercise.expected_for(p))
+    turns = [(p["first"], p["alpha"]), (p["second"], p["beta"]), (p["third"], p["gamma"])]
+    fixed = rotation_from_factors(turns, "fixed")
+    start = time.monotonic()
+    try:
+        student.open(FRAME_NOTEBOOK.as_posix())
+        _type_id(student, FRAME_NOTEBOOK)
+        student.run_all()  # the graded cells fail, blank; Run All goes on
+        assert student.cell(answer).locator(".jupyter-matplotlib-canvas-div canvas").count(), (
+            f"{FRAME_NOTEBOOK}: the frame of cell {answer} is no live canvas"
+        )
+        ax_view = _views(student, "before turning the frame")
+
+        for target, code, words, what in (
+            (right, "ok", "Correct", "the right orientation"),
+            (fixed, "wrong_order", "fixed axes", "the fixed-axes product"),
+        ):
+            left = _turn_by_hand(student, answer, target, what)
+            assert left < math.radians(1.0), (
+                f"the mouse did not turn the frame to {what}: {math.degrees(left):.2f}° left"
+            )
+            student.run_cell_and_next(check)
+            lines = student.feedback_lines(check)
+            assert len(lines) == 1, f"one self-check line expected in cell {check}: {lines}"
+            assert lines[0]["code"] == code and words in lines[0]["text"], (
+                f"turned to {what}, the self-check should say {code!r} ({words!r}): {lines[0]}"
+            )
+        assert _views(student, "after turning the frame") == ax_view, (
+            "turning the frame moved a camera: the mouse must turn the body, not the view"
+        )
+    finally:
+        shot = _screenshot(student, FRAME_NOTEBOOK, "frame")
+        print(f"{FRAME_NOTEBOOK} (frame): {time.monotonic() - start:.1f} s; {shot}")

@@ -34,7 +34,7 @@ from rotkit.grading.diagnose import (
     structure,
 )
 from rotkit.grading.feedback import Feedback, fail, ok
-from rotkit.grading.i18n import _, join_and, ngettext
+from rotkit.grading.i18n import N_, _, join_and, ngettext
 from rotkit.grading.reading import choice_plain, normalize_choice, plain, to_plain
 
 
@@ -415,3 +415,125 @@ def check_choice_data(data, expected, choices=None) -> Feedback:
     if missing:
         parts.append(ngettext("{n} is missing", "{n} are missing", missing).format(n=missing))
     return fail("wrong", _("Not quite: {what}.").format(what=join_and(parts)))
+
+
+# --- a frame the student turns -----------------------------------------------------------------
+
+#: How far (the geodesic angle, radians) a turned frame may be from the asked orientation.
+FRAME_WITHIN = math.radians(3.0)
+#: A wrong frame at most this many tolerances away is told how far it is ("close").
+FRAME_CLOSE = 4.0
+
+_FRAME_OTHER_AXES = {
+    "body": N_(
+        "This is the frame after the same turns about the fixed axes: about body axes each "
+        "turn is about the axis of the frame as the turns before left it (R = R₁R₂⋯Rₙ)."
+    ),
+    "fixed": N_(
+        "This is the frame after the same turns about the body's own axes: about fixed axes "
+        "each turn is about an axis of the fixed frame, wherever the body is (R = Rₙ⋯R₂R₁)."
+    ),
+}
+_FRAME_ONE_SIGN = N_(
+    "One turn is the wrong way round: {name}. By the right-hand rule a positive angle turns "
+    "counter-clockwise seen from the tip of its axis."
+)
+_FRAME_EVERY_SIGN = N_(
+    "Every turn is the wrong way round: by the right-hand rule a positive angle turns "
+    "counter-clockwise seen from the tip of its axis."
+)
+_FRAME_INVERSE = N_(
+    "This is the inverse orientation (the transpose of the right matrix): the frame seen from "
+    "the body instead of the body seen from the fixed frame."
+)
+
+
+def geodesic_angle(A, B) -> float:
+    """The angle (radians, in [0, π]) of the rotation that takes B to A, ‖log(BᵀA)‖ (the
+    geodesic distance on SO(3)); A, B (3, 3) rotations. Computed from both the sine and the
+    cosine of the angle, so that it keeps its digits near 0 and near π alike (arccos of the
+    trace alone would not, DESIGN erratum 6)."""
+    M = np.asarray(B, dtype=np.float64).T @ np.asarray(A, dtype=np.float64)
+    s = 0.5 * float(np.linalg.norm([M[2, 1] - M[1, 2], M[0, 2] - M[2, 0], M[1, 0] - M[0, 1]]))
+    c = 0.5 * (float(np.trace(M)) - 1.0)
+    return math.atan2(s, c)
+
+
+def frame_mistakes(factors, frame: str = "body") -> list[tuple[np.ndarray, str, str]]:
+    """The known wrong frames of "the frame after these turns" (``factors``: ``[(axis,
+    angle), …]`` in the order performed, about ``frame`` axes), ``(R, code, message)``
+    records for an exercise's key: the same turns about the other axes (``wrong_order``),
+    one turn the wrong way round, each in turn (``inverse``), every turn the wrong way
+    round, and the inverse orientation."""
+    from rotkit.grading.diagnose import _factor_name, compose_factors, normalize_factors
+
+    factors = normalize_factors(factors)
+    other = "fixed" if frame == "body" else "body"
+    found = [(compose_factors(factors, other), "wrong_order", _FRAME_OTHER_AXES[frame])]
+    if len(factors) >= 2:
+        for k in range(len(factors)):
+            one = list(factors)
+            one[k] = (factors[k][0], -factors[k][1])
+            # the turn's name is data here (made when the key is called), the sentence is not
+            found.append(
+                (
+                    compose_factors(one, frame),
+                    "inverse",
+                    _(_FRAME_ONE_SIGN).format(name=_factor_name(factors, k)),
+                )
+            )
+        negated = [(a, -t) for a, t in factors]
+        found.append((compose_factors(negated, frame), "inverse", _FRAME_EVERY_SIGN))
+    found.append((compose_factors(factors, frame).T, "inverse", _FRAME_INVERSE))
+    return found
+
+
+def frame_plain(answer, spec=None):
+    """A frame answer as plain data: a :class:`rotkit.plot.turn.TurnableFrame`'s matrix, read
+    from the instance's own dict (no property or method of the object is called), or any
+    other answer as :func:`~rotkit.grading.reading.to_plain` reads a matrix."""
+    cls = type(answer)
+    if (cls.__module__, cls.__qualname__) == ("rotkit.plot.turn", "TurnableFrame"):
+        try:
+            answer = object.__getattribute__(answer, "__dict__").get("_R")
+        except Exception:  # noqa: BLE001 - never raise on a student's object
+            answer = None
+    return to_plain(answer)
+
+
+def check_frame(answer, expected, *, within: float = FRAME_WITHIN):
+    """A frame turned to an orientation: the widget's ``R`` (or any 3×3 rotation matrix),
+    right when its geodesic angle to ``expected`` (3, 3) is at most ``within`` (radians, a
+    few degrees: a hand on a mouse is not exact). Codes: ok, not_numeric, wrong_shape,
+    not_finite, not_orthogonal, reflection, inverse, wrong. The exercise's known mistakes
+    (:func:`frame_mistakes`) are told by the kind's ``known``, within the same angle."""
+    return check_frame_data(frame_plain(answer), expected, within=within)
+
+
+def check_frame_data(data, expected, *, within=FRAME_WITHIN) -> Feedback:
+    try:
+        A = as_array(data, (3, 3), _("the frame's matrix"))
+    except Invalid as invalid:
+        return _invalid(invalid)
+    bad = structure(A)
+    if bad is not None:
+        return bad
+    E = plain(expected, (3, 3), "expected")
+    off = geodesic_angle(A, E)
+    if off <= within:
+        return ok(
+            _("Correct: the frame is {off}° from the asked orientation (within {within}°).").format(
+                off=f"{math.degrees(off):.1f}", within=f"{math.degrees(within):.0f}"
+            )
+        )
+    if geodesic_angle(A, E.T) <= within:
+        return fail("inverse", _(_FRAME_INVERSE))
+    if off <= FRAME_CLOSE * within:
+        return fail(
+            "wrong",
+            _(
+                "Close: the frame is {off}° from the asked orientation; it must be within "
+                "{within}°. Turn it a little more carefully."
+            ).format(off=f"{math.degrees(off):.0f}", within=f"{math.degrees(within):.0f}"),
+        )
+    return fail("wrong", _("This is not the orientation asked for."))

@@ -51,6 +51,7 @@ from rotkit.grading.feedback import Feedback, fail
 from rotkit.grading.functions import check_function_data, run_function
 from rotkit.grading.i18n import _
 from rotkit.grading.reading import choice_plain, normalize_choice, to_plain
+from rotkit.grading.scenario import SEPARATION
 from rotkit.grading.symbolic import check_symbolic_data
 
 
@@ -65,7 +66,8 @@ class Options:
     ``choices``: the names a choice answer is made of; ``shuffled``: the choice's labels are
     drawn per student, so a wrong one is never "another variant's"; ``angle``: a number
     that is an angle (degrees and half angles are named); ``rows``: the names of a vector
-    answer's rows, told when some are wrong.
+    answer's rows, told when some are wrong; ``within``: the geodesic angle (radians) a
+    frame answer may be off by.
     """
 
     frame: str = "fixed"
@@ -75,6 +77,7 @@ class Options:
     shuffled: bool = False
     angle: bool = False
     rows: tuple[str, ...] | None = None
+    within: float = checks.FRAME_WITHIN
 
     def __post_init__(self):
         if self.frame not in ("fixed", "body"):
@@ -175,6 +178,28 @@ def _known_names(data, expected, mistakes, options: Options) -> Feedback | None:
         if got == {normalize_choice(n) for n in names}:
             return fail(code, _(message))
     return None
+
+
+def _known_frames(data, expected, mistakes, options: Options) -> Feedback | None:
+    """The first known wrong frame the answer is within ``options.within`` of (the error
+    rotation's angle), or None."""
+    try:
+        answer = as_array(data, (3, 3))
+    except Invalid:
+        return None
+    for wrong, code, message in mistakes:
+        if checks.geodesic_angle(answer, floats(wrong)) <= options.within:
+            return fail(code, _(message))
+    return None
+
+
+def _frame_comparable(answer) -> np.ndarray:
+    """A frame as the array two frames are told apart by, entry-wise within
+    :data:`~rotkit.grading.scenario.SEPARATION`: its matrix scaled so that two
+    frames stay apart when their entries differ by more than three tolerances
+    (:data:`~rotkit.grading.checks.FRAME_WITHIN`); an entry differs by at most the
+    geodesic angle, so such frames are more than three tolerances apart."""
+    return floats(answer) * (SEPARATION / (3.0 * checks.FRAME_WITHIN))
 
 
 @dataclass(frozen=True)
@@ -306,6 +331,17 @@ TABLE: dict[str, Kind] = {
             lambda d, e, f, o: checks.check_choice_data(d, e, o.choices),
             frozenset({"choices", "shuffled"}),
             known=_known_names,
+        ),
+        Kind(
+            "frame",
+            "a frame turned with the mouse (rp.turnable_frame(), or its 3×3 matrix)",
+            checks.frame_plain,
+            _array,
+            lambda d, e, f, o: checks.check_frame_data(d, e, within=o.within),
+            frozenset({"within"}),
+            known=_known_frames,
+            comparable=_frame_comparable,
+            generic=lambda e: [(floats(e).T, "inverse")],
         ),
         Kind(
             "function",

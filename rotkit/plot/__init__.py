@@ -35,6 +35,9 @@ The map (every name is re-exported here, ``rp.<name>``):
     ``figure_slider`` (a slider above its figure), ``rotation_slider`` (with
     ``rotation_frame_figure``), ``slerp_slider`` (with ``slerp_frame_figure``),
     ``steps_slider`` (with ``steps_progress_figure``).
+``turn``
+    ``turnable_frame`` (a ``TurnableFrame``: a body frame the student turns with the mouse,
+    arcball, the answer of a kind ``frame`` exercise; its ``.R``, ``set``, ``reset``).
 ``rotations`` — assignment ``rotations`` (solutions/rotations/)
     ``rotation_2d_3d_figure``, ``active_passive_figure``, ``axis_angles_figure``,
     ``steps_figure``, ``axis_rotation_figure``, ``rodrigues_figure``,
@@ -55,7 +58,7 @@ quaternions scalar first).
 """
 
 from rotkit.elementary import AXIS_NAMES, axis_vector, successive_frames
-from rotkit.plot import kinematics, primitives, quaternions, rotations, widgets
+from rotkit.plot import kinematics, primitives, quaternions, rotations, turn, widgets
 from rotkit.plot.kinematics import (
     angular_velocity_figure,
     drift_figure,
@@ -106,6 +109,7 @@ from rotkit.plot.rotations import (
     rotation_2d_3d_figure,
     steps_figure,
 )
+from rotkit.plot.turn import TurnableFrame, turnable_frame
 from rotkit.plot.widgets import (
     figure_slider,
     rotation_frame_figure,
@@ -151,6 +155,7 @@ __all__ = [
     "AXIS_NAMES",
     "FIGURES",
     "TURN_COLOUR",
+    "TurnableFrame",
     "active_passive_figure",
     "angular_velocity_figure",
     "arc_2d",
@@ -203,6 +208,8 @@ __all__ = [
     "steps_progress_figure",
     "steps_slider",
     "successive_frames",
+    "turn",
+    "turnable_frame",
     "vector_part_figure",
     "widgets",
 ]

@@ -27,6 +27,7 @@ SCENARIOS = (
     "quat_to_matrix",
     "matrix_to_quat",
     "half_turn",
+    "quat_frame",
     "slerp",
     "ops_matrix",
     "ops_quaternion",

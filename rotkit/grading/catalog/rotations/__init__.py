@@ -27,6 +27,7 @@ SCENARIOS = (
     "body_turns",
     "order",
     "three_body",
+    "turn_frame",
     "about_axis",
     "tilted",
     "axis_angle",
