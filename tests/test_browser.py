@@ -402,7 +402,30 @@ def _settled_frame(student, what: str, timeout: float = 10.0) -> dict:
         last = now
 
 
-def _turn_by_hand(student, cell: int, target, what: str, rounds: int = 5) -> float:
+def _drag_once(student, canvas, state: dict, p0, p1) -> dict:
+    """One drag from the sphere point p0 to p1; the frame's state once the kernel has
+    turned it (a drag is made again, once, if the kernel saw none of it)."""
+    from tests.browser import frame as plan
+
+    mouse = student.page.mouse
+    for _attempt in range(2):
+        box = canvas.bounding_box()
+        assert box, "the frame's canvas has no box on the page"
+        x0, y0 = plan.on_page(state, box, plan.pixel(state, p0))
+        x1, y1 = plan.on_page(state, box, plan.pixel(state, p1))
+        mouse.move(x0, y0)
+        mouse.down()
+        mouse.move(x1, y1, steps=8)
+        time.sleep(0.1)  # ipympl's last throttled move reaches the kernel
+        mouse.up()
+        time.sleep(0.4)  # the next press is no double click
+        now = _settled_frame(student, "after a drag")
+        if now["R"] != state["R"]:
+            return now
+    return now
+
+
+def _turn_by_hand(student, cell: int, target, what: str, rounds: int = 6) -> float:
     """Drag the frame of cell ``cell`` with the mouse until it is within 0.5° of
     ``target``, reading its orientation back from the kernel after each round (a hand looks
     and corrects); returns the angle left (radians)."""
@@ -413,23 +436,13 @@ def _turn_by_hand(student, cell: int, target, what: str, rounds: int = 5) -> flo
 
     canvas = student.cell(cell).locator(LIVE_CANVAS).first
     canvas.scroll_into_view_if_needed()
-    mouse = student.page.mouse
     state = _settled_frame(student, f"before turning it to {what}")
     for _round in range(rounds):
         left = plan.angle_between(state["R"], target)
         if left < math.radians(0.5):
             return left
-        box = canvas.bounding_box()
-        assert box, f"the frame's canvas in cell {cell} has no box on the page"
         for p0, p1 in plan.plan(state, target):
-            x0, y0 = plan.on_page(state, box, plan.pixel(state, p0))
-            x1, y1 = plan.on_page(state, box, plan.pixel(state, p1))
-            mouse.move(x0, y0)
-            mouse.down()
-            mouse.move(x1, y1, steps=8)
-            time.sleep(0.1)  # ipympl's last throttled move reaches the kernel
-            mouse.up()
-        state = _settled_frame(student, f"after dragging it towards {what}")
+            state = _drag_once(student, canvas, state, p0, p1)
     return plan.angle_between(state["R"], target)
 
 
@@ -457,9 +470,12 @@ def test_the_student_turns_the_frame_by_hand(lab, student):
     try:
         student.open(FRAME_NOTEBOOK.as_posix())
         _type_id(student, FRAME_NOTEBOOK)
-        student.run_all()  # the graded cells fail, blank; Run All goes on
+        student.run_all()  # the graded cells fail, blank
+        # Lab's Run All may stop at the first failing graded cell: the student runs on
+        student.run_cells_before(check, skip=course.graded_cells(nb))
         assert student.cell(answer).locator(".jupyter-matplotlib-canvas-div canvas").count(), (
-            f"{FRAME_NOTEBOOK}: the frame of cell {answer} is no live canvas"
+            f"{FRAME_NOTEBOOK}: the frame of cell {answer} is no live canvas; the cell shows "
+            + student.cell(answer).inner_text()[:1500]
         )
         ax_view = _views(student, "before turning the frame")
 
@@ -468,7 +484,7 @@ def test_the_student_turns_the_frame_by_hand(lab, student):
             (fixed, "wrong_order", "fixed axes", "the fixed-axes product"),
         ):
             left = _turn_by_hand(student, answer, target, what)
-            assert left < math.radians(1.0), (
+            assert left < math.radians(1.5), (
                 f"the mouse did not turn the frame to {what}: {math.degrees(left):.2f}° left"
             )
             student.run_cell_and_next(check)

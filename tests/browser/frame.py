@@ -7,6 +7,7 @@ p0 × p1 by the angle between them (rotkit.plot.turn). To turn by D = T Rᵀ (ax
 ϑ), the drags are steps of at most :data:`STEP` about n, each from the point of the sphere
 perpendicular to n that faces the viewer most, half a step before it to half a step after:
 both ends stay on the front half of the sphere, where a pixel reads back as the same point.
+A small turn is a longer one and a turn back (:data:`SMALL`).
 """
 
 from __future__ import annotations
@@ -16,6 +17,9 @@ import math
 import numpy as np
 
 STEP = math.radians(40.0)
+#: A turn smaller than this is made as a longer turn and a turn back (two drags of some
+#: length: a drag of a pixel or two is all rounding).
+SMALL = math.radians(12.0)
 
 #: What the kernel prints about the frame ``name``: its matrix, the arcball's disc and the
 #: camera's axes, the figure's size in pixels.
@@ -61,10 +65,15 @@ def plan(state: dict, target) -> list[tuple[np.ndarray, np.ndarray]]:
     if np.linalg.norm(facing) < 1e-6:  # a turn about the line of sight: on the rim
         facing = np.asarray(state["right"]) - np.dot(state["right"], n) * n
     mid = facing / np.linalg.norm(facing)
+    if angle < SMALL:
+        return [_drag(n, mid, angle + 2 * SMALL), _drag(n, mid, -2 * SMALL)]
     steps = max(1, math.ceil(angle / STEP))
-    half = angle / steps / 2
-    p0, p1 = _rodrigues(n, -half) @ mid, _rodrigues(n, half) @ mid
-    return [(p0, p1)] * steps
+    return [_drag(n, mid, angle / steps)] * steps
+
+
+def _drag(n, mid, angle):
+    """The drag that turns by ``angle`` about ``n``, centred on the sphere point ``mid``."""
+    return _rodrigues(n, -angle / 2) @ mid, _rodrigues(n, angle / 2) @ mid
 
 
 def pixel(state: dict, p) -> np.ndarray:
