@@ -131,3 +131,32 @@ def test_every_draw_keeps_the_frames_apart_by_more_than_the_tolerance():
                 assert checks.geodesic_angle(A, np.eye(3)) > 4 * checks.FRAME_WITHIN
                 for B in frames[:i]:
                     assert checks.geodesic_angle(A, B) > 2 * checks.FRAME_WITHIN, (ex_id, p)
+
+
+SETUP = (
+    "import numpy as np\nimport rotkit as rk\nfrom rotkit import plot as rp\n"
+    "from rotkit.grading import check, params"
+)
+
+
+@pytest.mark.parametrize(
+    ("exercise_id", "name", "shortcut"),
+    [
+        ("ex3_3_turn_frame", "frame", 'rk.rotation_from_factors([("z", 1.0)], "body")'),
+        ("ex_quat_turn_frame", "frame_q", 'rk.quat_to_matrix(params("ex_quat_turn_frame")["q"])'),
+    ],
+)
+def test_the_kept_frame_is_read_as_the_students_own_and_a_converter_is_not(
+    exercise_id, name, shortcut
+):
+    """The call the frame shows (its matrix to four decimals), copied into the answer cell
+    for the graded re-run, is allowed (no typed-in digits, no forbidden tool) and right; a
+    converter that makes the frame is refused."""
+    ex = catalog.get(exercise_id)
+    p = ex.params_for("123456")
+    kept = rp.turnable_frame(ex.expected_for(p)).keep()
+    call = f'check("{exercise_id}", {name})'
+    assert ex.forbidden([SETUP, f"{name} = {kept}", call], 2) is None
+    assert ex.check(eval(kept, {"rp": rp}), p).passed
+    refused = ex.forbidden([SETUP, f"{name} = rp.turnable_frame({shortcut})", call], 2)
+    assert refused is not None and refused.code == "forbidden"
