@@ -107,3 +107,31 @@ def test_set_reset_and_the_line_that_keeps_it(frame):
         rp.turnable_frame(2 * np.eye(3))
     rounded = rp.turnable_frame(np.round(R, 4))  # four decimals, back onto SO(3)
     assert np.allclose(rounded.R.T @ rounded.R, np.eye(3), atol=1e-12)
+
+
+def test_in_a_kernel_the_frame_is_a_live_canvas_with_its_matrix_and_reset(tmp_path, monkeypatch):
+    """As in JupyterLab (the widget backend): the frame shows a box of its live canvas, the
+    matrix with the call that keeps it, and *Reset*; mplot3d's own turning of the view is
+    off, and the button brings the body back to the identity."""
+    from tests.test_plot_live import SETUP, WIDGET, _mimes, _printed, _run
+
+    monkeypatch.delenv("MPLBACKEND", raising=False)
+    cells = _run(
+        tmp_path,
+        SETUP,
+        "import numpy as np\nimport rotkit as rk\nframe = rp.turnable_frame(rk.rot_z(0.5))\nframe",
+        "import json\nbox = frame.widget()\n"
+        "canvas, (button, html) = box.children[0], box.children[1].children\n"
+        "ax = frame.axes\nshown = html.value\nbutton.click()\n"
+        "print(json.dumps({'live': rp.is_live(frame.figure), 'canvas': canvas is frame.figure"
+        ".canvas, 'rotate': list(ax._rotate_btn), 'shown': shown, 'after': frame.R.tolist(),"
+        " 'keep': frame.keep()}))",
+    )
+    _, shown, state = cells
+    assert any(WIDGET in m for m in _mimes(shown)), "the frame is a live canvas"
+    state = _printed(state)
+    assert state["live"] and state["canvas"]
+    assert state["rotate"] == [], "mplot3d would turn the camera with the mouse"
+    assert "keep it: rp.turnable_frame([[0.8776, -0.4794, 0.0000]" in state["shown"]
+    assert state["after"] == np.eye(3).tolist(), "Reset did not bring the body back"
+    assert state["keep"].startswith("rp.turnable_frame([[1.0000, 0.0000, 0.0000]")
