@@ -54,6 +54,7 @@ from rotkit.grading.feedback import Feedback, fail
 from rotkit.grading.function_answers import check_function_data, run_function
 from rotkit.grading.i18n import _
 from rotkit.grading.plain_arrays import Invalid, as_array, as_parts, raise_if_invalid, shape_of
+from rotkit.grading.scenario import SEPARATION
 from rotkit.grading.student_objects import choice_plain, normalize_choice, plain, to_plain
 from rotkit.grading.symbolic import check_symbolic_data
 
@@ -69,7 +70,8 @@ class Options:
     ``choices``: the names a choice answer is made of; ``shuffled``: the choice's labels are
     drawn per student, so a wrong one is never "another variant's"; ``angle``: a number
     that is an angle (degrees and half angles are named); ``rows``: the names of a vector
-    answer's rows, told when some are wrong.
+    answer's rows, told when some are wrong; ``within``: the geodesic angle (radians) a
+    frame answer may be off by.
     """
 
     frame: str = "fixed"
@@ -79,6 +81,7 @@ class Options:
     shuffled: bool = False
     angle: bool = False
     rows: tuple[str, ...] | None = None
+    within: float = checks.FRAME_WITHIN
 
     def __post_init__(self):
         if self.frame not in ("fixed", "body"):
@@ -278,6 +281,28 @@ _CHOICE_FORMS = Forms(
 )
 
 
+def _known_frames(data, expected, mistakes, options: Options) -> Feedback | None:
+    """The first known wrong frame the answer is within ``options.within`` of (the error
+    rotation's angle), or None."""
+    try:
+        answer = as_array(data, (3, 3))
+    except Invalid:
+        return None
+    for wrong, code, message in mistakes:
+        if checks.geodesic_angle(answer, floats(wrong)) <= options.within:
+            return fail(code, _(message))
+    return None
+
+
+def _frame_comparable(answer) -> np.ndarray:
+    """A frame as the array two frames are told apart by, entry-wise within
+    :data:`~rotkit.grading.scenario.SEPARATION`: its matrix scaled so that two
+    frames stay apart when their entries differ by more than three tolerances
+    (:data:`~rotkit.grading.checks.FRAME_WITHIN`); an entry differs by at most the
+    geodesic angle, so such frames are more than three tolerances apart."""
+    return floats(answer) * (SEPARATION / (3.0 * checks.FRAME_WITHIN))
+
+
 @dataclass(frozen=True)
 class Kind:
     name: str
@@ -416,6 +441,17 @@ TABLE: dict[str, Kind] = {
             frozenset({"choices", "shuffled"}),
             known=_known_names,
             forms=_CHOICE_FORMS,
+        ),
+        Kind(
+            "frame",
+            "a frame turned with the mouse (rp.turnable_frame(), or its 3×3 matrix)",
+            checks.frame_plain,
+            _array,
+            lambda d, e, f, o: checks.check_frame_data(d, e, within=o.within),
+            frozenset({"within"}),
+            known=_known_frames,
+            comparable=_frame_comparable,
+            generic=lambda e: [(floats(e).T, "inverse")],
         ),
         Kind(
             "function",
