@@ -81,6 +81,8 @@ i18n: $(STAMP)
 # make grades-csv [LMS=moodle|canvas ROSTER=... [ASSIGNMENT=...]] |
 # make feedback-zip ROSTER=worksheet.csv [ASSIGNMENT=...] | make report [ASSIGNMENT=...].  See rotkit/classroom/README.md.
 GRADE_ARGS ?=
+# SCHEDULER=tcp://host:8786: grade on the workers of that Dask scheduler (classroom README)
+SCHEDULER ?=
 CLASSROOM := $(BIN)/python -m rotkit.classroom
 
 .PHONY: release collect grade grades-csv feedback-zip report
@@ -95,7 +97,7 @@ collect: $(STAMP)
 		$(if $(LMS),--lms $(LMS)) $(LMS_ARGS)
 
 grade: $(STAMP)
-	$(CLASSROOM) grade $(GRADE_ARGS)
+	$(CLASSROOM) grade $(GRADE_ARGS) $(if $(SCHEDULER),--scheduler "$(SCHEDULER)")
 
 grades-csv: $(STAMP)
 	$(CLASSROOM) export $(if $(LMS),--lms $(LMS) $(LMS_ARGS) $(ASSIGNMENT))

@@ -33,6 +33,9 @@ def main(argv=None) -> int:
     g.add_argument("--no-isolation", action="store_true", help="run kernels as yourself")
     g.add_argument("--to", default=None, help="grades CSV (default: <root>/grades.csv)")
     g.add_argument("--quiet", action="store_true", help="no progress lines")
+    g.add_argument(
+        "--scheduler", default=None, help="a Dask scheduler (tcp://host:8786): its workers grade"
+    )
 
     c = sub.add_parser("collect", help="unpack an LMS zip into submitted/<student>/<assignment>/")
     c.add_argument("zip")
@@ -83,6 +86,7 @@ def main(argv=None) -> int:
             students=args.student,
             export_to=args.to,
             progress=not args.quiet,
+            scheduler=args.scheduler,
         )
         result = pipeline.grade(opts)
         print(pipeline.format_summary(result["summary"]))

@@ -56,6 +56,7 @@ class Options:
     overrides: dict = field(default_factory=dict)  # extra nbgrader/traitlets config
     progress: bool = True
     export_to: str | None = None  # default <root>/grades.csv
+    scheduler: str | None = None  # a Dask scheduler's address: its workers grade (dask_pool)
 
     def config(self) -> Config:
         return course.load_config(self.root, self.db_url, Config(self.overrides))
@@ -82,6 +83,16 @@ class _Pool:
         self.args = (dict(opts.__dict__), boxes)
         self.n = n
         self.pool = self._new()
+        self.status, self.isolated = sandbox.status()[1], boxes[0].isolated
+
+    @classmethod
+    def local(cls, opts: Options, locked, n: int) -> _Pool:
+        """``n`` worker processes on this machine, each on a sandbox slot of its own."""
+        boxes = sandbox.sandboxes(n, isolate=opts.isolate)
+        leaks = sandbox.probe(boxes[0], locked)
+        if leaks:
+            print("WARNING: the student user can read: " + ", ".join(leaks), file=sys.stderr)
+        return cls(opts, boxes, n)
 
     def _new(self):
         slots = self.ctx.Queue()
@@ -225,18 +236,19 @@ def _grade(opts: Options, writer: GradebookWriter) -> dict:
     skipped = len(subs) - len(todo)
     n = opts.workers or default_workers()
     n = max(1, min(n, len(todo) or 1))
-    boxes = sandbox.sandboxes(n, isolate=opts.isolate)
-    leaks = sandbox.probe(boxes[0], locked)
-    if leaks:
-        print("WARNING: the student user can read: " + ", ".join(leaks), file=sys.stderr)
+    if opts.scheduler:  # the workers of a Dask scheduler, on other machines
+        from .dask_pool import DaskPool
+
+        pool = DaskPool(opts, writer.cfg, assignments)
+    else:
+        pool = _Pool.local(opts, locked, n)
     progress = Progress(len(todo), opts.progress)
     if opts.progress:
         print(
             f"grading {len(todo)} submissions ({skipped} unchanged, skipped) of "
-            f"{', '.join(assignments)} with {n} workers; {sandbox.status()[1]}",
+            f"{', '.join(assignments)} with {pool.n} workers; {pool.status}",
             file=sys.stderr,
         )
-    pool = _Pool(opts, boxes, n)
     run = _Run(writer, pool, todo, progress)
     try:
         run.run()
@@ -258,6 +270,6 @@ def _grade(opts: Options, writer: GradebookWriter) -> dict:
         "summary": rows,
         "grades_csv": to,
         "seconds": time.monotonic() - progress.start,
-        "workers": n,
-        "isolated": boxes[0].isolated,
+        "workers": pool.n,
+        "isolated": pool.isolated,
     }

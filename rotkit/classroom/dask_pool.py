@@ -1,0 +1,404 @@
+"""Grading on Dask distributed: :mod:`rotkit.classroom.pipeline`'s worker pool on other machines.
+
+``make grade SCHEDULER=tcp://host:8786`` (``--scheduler``) replaces the local worker
+processes by the workers of a Dask scheduler, each started with ``dask worker`` as root (with
+bubblewrap) on a machine that has the same rotkit. The run is otherwise the same
+(:class:`~rotkit.classroom.pipeline._Run`): this process prepares each submission, sends its
+job, saves what comes back; it stays the one gradebook writer.
+
+What a job carries (:class:`RemoteJob`): the prepared submission (its sanitized notebooks, the
+manifest of the trusted source), the bytes of its support files, the assignment, and what the
+worker must match: the course's rotkit version and :func:`catalog_fingerprint`. A worker whose
+rotkit differs refuses the job (:class:`RefusedJob`); the run then stops with
+:class:`WorkerMismatch` before anything more is written. Once per run the workers receive the
+course's config without the gradebook's URL and the ids of the classmates
+(:class:`GradingPlugin`); no worker ever sees the gradebook, the solutions or the course folder.
+
+A feedback job is rendered on a worker and written here (:meth:`DaskPool._write_feedback`), so
+a job that Dask runs twice (its worker died after it had started) still writes once, and the
+worker needs no shared file system. A worker killed mid-job has its jobs run again on another
+by Dask's scheduler; a job that killed ``distributed.scheduler.allowed-failures`` workers is
+graded as ``grader_crashed``, as the local pool does for a job that crashed it twice.
+"""
+
+from __future__ import annotations
+
+import concurrent.futures
+import copy
+import functools
+import hashlib
+import os
+import queue
+import shutil
+import tempfile
+import threading
+import uuid
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from distributed.diagnostics.plugin import WorkerPlugin
+
+from . import jobs, sandbox
+from .preprocessors.recomputeverdicts import classmates
+
+__all__ = [
+    "DaskPool",
+    "GradingPlugin",
+    "RefusedJob",
+    "RemoteJob",
+    "WorkerMismatch",
+    "catalog_fingerprint",
+    "identity",
+]
+
+#: the prefix of the name under which a run's :class:`GradingPlugin` is registered
+PLUGIN_PREFIX = "rotkit-grading-"
+#: files of the rotkit package that are not part of its fingerprint
+_NOT_SOURCE = ("__pycache__", ".pyc", ".pyo")
+
+
+class RefusedJob(RuntimeError):
+    """Raised on a worker that cannot grade the job: another rotkit, or no sandbox."""
+
+
+class WorkerMismatch(SystemExit):
+    """The run stops: a worker refused its job (:class:`RefusedJob`). A SystemExit, as
+    :class:`~rotkit.classroom.sandbox.SandboxUnavailable`: the grading run cannot go on,
+    so no submission is graded as failed because of it."""
+
+
+def catalog_fingerprint() -> str:
+    """A hash of the rotkit package's files (the catalog of exercises and their keys, the
+    judge, the grader and its messages): two machines that grade alike have the same one.
+    Hex SHA-256 over each file's path (relative to the package) and bytes, in path order."""
+    import rotkit
+
+    return _fingerprint(os.path.dirname(rotkit.__file__))
+
+
+@functools.cache
+def _fingerprint(package: str) -> str:
+    h = hashlib.sha256()
+    base = Path(package)
+    for p in sorted(base.rglob("*")):
+        if p.is_file() and not any(x in p.parts or p.name.endswith(x) for x in _NOT_SOURCE):
+            h.update(str(p.relative_to(base)).encode() + b"\0")
+            h.update(p.read_bytes() + b"\0")
+    return h.hexdigest()
+
+
+def identity() -> dict:
+    """What a worker must share with the course: rotkit's version and its fingerprint."""
+    import rotkit
+
+    return {"rotkit": rotkit.__version__, "fingerprint": catalog_fingerprint()}
+
+
+def _worker_identity() -> dict:
+    return identity()  # on the worker, its own
+
+
+def _mismatch(where: str, theirs: dict, ours: dict) -> str:
+    return (
+        f"the Dask worker {where} runs rotkit {theirs.get('rotkit')} (fingerprint "
+        f"{str(theirs.get('fingerprint'))[:12]}), the course rotkit {ours['rotkit']} "
+        f"(fingerprint {ours['fingerprint'][:12]}): it refuses to grade. Install the course's "
+        "rotkit on that machine (the same commit) and restart its dask worker, or stop it."
+    )
+
+
+# ------------------------------------------------------------------ what is sent
+
+
+@dataclass
+class RemoteJob:
+    """One job sent to a Dask worker: the job, the name of its run's :class:`GradingPlugin`,
+    the :func:`identity` the worker must have, and for an execute job the (name in the
+    kernel, bytes) of its support files (the job's own paths are this machine's)."""
+
+    plugin: str
+    job: jobs.ExecuteJob | jobs.FeedbackJob
+    expect: dict
+    support: list[tuple[str, bytes]] = field(default_factory=list)
+
+
+def _remote(plugin: str, job) -> RemoteJob:
+    if isinstance(job, jobs.ExecuteJob):
+        support = [(name, Path(path).read_bytes()) for path, name in job.support]
+        sent = copy.copy(job)
+        sent.support = []
+        return RemoteJob(plugin, sent, identity(), support=support)
+    return RemoteJob(plugin, job, identity())
+
+
+# ------------------------------------------------------------------ on a worker
+
+
+class GradingPlugin(WorkerPlugin):
+    """One run's state on each Dask worker: the course's
+    config, pointed at a skeleton course folder that holds only ``submitted/<id>/<assignment>/``
+    for each classmate (what :func:`~rotkit.classroom.preprocessors.recomputeverdicts.
+    classmates` reads, so verdicts know the other variants), and one
+    :class:`~rotkit.classroom.jobs.Worker` per sandbox slot, made on first use."""
+
+    def __init__(self, name: str, cfg, isolate: bool, classmates_of: dict[str, list[str]]):
+        self.name = name
+        self.cfg = cfg
+        self.isolate = isolate
+        self.classmates_of = classmates_of
+        self.folder = None
+        self.workers = {}  # slot -> jobs.Worker
+        self.lock = None  # made on the worker (a lock is not sent)
+
+    def setup(self, worker=None):
+        self.lock = threading.Lock()
+        self.folder = tempfile.mkdtemp(prefix="rotkit-dask-course-")
+        for a, ids in self.classmates_of.items():
+            for s in ids:
+                Path(self.folder, "submitted", s, a).mkdir(parents=True, exist_ok=True)
+        self.cfg = copy.deepcopy(self.cfg)
+        self.cfg.CourseDirectory.root = self.folder
+        self.cfg.CourseDirectory.submitted_directory = "submitted"
+        # the checks are imported once per worker, before any kernel output is judged
+        try:
+            from .preprocessors import RecomputeVerdicts, load_function
+
+            load_function(RecomputeVerdicts(config=self.cfg).verdict_function)
+        except Exception:  # noqa: BLE001 - reported per cell later
+            pass
+
+    def teardown(self, worker=None):
+        if self.folder:
+            shutil.rmtree(self.folder, ignore_errors=True)
+
+    def worker(self, k: int) -> jobs.Worker:
+        with self.lock:
+            if k not in self.workers:
+                self.workers[k] = jobs.Worker(self.cfg, _slots(self.isolate).boxes[k])
+            return self.workers[k]
+
+
+class _Slots:
+    """The sandbox slots of this worker process, one per Dask thread, shared by every run
+    (so a long-lived worker holds the same sandbox users from run to run)."""
+
+    def __init__(self, n: int, isolate: bool):
+        self.boxes = sandbox.sandboxes(n, isolate=isolate)
+        if isolate and not self.boxes[0].isolated:
+            raise RefusedJob(
+                "this Dask worker cannot run student kernels in the sandbox "
+                f"({sandbox.status()[1]}): start dask worker as root, with bubblewrap"
+            )
+        for box in self.boxes:
+            if box.isolated:  # what a worker process killed on this slot left running
+                sandbox.kill_user_processes(box.uid)
+        leaks = sandbox.probe(self.boxes[0], [])
+        if leaks:
+            raise RefusedJob("the sandbox of this Dask worker leaks: " + ", ".join(leaks))
+        self.free = queue.Queue()
+        for k in range(n):
+            self.free.put(k)
+
+
+_SLOTS: dict[bool, _Slots] = {}
+_SLOTS_LOCK = threading.Lock()
+
+
+def _slots(isolate: bool) -> _Slots:
+    with _SLOTS_LOCK:
+        if isolate not in _SLOTS:
+            from distributed import get_worker
+
+            _SLOTS[isolate] = _Slots(max(1, get_worker().state.nthreads), isolate)
+        return _SLOTS[isolate]
+
+
+def run_remote(remote: RemoteJob):
+    """The task a Dask worker runs: check the worker's rotkit, then the job, on a free
+    sandbox slot. Returns the execute job's results, or the feedback's HTML pages by
+    notebook name; with (worker address, whether its kernels ran isolated)."""
+    from distributed import get_worker
+
+    w = get_worker()
+    ours = identity()
+    if ours != remote.expect:
+        raise RefusedJob(_mismatch(w.address, ours, remote.expect))
+    plugin = w.plugins.get(remote.plugin)
+    if plugin is None:
+        raise RefusedJob(f"the Dask worker {w.address} has no {remote.plugin} (not registered)")
+    try:
+        slots = _slots(plugin.isolate)
+    except SystemExit as exc:  # SandboxUnavailable: a worker thread must not exit
+        raise RefusedJob(f"the Dask worker {w.address}: {exc}") from None
+    except RefusedJob as exc:
+        raise RefusedJob(f"the Dask worker {w.address}: {exc}") from None
+    k = slots.free.get()
+    try:
+        worker = plugin.worker(k)
+        meta = (w.address, worker.box.isolated)
+        if isinstance(remote.job, jobs.ExecuteJob):
+            return _execute(worker, remote), meta
+        return render_feedback(worker, remote.job), meta
+    finally:
+        slots.free.put(k)
+
+
+def _execute(worker: jobs.Worker, remote: RemoteJob):
+    job = copy.copy(remote.job)
+    folder = tempfile.mkdtemp(prefix="rotkit-dask-support-")
+    try:
+        job.support = []
+        for name, data in remote.support:
+            path = Path(folder, f"{len(job.support)}")
+            path.write_bytes(data)
+            job.support.append((str(path), name))
+        return worker.execute(job)
+    finally:
+        shutil.rmtree(folder, ignore_errors=True)
+
+
+def render_feedback(worker: jobs.Worker, job: jobs.FeedbackJob) -> dict[str, str]:
+    """The feedback HTML of each notebook of ``job``, as
+    :meth:`~rotkit.classroom.jobs.Worker.feedback` renders it, not written anywhere."""
+    import nbformat
+
+    exporter, with_notes = worker._feedback_exporter()
+    pages = {}
+    for item in job.notebooks:
+        for pp in with_notes:
+            pp.notes = list(item.notes)
+        resources = {"nbgrader": dict(item.nbgrader), "unique_key": item.name}
+        body, _ = exporter.from_notebook_node(nbformat.from_dict(item.nb), resources=resources)
+        pages[item.name] = body
+    return pages
+
+
+# ------------------------------------------------------------------ in the grader
+
+
+class DaskPool:
+    """The pool of :class:`~rotkit.classroom.pipeline._Run` on a Dask scheduler: ``submit``
+    gives a :class:`concurrent.futures.Future`, resolved once the worker's answer is here
+    (a feedback's pages written); ``n`` is the workers' thread count, read at each fill."""
+
+    def __init__(self, opts, cfg, assignments, wait_for: float = 60.0):
+        from distributed import Client
+
+        self.cfg = cfg
+        self._n = 1
+        self.name = PLUGIN_PREFIX + uuid.uuid4().hex[:12]
+        self.futures = {}  # key -> Dask future, held until done (a released one is dropped)
+        self.lock = threading.Lock()
+        self.ran_on = set()  # (worker address, isolated)
+        self.client = Client(opts.scheduler, set_as_default=False)
+        try:
+            self._start(opts, cfg, assignments, wait_for)
+        except BaseException:
+            self.client.close()
+            raise
+        self.status = f"Dask workers of {opts.scheduler} (their sandbox: root, bubblewrap)"
+
+    def _start(self, opts, cfg, assignments, wait_for):
+        try:
+            self.client.wait_for_workers(1, timeout=wait_for)
+        except Exception as exc:  # noqa: BLE001 - TimeoutError, by version
+            raise SystemExit(
+                f"no Dask worker joined the scheduler {opts.scheduler} in {wait_for:.0f} s: "
+                "start dask worker on the grading machines (rotkit/classroom/README.md)"
+            ) from exc
+        self._check_workers()
+        sent = copy.deepcopy(cfg)
+        sent.CourseDirectory.pop("db_url", None)  # never sent: the gradebook's URL
+        plugin = GradingPlugin(
+            self.name, sent, opts.isolate, {a: classmates(cfg, a) for a in assignments}
+        )
+        self.client.register_plugin(plugin, name=self.name)
+
+    @property
+    def n(self) -> int:
+        if self.client.status == "running":
+            self._n = max(1, sum(self.client.nthreads().values()))
+        return self._n
+
+    @property
+    def isolated(self) -> bool:
+        return all(isolated for _, isolated in self.ran_on)
+
+    def _check_workers(self):
+        ours = identity()
+        try:
+            theirs = self.client.run(_worker_identity)
+        except Exception as exc:  # noqa: BLE001 - a worker without this module, ...
+            raise WorkerMismatch(
+                f"the Dask workers could not tell their rotkit ({exc}): install the course's "
+                "rotkit on each grading machine"
+            ) from exc
+        bad = [_mismatch(addr, i, ours) for addr, i in sorted(theirs.items()) if i != ours]
+        if bad:
+            raise WorkerMismatch("\n".join(bad))
+
+    def submit(self, job) -> concurrent.futures.Future:
+        done = concurrent.futures.Future()
+        kind = "execute" if isinstance(job, jobs.ExecuteJob) else "feedback"
+        key = f"rotkit-{kind}-{job.assignment}-{job.student}-{uuid.uuid4().hex[:8]}"
+        fut = self.client.submit(run_remote, _remote(self.name, job), key=key, pure=False)
+        with self.lock:
+            self.futures[key] = fut
+        fut.add_done_callback(lambda f: self._finish(f, job, done))
+        return done
+
+    def _finish(self, fut, job, done: concurrent.futures.Future):
+        """In the client's callback thread: the worker's answer into ``done``."""
+        from distributed import KilledWorker
+
+        try:
+            out, meta = fut.result()
+            with self.lock:
+                self.ran_on.add(meta)
+            if isinstance(job, jobs.FeedbackJob):
+                out = self._write_feedback(job, out)
+            done.set_result(out)
+        except RefusedJob as exc:
+            done.set_exception(WorkerMismatch(str(exc)))
+        except KilledWorker:
+            if isinstance(job, jobs.ExecuteJob):
+                done.set_result(jobs.fallback(job, self.cfg, "grader_crashed"))
+            else:
+                done.set_exception(RuntimeError("the feedback killed its Dask workers"))
+        except BaseException as exc:  # noqa: BLE001 - the run's to report
+            done.set_exception(exc)
+        finally:
+            with self.lock:
+                self.futures.pop(fut.key, None)
+
+    @staticmethod
+    def _write_feedback(job: jobs.FeedbackJob, pages: dict[str, str]) -> str:
+        """The pages into ``job.dest``, as :meth:`~rotkit.classroom.jobs.Worker.feedback`
+        writes them (beside it, then swapped in)."""
+        dest = Path(job.dest)
+        dest.parent.mkdir(parents=True, exist_ok=True)
+        for stale in dest.parent.glob(f".{dest.name}.*"):
+            shutil.rmtree(stale, ignore_errors=True)
+        tmp = dest.with_name(f".{dest.name}.partial-{os.getpid()}")
+        tmp.mkdir()
+        for name, body in pages.items():
+            (tmp / f"{name}.html").write_text(body, encoding="utf-8")
+        if os.path.exists(job.timestamp):
+            shutil.copy(job.timestamp, tmp / "timestamp.txt")
+        jobs._swap_in(tmp, dest)
+        return str(dest)
+
+    def renew(self):
+        """Nothing to replace: Dask's scheduler reruns the jobs of a worker that died."""
+
+    def shutdown(self):
+        with self.lock:
+            pending = list(self.futures.values())
+            self.futures.clear()
+        try:
+            if pending:
+                self.client.cancel(pending)
+            self.client.unregister_worker_plugin(self.name)
+        except Exception:  # noqa: BLE001 - the scheduler may be gone already
+            pass
+        self.client.close()
