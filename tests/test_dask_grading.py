@@ -14,6 +14,7 @@ import json
 import os
 import shutil
 import signal
+import subprocess
 import sys
 import threading
 import time
@@ -24,6 +25,7 @@ import pytest
 sys.path.insert(0, str(Path(__file__).parent / "fixtures" / "classroom"))
 import classroom_helpers as h  # noqa: E402
 
+from rotkit.classroom import __main__ as cli  # noqa: E402
 from rotkit.classroom import dask_pool, jobs, pipeline  # noqa: E402
 from rotkit.classroom.gradebook import GradebookWriter  # noqa: E402
 from rotkit.classroom.records import recorded_verdicts  # noqa: E402
@@ -142,6 +144,14 @@ def test_worker_killed_mid_run(course_src, local, cluster, tmp_path, monkeypatch
     students = course_src[1]
     root = _copy(course_src, tmp_path, "course")
     count = _Count(monkeypatch)
+    pools = []
+    start = dask_pool.DaskPool.__init__
+
+    def kept(pool, *args, **kwargs):
+        pools.append(pool)
+        start(pool, *args, **kwargs)
+
+    monkeypatch.setattr(dask_pool.DaskPool, "__init__", kept)
     killed = {}
 
     def kill_one():
@@ -175,7 +185,8 @@ def test_worker_killed_mid_run(course_src, local, cluster, tmp_path, monkeypatch
     for s in students:
         assert got[s]["score"] == want[s]["score"], s
         assert got[s]["verdicts"] == want[s]["verdicts"], s
-    # the killed job ran again, on a worker alive now
+    # the killed job ran again, on a worker alive now, and was answered once
+    assert pools[0].answered_by[killed["key"]] != killed["worker"]
     student = killed["key"].split("-")[3]
     assert got[student]["state"] == want[student]["state"]
     client.wait_for_workers(2, timeout=60)
@@ -194,10 +205,20 @@ def test_a_worker_with_another_rotkit_refuses(course_src, cluster, tmp_path, mon
     monkeypatch.setattr(dask_pool, "identity", lambda: other)
     count = _Count(monkeypatch)
     with pytest.raises(dask_pool.WorkerMismatch, match="runs rotkit 0.1.0 .*course rotkit 0.0.0"):
-        pipeline.grade(pipeline.Options(root=str(root), scheduler=address, progress=False))
+        cli.main(["--root", str(root), "grade", "--scheduler", address, "--quiet"])
     assert not count.saves
     assert not (root / "autograded").exists()
     assert not (root / "feedback").exists()
+
+
+def test_make_grade_passes_the_scheduler():
+    root = Path(__file__).resolve().parent.parent
+    out = subprocess.run(
+        ["make", "-n", "grade", "SCHEDULER=tcp://host:8786"],
+        cwd=root, capture_output=True, text=True, check=True,
+    ).stdout  # fmt: skip
+    grade = [line for line in out.splitlines() if "rotkit.classroom grade" in line]
+    assert grade and grade[-1].endswith('--scheduler "tcp://host:8786"')
 
 
 def test_the_fingerprint_follows_the_sources(tmp_path):

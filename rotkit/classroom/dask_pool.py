@@ -46,6 +46,7 @@ __all__ = [
     "GradingPlugin",
     "RefusedJob",
     "RemoteJob",
+    "SchedulerLost",
     "WorkerMismatch",
     "catalog_fingerprint",
     "identity",
@@ -59,6 +60,11 @@ _NOT_SOURCE = ("__pycache__", ".pyc", ".pyo")
 
 class RefusedJob(RuntimeError):
     """Raised on a worker that cannot grade the job: another rotkit, or no sandbox."""
+
+
+class SchedulerLost(SystemExit):
+    """The run stops: its Dask jobs were cancelled (the scheduler is gone). What was saved
+    stays saved; ``make grade`` again grades the rest."""
 
 
 class WorkerMismatch(SystemExit):
@@ -290,6 +296,7 @@ class DaskPool:
         self.futures = {}  # key -> Dask future, held until done (a released one is dropped)
         self.lock = threading.Lock()
         self.ran_on = set()  # (worker address, isolated)
+        self.answered_by = {}  # job key -> the address of the worker whose answer it is
         self.client = Client(opts.scheduler, set_as_default=False)
         try:
             self._start(opts, cfg, assignments, wait_for)
@@ -350,16 +357,25 @@ class DaskPool:
     def _finish(self, fut, job, done: concurrent.futures.Future):
         """In the client's callback thread: the worker's answer into ``done``."""
         from distributed import KilledWorker
+        from distributed.utils import CancelledError
 
         try:
             out, meta = fut.result()
             with self.lock:
                 self.ran_on.add(meta)
+                self.answered_by[fut.key] = meta[0]
             if isinstance(job, jobs.FeedbackJob):
                 out = self._write_feedback(job, out)
             done.set_result(out)
         except RefusedJob as exc:
             done.set_exception(WorkerMismatch(str(exc)))
+        except CancelledError as exc:
+            done.set_exception(
+                SchedulerLost(
+                    f"the Dask job {fut.key} was cancelled ({exc or 'the scheduler is gone'}): "
+                    "the run stopped; what was saved stays saved, make grade grades the rest"
+                )
+            )
         except KilledWorker:
             if isinstance(job, jobs.ExecuteJob):
                 done.set_result(jobs.fallback(job, self.cfg, "grader_crashed"))
