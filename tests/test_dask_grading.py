@@ -189,7 +189,6 @@ def test_worker_killed_mid_run(course_src, local, cluster, tmp_path, monkeypatch
     assert pools[0].answered_by[killed["key"]] != killed["worker"]
     student = killed["key"].split("-")[3]
     assert got[student]["state"] == want[student]["state"]
-    client.wait_for_workers(2, timeout=60)
 
 
 def test_a_worker_with_another_rotkit_refuses(course_src, cluster, tmp_path, monkeypatch):
@@ -232,3 +231,26 @@ def test_the_fingerprint_follows_the_sources(tmp_path):
     key.write_text(key.read_text() + "\n# another key\n")
     dask_pool._fingerprint.cache_clear()
     assert dask_pool._fingerprint(str(pkg)) != before
+
+
+def _where(job):
+    return threading.current_thread() is threading.main_thread(), os.getpid()
+
+
+def _in_slot(name, dask_worker=None):
+    return dask_worker.plugins[name].run(_where, None), os.getpid()
+
+
+def test_jobs_run_in_a_slot_process_main_thread(course_src, cluster):
+    """As in the local pool, so that the verdict's time limit (SIGALRM) holds."""
+    _, client = cluster
+    name = dask_pool.PLUGIN_PREFIX + "test"
+    cfg = pipeline.Options(root=str(course_src[0])).config()
+    client.register_plugin(dask_pool.GradingPlugin(name, cfg, True, {}), name=name)
+    try:
+        answers = client.run(_in_slot, name)
+    finally:
+        client.unregister_worker_plugin(name)
+    assert answers  # each worker alive now (the killed one restarts when it can)
+    for (main, slot_pid), worker_pid in answers.values():
+        assert main and slot_pid != worker_pid

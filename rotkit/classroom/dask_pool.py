@@ -27,12 +27,14 @@ import concurrent.futures
 import copy
 import functools
 import hashlib
+import multiprocessing
 import os
-import queue
 import shutil
 import tempfile
 import threading
 import uuid
+from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -47,6 +49,7 @@ __all__ = [
     "RefusedJob",
     "RemoteJob",
     "SchedulerLost",
+    "SlotCrashed",
     "WorkerMismatch",
     "catalog_fingerprint",
     "identity",
@@ -141,11 +144,17 @@ def _remote(plugin: str, job) -> RemoteJob:
 
 
 class GradingPlugin(WorkerPlugin):
-    """One run's state on each Dask worker: the course's
-    config, pointed at a skeleton course folder that holds only ``submitted/<id>/<assignment>/``
-    for each classmate (what :func:`~rotkit.classroom.preprocessors.recomputeverdicts.
-    classmates` reads, so verdicts know the other variants), and one
-    :class:`~rotkit.classroom.jobs.Worker` per sandbox slot, made on first use."""
+    """One run's state on each Dask worker: the course's config, pointed at a skeleton course
+    folder that holds only ``submitted/<id>/<assignment>/`` for each classmate (what
+    :func:`~rotkit.classroom.preprocessors.recomputeverdicts.classmates` reads, so verdicts
+    know the other variants), and, made on the first job, one slot process per Dask thread
+    (:meth:`slots`).
+
+    The jobs run in those processes, not in the Dask worker's threads, as in the local pool:
+    in a process's main thread the verdict's time limit (SIGALRM,
+    :func:`~rotkit.classroom.judge.time_limit`) holds and the feedback's language is the
+    process's own; each holds its :class:`~rotkit.classroom.jobs.Worker` on a sandbox slot
+    (:func:`_init_slot`, what :func:`~rotkit.classroom.jobs.init_worker` does locally)."""
 
     def __init__(self, name: str, cfg, isolate: bool, classmates_of: dict[str, list[str]]):
         self.name = name
@@ -153,11 +162,14 @@ class GradingPlugin(WorkerPlugin):
         self.isolate = isolate
         self.classmates_of = classmates_of
         self.folder = None
-        self.workers = {}  # slot -> jobs.Worker
+        self.n = 1
+        self.pool = None
+        self.isolated = False
         self.lock = None  # made on the worker (a lock is not sent)
 
     def setup(self, worker=None):
         self.lock = threading.Lock()
+        self.n = max(1, worker.state.nthreads) if worker is not None else 1
         self.folder = tempfile.mkdtemp(prefix="rotkit-dask-course-")
         for a, ids in self.classmates_of.items():
             for s in ids:
@@ -165,64 +177,109 @@ class GradingPlugin(WorkerPlugin):
         self.cfg = copy.deepcopy(self.cfg)
         self.cfg.CourseDirectory.root = self.folder
         self.cfg.CourseDirectory.submitted_directory = "submitted"
-        # the checks are imported once per worker, before any kernel output is judged
-        try:
-            from .preprocessors import RecomputeVerdicts, load_function
-
-            load_function(RecomputeVerdicts(config=self.cfg).verdict_function)
-        except Exception:  # noqa: BLE001 - reported per cell later
-            pass
 
     def teardown(self, worker=None):
+        if self.pool is not None:
+            self.pool.shutdown(wait=False, cancel_futures=True)
         if self.folder:
             shutil.rmtree(self.folder, ignore_errors=True)
 
-    def worker(self, k: int) -> jobs.Worker:
+    def slots(self, renew: bool = False) -> ProcessPoolExecutor:
+        """The slot processes (made on first use; ``renew``: replaced, one of them died)."""
         with self.lock:
-            if k not in self.workers:
-                self.workers[k] = jobs.Worker(self.cfg, _slots(self.isolate).boxes[k])
-            return self.workers[k]
+            if renew and self.pool is not None:
+                self.pool.shutdown(wait=False, cancel_futures=True)
+                self.pool = None
+            if self.pool is None:
+                boxes = _boxes(self.n, self.isolate)
+                self.isolated = boxes[0].isolated
+                ctx = multiprocessing.get_context("spawn")
+                free = ctx.Queue()
+                for k in range(self.n):
+                    free.put(k)
+                # a Dask worker under its nanny is a daemonic process, which multiprocessing
+                # lets have no children; the slot processes end with it (their pipe closes)
+                multiprocessing.current_process().daemon = False
+                self.pool = ProcessPoolExecutor(
+                    self.n, mp_context=ctx, initializer=_init_slot,
+                    initargs=(self.cfg, boxes, free),
+                )  # fmt: skip
+            return self.pool
+
+    def run(self, fn, job):
+        """``fn(job)`` in a slot process; once more in new ones if a slot process died."""
+        try:
+            return self.slots().submit(fn, job).result()
+        except BrokenProcessPool:
+            pass
+        try:
+            return self.slots(renew=True).submit(fn, job).result()
+        except BrokenProcessPool:
+            raise SlotCrashed(f"{job.label} crashed its grading process twice") from None
 
 
-class _Slots:
-    """The sandbox slots of this worker process, one per Dask thread, shared by every run
-    (so a long-lived worker holds the same sandbox users from run to run)."""
-
-    def __init__(self, n: int, isolate: bool):
-        self.boxes = sandbox.sandboxes(n, isolate=isolate)
-        if isolate and not self.boxes[0].isolated:
-            raise RefusedJob(
-                "this Dask worker cannot run student kernels in the sandbox "
-                f"({sandbox.status()[1]}): start dask worker as root, with bubblewrap"
-            )
-        for box in self.boxes:
-            if box.isolated:  # what a worker process killed on this slot left running
-                sandbox.kill_user_processes(box.uid)
-        leaks = sandbox.probe(self.boxes[0], [])
-        if leaks:
-            raise RefusedJob("the sandbox of this Dask worker leaks: " + ", ".join(leaks))
-        self.free = queue.Queue()
-        for k in range(n):
-            self.free.put(k)
+class SlotCrashed(RuntimeError):
+    """A job crashed the slot process of a Dask worker twice (graded ``grader_crashed``)."""
 
 
-_SLOTS: dict[bool, _Slots] = {}
-_SLOTS_LOCK = threading.Lock()
+_BOXES: dict[bool, list] = {}
+_BOXES_LOCK = threading.Lock()
 
 
-def _slots(isolate: bool) -> _Slots:
-    with _SLOTS_LOCK:
-        if isolate not in _SLOTS:
-            from distributed import get_worker
+def _boxes(n: int, isolate: bool) -> list:
+    """This worker process's sandbox slots, claimed once and shared by every run (a
+    long-lived worker holds the same sandbox users from run to run); checked on the way."""
+    with _BOXES_LOCK:
+        if isolate not in _BOXES:
+            boxes = sandbox.sandboxes(n, isolate=isolate)
+            if isolate and not boxes[0].isolated:
+                raise RefusedJob(
+                    "this Dask worker cannot run student kernels in the sandbox "
+                    f"({sandbox.status()[1]}): start dask worker as root, with bubblewrap"
+                )
+            for box in boxes:
+                if box.isolated:  # what a worker process killed on this slot left running
+                    sandbox.kill_user_processes(box.uid)
+            leaks = sandbox.probe(boxes[0], [])
+            if leaks:
+                raise RefusedJob("the sandbox of this Dask worker leaks: " + ", ".join(leaks))
+            _BOXES[isolate] = boxes
+        return _BOXES[isolate][:n]
 
-            _SLOTS[isolate] = _Slots(max(1, get_worker().state.nthreads), isolate)
-        return _SLOTS[isolate]
+
+def _init_slot(cfg, boxes, free) -> None:
+    """A slot process's initializer: its :class:`~rotkit.classroom.jobs.Worker`, on a sandbox
+    slot of its own, the checks imported before any kernel output is judged. It dies with
+    the Dask worker (PR_SET_PDEATHSIG): a worker killed mid-job leaves no process that would
+    go on using its sandbox user after another worker process has claimed it."""
+    _die_with_parent()
+    jobs.Worker.current = jobs.Worker(cfg, boxes[free.get()])
+    try:
+        from .preprocessors import RecomputeVerdicts, load_function
+
+        load_function(RecomputeVerdicts(config=cfg).verdict_function)
+    except Exception:  # noqa: BLE001 - reported per cell later
+        pass
+
+
+def _die_with_parent() -> None:
+    import ctypes
+    import signal
+
+    try:
+        ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGKILL)  # PR_SET_PDEATHSIG
+    except (OSError, AttributeError):  # not Linux: the slot outlives a killed worker
+        pass
+
+
+def _render_here(job: jobs.FeedbackJob) -> dict[str, str]:
+    return render_feedback(jobs.Worker.current, job)
 
 
 def run_remote(remote: RemoteJob):
-    """The task a Dask worker runs: check the worker's rotkit, then the job, on a free
-    sandbox slot. Returns the execute job's results, or the feedback's HTML pages by
-    notebook name; with (worker address, whether its kernels ran isolated)."""
+    """The task a Dask worker runs: check the worker's rotkit, then the job, in a slot
+    process. Returns the execute job's results, or the feedback's HTML pages by notebook
+    name; with (worker address, whether its kernels ran isolated)."""
     from distributed import get_worker
 
     w = get_worker()
@@ -233,23 +290,17 @@ def run_remote(remote: RemoteJob):
     if plugin is None:
         raise RefusedJob(f"the Dask worker {w.address} has no {remote.plugin} (not registered)")
     try:
-        slots = _slots(plugin.isolate)
-    except SystemExit as exc:  # SandboxUnavailable: a worker thread must not exit
+        plugin.slots()
+    except (SystemExit, RefusedJob) as exc:  # SandboxUnavailable: a thread must not exit
         raise RefusedJob(f"the Dask worker {w.address}: {exc}") from None
-    except RefusedJob as exc:
-        raise RefusedJob(f"the Dask worker {w.address}: {exc}") from None
-    k = slots.free.get()
-    try:
-        worker = plugin.worker(k)
-        meta = (w.address, worker.box.isolated)
-        if isinstance(remote.job, jobs.ExecuteJob):
-            return _execute(worker, remote), meta
-        return render_feedback(worker, remote.job), meta
-    finally:
-        slots.free.put(k)
+    if isinstance(remote.job, jobs.FeedbackJob):
+        out = plugin.run(_render_here, remote.job)
+    else:
+        out = _execute(plugin, remote)
+    return out, (w.address, plugin.isolated)
 
 
-def _execute(worker: jobs.Worker, remote: RemoteJob):
+def _execute(plugin: GradingPlugin, remote: RemoteJob):
     job = copy.copy(remote.job)
     folder = tempfile.mkdtemp(prefix="rotkit-dask-support-")
     try:
@@ -258,7 +309,7 @@ def _execute(worker: jobs.Worker, remote: RemoteJob):
             path = Path(folder, f"{len(job.support)}")
             path.write_bytes(data)
             job.support.append((str(path), name))
-        return worker.execute(job)
+        return plugin.run(jobs.run_execute, job)
     finally:
         shutil.rmtree(folder, ignore_errors=True)
 
@@ -376,7 +427,7 @@ class DaskPool:
                     "the run stopped; what was saved stays saved, make grade grades the rest"
                 )
             )
-        except KilledWorker:
+        except (KilledWorker, SlotCrashed):
             if isinstance(job, jobs.ExecuteJob):
                 done.set_result(jobs.fallback(job, self.cfg, "grader_crashed"))
             else:
