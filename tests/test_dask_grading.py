@@ -203,7 +203,7 @@ def test_a_worker_with_another_rotkit_refuses(course_src, cluster, tmp_path, mon
     root = _copy(course_src, tmp_path, "course")
     monkeypatch.setattr(dask_pool, "identity", lambda: other)
     count = _Count(monkeypatch)
-    with pytest.raises(dask_pool.WorkerMismatch, match="runs rotkit 0.1.0 .*course rotkit 0.0.0"):
+    with pytest.raises(dask_pool.WorkerMismatch, match="runs rotkit 0.1.0 .*course's rotkit 0.0.0"):
         cli.main(["--root", str(root), "grade", "--scheduler", address, "--quiet"])
     assert not count.saves
     assert not (root / "autograded").exists()

@@ -110,7 +110,7 @@ def _worker_identity() -> dict:
 def _mismatch(where: str, theirs: dict, ours: dict) -> str:
     return (
         f"the Dask worker {where} runs rotkit {theirs.get('rotkit')} (fingerprint "
-        f"{str(theirs.get('fingerprint'))[:12]}), the course rotkit {ours['rotkit']} "
+        f"{str(theirs.get('fingerprint'))[:12]}), the course's rotkit {ours['rotkit']} "
         f"(fingerprint {ours['fingerprint'][:12]}): it refuses to grade. Install the course's "
         "rotkit on that machine (the same commit) and restart its dask worker, or stop it."
     )
@@ -407,6 +407,13 @@ class DaskPool:
 
     def _finish(self, fut, job, done: concurrent.futures.Future):
         """In the client's callback thread: the worker's answer into ``done``."""
+        try:
+            self._answer(fut, job, done)
+        except BaseException as exc:  # noqa: BLE001 - e.g. the fallback failed: reported
+            if not done.done():
+                done.set_exception(exc)
+
+    def _answer(self, fut, job, done: concurrent.futures.Future):
         from distributed import KilledWorker
         from distributed.utils import CancelledError
 
