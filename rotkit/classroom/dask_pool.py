@@ -202,7 +202,7 @@ class GradingPlugin(WorkerPlugin):
                 multiprocessing.current_process().daemon = False
                 self.pool = ProcessPoolExecutor(
                     self.n, mp_context=ctx, initializer=_init_slot,
-                    initargs=(self.cfg, boxes, free),
+                    initargs=(self.cfg, boxes, free, os.getpid()),
                 )  # fmt: skip
             return self.pool
 
@@ -247,12 +247,15 @@ def _boxes(n: int, isolate: bool) -> list:
         return _BOXES[isolate][:n]
 
 
-def _init_slot(cfg, boxes, free) -> None:
+def _init_slot(cfg, boxes, free, parent: int) -> None:
     """A slot process's initializer: its :class:`~rotkit.classroom.jobs.Worker`, on a sandbox
     slot of its own, the checks imported before any kernel output is judged. It dies with
     the Dask worker (PR_SET_PDEATHSIG): a worker killed mid-job leaves no process that would
-    go on using its sandbox user after another worker process has claimed it."""
+    go on using its sandbox user after another worker process has claimed it (nor one that
+    waits for ever: it holds both ends of its job queue)."""
     _die_with_parent()
+    if os.getppid() != parent:  # the worker died before the signal was asked for
+        os._exit(1)
     jobs.Worker.current = jobs.Worker(cfg, boxes[free.get()])
     try:
         from .preprocessors import RecomputeVerdicts, load_function
