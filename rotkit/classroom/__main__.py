@@ -38,6 +38,9 @@ def main(argv=None) -> int:
         action="store_true",
         help="do not grade the solutions first (for the tests' speed only: never for a real run)",
     )
+    g.add_argument(
+        "--scheduler", default=None, help="a Dask scheduler (tcp://host:8786): its workers grade"
+    )
 
     c = sub.add_parser("collect", help="unpack an LMS zip into submitted/<student>/<assignment>/")
     c.add_argument("zip")
@@ -101,6 +104,7 @@ def main(argv=None) -> int:
             export_to=args.to,
             progress=not args.quiet,
             canary=not args.no_canary,
+            scheduler=args.scheduler,
         )
         result = pipeline.grade(opts)
         print(pipeline.format_summary(result["summary"]))
