@@ -83,7 +83,7 @@ i18n: $(STAMP)
 GRADE_ARGS ?=
 CLASSROOM := $(BIN)/python -m rotkit.classroom
 
-.PHONY: release collect grade grades-csv feedback-zip report
+.PHONY: release collect grade grades-csv feedback-zip report student-dist
 LMS_ARGS = $(if $(ROSTER),--roster "$(ROSTER)") $(if $(ID_COLUMN),--id-column "$(ID_COLUMN)")
 
 release: $(STAMP)
@@ -106,4 +106,10 @@ feedback-zip: $(STAMP)
 
 report: $(STAMP)
 	$(CLASSROOM) report $(ASSIGNMENT)
+
+# make student-dist ROSTER=roster.csv [ASSIGNMENT=…]: dist/student/ (the key-less wheel, the
+# release with its record) and releases/<assignment>.json (the numbers frozen for the term).
+student-dist: $(STAMP)
+	@test -n "$(ROSTER)" || { echo "usage: make student-dist ROSTER=roster.csv [ASSIGNMENT=name]"; exit 1; }
+	$(CLASSROOM) student-dist $(ASSIGNMENT) $(LMS_ARGS)
 # --- end class grading ---

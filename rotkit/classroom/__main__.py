@@ -11,7 +11,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from . import collect, course, lms, pipeline, report
+from . import collect, course, lms, pipeline, report, student_dist
 
 
 def main(argv=None) -> int:
@@ -66,7 +66,24 @@ def main(argv=None) -> int:
     rp.add_argument("assignments", nargs="*")
     rp.add_argument("--to", default=None, help="the folder (default: <root>/reports)")
 
+    sd = sub.add_parser(
+        "student-dist", help="dist/student/: the key-less wheel and the release with its record"
+    )
+    sd.add_argument("assignments", nargs="*")
+    sd.add_argument("--roster", required=True, help=ROSTER_HELP + ", or a plain CSV with 'id'")
+    sd.add_argument("--id-column", default=None, help=ID_HELP)
+    sd.add_argument("--to", default=None, help="the folder (default: <root>/dist/student)")
+
     args = p.parse_args(argv)
+    if args.cmd == "student-dist":
+        cfg = course.load_config(args.root, args.db_url)
+        done = student_dist.student_dist(
+            cfg, args.roster, id_column=args.id_column, assignments=args.assignments, to=args.to
+        )
+        for a, where in done["assignments"].items():
+            print(f"{a}: {where['folder']} (numbers frozen in {where['frozen']})")
+        print(f"{done['students']} students; the wheel: {done['wheel']}")
+        return 0
     if args.cmd == "release":
         cfg = course.load_config(args.root, args.db_url)
         for a in course.release(cfg, args.assignments or None):

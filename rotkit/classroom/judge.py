@@ -218,6 +218,17 @@ def _judge_one(exercise, payload, context: Context):
         return False, "error", message.format(error=why), 0.0
 
 
+#: The note of a submission whose kernel drew other numbers than the release recorded (its
+#: rotkit differs from the course's: a course problem, counted apart in the summary).
+DREW_OTHERWISE = "the kernel's rotkit drew other numbers than the release"
+
+
+def _note_drew_otherwise(payloads, identity: list) -> None:
+    if any(isinstance(p, dict) and p.get("drew_otherwise") for p in payloads):
+        if DREW_OTHERWISE not in identity:
+            identity.append(DREW_OTHERWISE)
+
+
 def judge_cell(
     source: str,
     outputs: list,
@@ -289,6 +300,7 @@ def _judge_cell(source, outputs, index, points, context, expected):
             note = f"the notebook names student {str(typed)[:64]!r}"
             if note not in identity:
                 identity.append(note)
+        _note_drew_otherwise(mine, identity)
         verdicts.append(
             {"exercise": ex, "passed": passed, "code": code, "message": message,
              "partial": earned}

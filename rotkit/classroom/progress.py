@@ -7,6 +7,7 @@ import statistics
 import sys
 import time
 
+from .judge import DREW_OTHERWISE
 from .records import read as read_records
 
 
@@ -51,7 +52,7 @@ def summary(cd, assignments) -> list[dict]:
         records = read_records(cd, a, grades=False)
         if records is None:
             continue
-        scores, problems, copied, identity = [], [], [], []
+        scores, problems, copied, identity, drew = [], [], [], [], []
         for sub in records.submissions:
             scores.append(sub.final)
             state = sub.state
@@ -62,9 +63,10 @@ def summary(cd, assignments) -> list[dict]:
             notebooks = state["notebooks"].values()
             if any("other_variant" in n.get("codes", {}).values() for n in notebooks):
                 copied.append(sub.student)
-            identity += [
-                f"{sub.student}: {note}" for n in notebooks for note in n.get("identity", [])
-            ]
+            notes = [note for n in notebooks for note in n.get("identity", [])]
+            if DREW_OTHERWISE in notes:
+                drew.append(sub.student)
+            identity += [f"{sub.student}: {note}" for note in notes if note != DREW_OTHERWISE]
         rows.append(
             {
                 "assignment": a,
@@ -76,6 +78,7 @@ def summary(cd, assignments) -> list[dict]:
                 "failed": sorted(problems),
                 "other_variant": sorted(copied),
                 "identity": sorted(set(identity)),
+                "drew_otherwise": sorted(set(drew)),
             }
         )
     return rows
@@ -101,6 +104,13 @@ def format_summary(rows) -> str:
             )
         if r.get("retried"):
             lines.append(f"  timed out, run once more (retried): {', '.join(r['retried'])}")
+        if r.get("drew_otherwise"):
+            n = len(r["drew_otherwise"])
+            lines.append(
+                f"  course problem: {n} submission{'s' * (n != 1)} whose kernel's rotkit drew "
+                f"other numbers than the release (graded with the release's numbers; have "
+                f"them update rotkit): {', '.join(r['drew_otherwise'])}"
+            )
         for note in r.get("identity", []):
             lines.append(f"  identity: {note} (graded as the folder's student)")
         if r["students"]:

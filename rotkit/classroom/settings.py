@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from traitlets import Enum, Unicode
+from traitlets import Bool, Enum, Unicode
 from traitlets.config import Configurable
 
 from rotkit.grading import i18n, student, variants
@@ -34,4 +34,10 @@ class RotkitCourse(Configurable):
         "the notebook; 'unix-user', the Unix account running the kernel (a shared server "
         "whose students submit through nbgrader's exchange, which files each submission "
         "under that account)",
+    ).tag(config=True)
+    self_study_release = Bool(
+        False,
+        help="make student-dist ships the answer key (a deliberate self-study release: the "
+        "self-check computes the answers in the student's kernel); every notebook then says "
+        "so at its identity cell",
     ).tag(config=True)

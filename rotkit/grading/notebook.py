@@ -17,6 +17,12 @@
 plain data and the verdict computed from that data (:meth:`Exercise.judge`), so the
 self-check, the graded cell and the class grading agree. An answer that is right for the
 lecture's numbers but not for the student's own is told so (``other_variant``).
+
+**Key-less** (a student's install, without the catalog's ``*_key.py``): the numbers are the
+release's record for the student (:mod:`rotkit.grading.release_record`, installed by
+``me(...)``), ``check``/``grade`` judge by the record's commitments
+(:func:`rotkit.grading.commitments.judge`), ``practice`` picks from the record's pool; the
+graded cell still publishes the answer, and the trusted grader judges it with the key.
 """
 
 from __future__ import annotations
@@ -24,6 +30,7 @@ from __future__ import annotations
 import random
 import sys
 
+from rotkit.grading import release_record as _record
 from rotkit.grading import student as _student
 from rotkit.grading.catalog import get
 from rotkit.grading.exercises import Exercise
@@ -69,7 +76,46 @@ def _params_or_problem(ex: Exercise):
             "no_identity",
             _("No student id yet, so no numbers of yours. {problem}").format(problem=who.problem),
         )
+    if not ex.has_key and (who.salt, who.student) not in ex.scenario.frozen:
+        return None, fail("no_identity", _(NO_RECORD))
     return ex.params_for(who.student, who.salt), None
+
+
+NO_RECORD = N_(
+    "This copy of the course has no numbers of yours for this exercise: open the notebook "
+    "in its assignment folder of the course's release, and run its first cell."
+)
+NO_COMMITMENT = N_(
+    "This copy of the course cannot check these numbers here (they are not the release's): "
+    "the grader will."
+)
+
+
+def _serialize(ex: Exercise, answer):
+    """The answer as plain data; key-less, a function exercise runs on the record's inputs."""
+    if ex.has_key:
+        return ex.serialize(answer)
+    return ex.rule.serialize(answer, _record.function_spec(ex.id))
+
+
+def _judge(ex: Exercise, answer_data, values, commitment=None) -> Feedback:
+    """The self-check's verdict: with the key, the exercise's own; key-less, by the
+    commitment of these numbers (the record's for the student, or a pool draw's)."""
+    if ex.has_key:
+        return ex.judge(answer_data, values, _others(ex))
+    from rotkit.grading import commitments
+
+    if commitment is None:
+        ours = ex.draw is None or values == _student_params(ex)
+        commitment = _record.commitment(ex.id) if ours else None
+    if commitment is None:
+        return fail("error", _(NO_COMMITMENT))
+    return commitments.judge(ex, answer_data, values, commitment, salt=_student.current().salt)
+
+
+def _student_params(ex: Exercise):
+    who = _student.current()
+    return ex.scenario.frozen.get((who.salt, who.student))
 
 
 def params(exercise_id: str) -> dict:
@@ -153,9 +199,9 @@ def check(exercise_id: str, answer, *, params=None) -> Feedback:
         values, problem = (params, None) if params is not None else _params_or_problem(ex)
         if problem is not None:
             return problem.with_points(ex.points)
-        answer_data = ex.serialize(answer)
+        answer_data = _serialize(ex, answer)
         refused = _kernel_forbidden(ex)
-        feedback = refused if refused is not None else ex.judge(answer_data, values, _others(ex))
+        feedback = refused if refused is not None else _judge(ex, answer_data, values)
         return feedback.with_points(ex.points)
     except Exception as error:  # noqa: BLE001 - a checker bug must not look like the student's
         return fail("error", _checker_failed(error)).with_points(ex.points)
@@ -202,14 +248,16 @@ def grade(exercise_id: str, answer, *, params=None) -> None:
         if problem is not None:
             payload, feedback = blank_payload(ex), problem
         else:
-            payload = make_payload(ex, ex.serialize(answer))
+            payload = make_payload(ex, _serialize(ex, answer))
             refused = _kernel_forbidden(ex)
             if refused is not None:
                 feedback = refused
             else:
-                feedback = ex.judge(payload["answer"], values, _others(ex))
+                feedback = _judge(ex, payload["answer"], values)
         who = _student.current()
         payload["typed_student"] = who.typed  # information for the instructor, never trusted
+        if who.drew_otherwise:
+            payload["drew_otherwise"] = list(who.drew_otherwise)  # a course problem, told
         feedback = feedback.with_points(ex.points)
     except Exception as error:  # noqa: BLE001
         payload = blank_payload(ex)
@@ -237,14 +285,18 @@ class Practice:
     (``.data``, as :func:`data` gives), statement and :meth:`check`;
     never graded, and never the student's graded variant."""
 
-    def __init__(self, ex: Exercise, values: dict):
-        self.exercise, self.params = ex, values
+    def __init__(self, ex: Exercise, values: dict, commitment: dict | None = None):
+        self.exercise, self.params, self.commitment = ex, values, commitment
         self.data = ex.data_for(values)
 
     def check(self, answer) -> Feedback:
         try:
-            answer_data = self.exercise.serialize(answer)
-            feedback = self.exercise.check_data(answer_data, self.params)
+            ex = self.exercise
+            answer_data = _serialize(ex, answer)
+            if ex.has_key:
+                feedback = ex.check_data(answer_data, self.params)
+            else:
+                feedback = _judge(ex, answer_data, self.params, self.commitment)
         except Exception as error:  # noqa: BLE001
             return fail(
                 "error",
@@ -266,4 +318,11 @@ def practice(exercise_id: str) -> Practice:
         raise ValueError(
             _("{id} has the same numbers for everyone: nothing to draw").format(id=exercise_id)
         )
-    return Practice(ex, ex.draw_params(random.Random(random.SystemRandom().getrandbits(64))))
+    rng = random.Random(random.SystemRandom().getrandbits(64))
+    if ex.has_key:
+        return Practice(ex, ex.draw_params(rng))
+    pool = (_record.record_in_use() or {}).get("pool", {}).get(exercise_id) or []
+    if not pool:
+        raise ValueError(_(NO_RECORD))
+    entry = rng.choice(pool)
+    return Practice(ex, _record.decode(entry["params"]), entry["commitment"])

@@ -86,6 +86,9 @@ class Scenario:
         self.draw = draw
         self.exercises: list = []
         self._drawn: OrderedDict = OrderedDict()
+        #: recorded numbers, ``(salt, student)`` → params, which win over the draw
+        #: (:mod:`rotkit.grading.release_record`: the numbers a release froze)
+        self.frozen: dict = {}
 
     def __repr__(self) -> str:
         return f"Scenario({self.id!r}, {[e.id for e in self.exercises]})"
@@ -104,6 +107,8 @@ class Scenario:
         if student is None or self.draw is None:
             return dict(self.params)
         key = (salt, student)
+        if key in self.frozen:
+            return dict(self.frozen[key])
         if key in self._drawn:
             self._drawn.move_to_end(key)
         else:

@@ -27,8 +27,9 @@ it, the student's own ``rotkit.grading.language("fr")`` before both.
 from __future__ import annotations
 
 import getpass
+import json
 import os
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 from rotkit.grading import i18n, variants
@@ -36,6 +37,19 @@ from rotkit.grading.i18n import N_, _, nearest_config
 
 #: Where an identity may come from (``Identity.source``, shown translated).
 SOURCES = (N_("the grader"), N_("your JupyterHub account"), N_("typed"))
+
+NOT_ON_LIST = N_(
+    "{student} is not on this course's list: check it (a typo gives you someone else's "
+    "numbers), then run the cell again."
+)
+DREW_OTHERWISE = N_(
+    "Your rotkit draws other numbers than your course ({exercises}): update it. Your "
+    "exercises use the course's numbers."
+)
+SELF_STUDY = N_(
+    "This is a self-study release: it ships the answer key (the self-check computes the "
+    "answers in your kernel)."
+)
 
 
 @dataclass(frozen=True)
@@ -51,8 +65,17 @@ class Identity:
     typed: str = ""
     problem: str = ""
     lecture: bool = False
+    #: lines shown under the identity (translated already): a self-study release, a rotkit
+    #: that draws other numbers than the release
+    notes: tuple[str, ...] = ()
+    #: the exercises whose numbers this kernel's rotkit draws otherwise than the release's
+    drew_otherwise: tuple[str, ...] = ()
 
     def _repr_markdown_(self) -> str:
+        text = self._identity_markdown()
+        return "\n\n".join([text, *(f"*{note}*" for note in self.notes)])
+
+    def _identity_markdown(self) -> str:
         if self.lecture:
             return _(
                 "**Preview with the lecture's numbers**: not a student's variant (an "
@@ -144,7 +167,46 @@ def me(
         except (TypeError, ValueError) as error:
             problem = _("{error}. Check it and run again.").format(error=error)
             _current = Identity(None, salt, "", typed, problem=problem)
+    _current = _with_release(_current)
     return _current
+
+
+def _with_release(who: Identity) -> Identity:
+    """The identity as the release's record sees it (:mod:`rotkit.grading.release_record`):
+    at grading, the recorded numbers the grader passed (``ROTKIT_FROZEN``); elsewhere the
+    student record beside the notebook, if any: an id off its roster has no numbers, one on
+    it gets the recorded numbers (and, key-less, the commitments its self-checks judge by).
+    Either way, a rotkit with the key that draws otherwise than the record says so."""
+    from rotkit.grading import release_record as rr
+
+    notes: list[str] = []
+    if who.source == "the grader":
+        given = os.environ.get(rr.FROZEN_ENV)
+        if not given:
+            return who
+        recorded = {i: rr.decode(p) for i, p in json.loads(given).items()}
+    else:
+        path = rr.find_record()
+        rr.use_record(None, None)
+        if path is None:
+            return who
+        record = rr.load_record(path)
+        rr.use_record(record, None)  # the practice pool, whoever the student
+        if record.get("self_study"):
+            notes.append(_(SELF_STUDY))
+        if who.student is None:
+            return replace(who, notes=tuple(notes))
+        entry = rr.roster_entry(record, who.student)
+        if entry is None:
+            problem = _(NOT_ON_LIST).format(student=repr(who.student))
+            return Identity(None, who.salt, "", who.typed, problem=problem, notes=tuple(notes))
+        recorded = {i: rr.decode(e["params"]) for i, e in entry.items()}
+        rr.use_record(record, entry)
+    drew = tuple(rr.differs(recorded, who.student, who.salt))
+    rr.freeze(recorded, who.student, who.salt)
+    if drew:
+        notes.append(_(DREW_OTHERWISE).format(exercises=", ".join(drew[:3])))
+    return replace(who, notes=tuple(notes), drew_otherwise=drew)
 
 
 def preview() -> Identity:

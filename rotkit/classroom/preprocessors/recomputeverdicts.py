@@ -31,6 +31,19 @@ def classmates(config, assignment) -> list[str]:
     return sorted(p.name for p in root.iterdir() if (p / assignment).is_dir())
 
 
+def freeze_release(config, assignment) -> None:
+    """The numbers the release recorded for its roster (``releases/<assignment>.json``) win
+    over the draw functions in this process's verdicts, so that a later change to rotkit
+    cannot change a released student's numbers (:mod:`rotkit.grading.release_record`)."""
+    if not assignment:
+        return
+    from nbgrader.coursedir import CourseDirectory
+
+    from rotkit.grading import release_record
+
+    release_record.freeze_release(CourseDirectory(config=config).root, str(assignment))
+
+
 def load_function(spec: str):
     """``"package.module:function"`` (or dotted) to the function."""
     module, _sep, name = spec.replace(":", ".").rpartition(".")
@@ -66,6 +79,7 @@ class RecomputeVerdicts(NbGraderPreprocessor):
         info = resources.setdefault("rotkit", {})
         self._manifest = info.get("manifest") or {}
         nbgrader_info = resources.get("nbgrader", {})
+        freeze_release(self.config, nbgrader_info.get("assignment"))
         self._context = Context(
             student=nbgrader_info.get("student"),
             salt=RotkitCourse(config=self.config).salt,

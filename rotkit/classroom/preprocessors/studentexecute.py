@@ -42,7 +42,23 @@ def variant_env(config, nbgrader_info: dict) -> dict:
     env = {"ROTKIT_SALT": course.salt, "ROTKIT_LANGUAGE": course.language}
     if nbgrader_info.get("student"):
         env["ROTKIT_STUDENT"] = str(nbgrader_info["student"])
+        env.update(frozen_env(config, nbgrader_info))
     return env
+
+
+def frozen_env(config, nbgrader_info: dict) -> dict:
+    """The student's numbers as the release recorded them (``ROTKIT_FROZEN``, read by the
+    kernel's ``me()``): the instructor's ``releases/<assignment>.json``, never the notebook."""
+    from nbgrader.coursedir import CourseDirectory
+
+    from rotkit.grading import release_record
+
+    if not nbgrader_info.get("assignment"):
+        return {}
+    root = CourseDirectory(config=config).root
+    return release_record.frozen_env(
+        root, str(nbgrader_info["assignment"]), str(nbgrader_info["student"])
+    )
 
 
 class Budget:
