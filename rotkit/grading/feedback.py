@@ -130,7 +130,7 @@ class Feedback:
         if max_points is None:
             return self
         earned = max_points if self.passed else round((self.fraction or 0.0) * max_points, 6)
-        return Feedback(self.passed, self.code, self.message, earned, max_points, self.fraction)
+        return type(self)(self.passed, self.code, self.message, earned, max_points, self.fraction)
 
 
 def ok(message: str | None = None) -> Feedback:
