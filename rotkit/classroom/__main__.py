@@ -73,12 +73,18 @@ def main(argv=None) -> int:
     sd.add_argument("--roster", required=True, help=ROSTER_HELP + ", or a plain CSV with 'id'")
     sd.add_argument("--id-column", default=None, help=ID_HELP)
     sd.add_argument("--to", default=None, help="the folder (default: <root>/dist/student)")
+    sd.add_argument("--pool", type=int, default=None, help="practice draws per exercise")
 
     args = p.parse_args(argv)
     if args.cmd == "student-dist":
         cfg = course.load_config(args.root, args.db_url)
         done = student_dist.student_dist(
-            cfg, args.roster, id_column=args.id_column, assignments=args.assignments, to=args.to
+            cfg,
+            args.roster,
+            id_column=args.id_column,
+            assignments=args.assignments,
+            to=args.to,
+            pool_size=args.pool,
         )
         for a, where in done["assignments"].items():
             print(f"{a}: {where['folder']} (numbers frozen in {where['frozen']})")
