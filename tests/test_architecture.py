@@ -101,7 +101,14 @@ LAYERS = [
     {"reading"},
     {"diagnose", "checks", "symbolic", "functions", "tools"},
     {"kinds", "exercises", "scenario", "variants"},
-    {"registry", "catalog", "catalog.rotations", "catalog.quaternions", "commitments"},
+    {
+        "registry",
+        "catalog",
+        "catalog.rotations",
+        "catalog.quaternions",
+        "commitments",
+        "release_record",
+    },
     {"payload", "notebook", "student"},
     {"verdict", "classmates"},
 ]

@@ -31,6 +31,7 @@ import secrets
 from pathlib import Path
 
 from rotkit.grading.catalog import assignment_ids, get
+from rotkit.grading.i18n import N_
 
 #: The student record's file name, in each assignment folder of the student release.
 RECORD_NAME = "rotkit-course.json"
@@ -144,9 +145,12 @@ def _function_inputs(ex) -> dict | None:
     }
 
 
-def _others(ex) -> list:
-    from rotkit.grading.notebook import LECTURE
+#: The lecture's numbers as the other variant a wrong answer may be right for (the label
+#: :mod:`rotkit.grading.notebook` gives it).
+LECTURE = N_("the lecture's numbers")
 
+
+def _others(ex) -> list:
     return [(LECTURE, dict(ex.params))] if ex.draw is not None else []
 
 
