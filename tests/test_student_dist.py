@@ -60,7 +60,7 @@ def build(tmp: Path) -> dict:
         csv.writer(f).writerows([["id", "name"], *[[i, f"student {i}"] for i in ROSTER]])
     subprocess.run(
         [sys.executable, "-m", "rotkit.classroom", "--root", str(course), "student-dist",
-         "--roster", str(roster), "--pool", "2"],
+         "--roster", str(roster), "--pool", "2", "-j", "1"],
         cwd=course, env=_env(PYTHONPATH=str(course)), check=True,
     )  # fmt: skip
     fresh = tmp / "venv"
@@ -266,3 +266,33 @@ def test_the_key_less_self_check_agrees_with_the_key(dist, assignment):
     assert student is None and not passed
     assert "not on this course's list" in shown and "not on this course's list" in message
     assert all(out["practice"])
+
+
+def test_a_self_study_release_says_so_and_an_id_off_the_roster_is_told(tmp_path, monkeypatch):
+    """In process: a record (no commitment needed) beside the notebook; the identity cell says
+    the release ships the key, and an id off the roster gets no numbers."""
+    from rotkit.grading import release_record, student
+    from rotkit.grading.i18n import _
+
+    nonce = "n" * 32
+    record = {
+        "format": 1, "salt": "s", "language": "en", "self_study": True, "nonce": nonce,
+        "roster": {release_record.id_hash("100001", nonce): {}}, "pool": {}, "functions": {},
+    }  # fmt: skip
+    (tmp_path / release_record.RECORD_NAME).write_text(json.dumps(record))
+    monkeypatch.chdir(tmp_path)
+    for name in ("ROTKIT_STUDENT", "JUPYTERHUB_USER", "ROTKIT_SALT", "ROTKIT_RECORD"):
+        monkeypatch.delenv(name, raising=False)
+    try:
+        on = student.me("100001", salt="s", pattern=r"\d{6}", id_source="typed")
+        assert on.student == "100001" and _(student.SELF_STUDY) in on._repr_markdown_()
+        off = student.me(OFF_ROSTER, salt="s", pattern=r"\d{6}", id_source="typed")
+        assert off.student is None and "not on this course's list" in off._repr_markdown_()
+        assert _(student.SELF_STUDY) in off._repr_markdown_()
+    finally:
+        release_record.use_record(None, None)
+        student.forget()
+    monkeypatch.chdir(REPO)
+    plain = student.me("100001", salt="s", pattern=r"\d{6}", id_source="typed")
+    assert plain.student == "100001" and plain.notes == ()
+    student.forget()

@@ -8,6 +8,7 @@ gradebook at PostgreSQL; the default is nbgrader's SQLite ``gradebook.db`` in th
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from pathlib import Path
 
@@ -74,6 +75,7 @@ def main(argv=None) -> int:
     sd.add_argument("--id-column", default=None, help=ID_HELP)
     sd.add_argument("--to", default=None, help="the folder (default: <root>/dist/student)")
     sd.add_argument("--pool", type=int, default=None, help="practice draws per exercise")
+    sd.add_argument("-j", "--workers", type=int, default=0, help="processes (0: one per core)")
 
     args = p.parse_args(argv)
     if args.cmd == "student-dist":
@@ -85,6 +87,7 @@ def main(argv=None) -> int:
             assignments=args.assignments,
             to=args.to,
             pool_size=args.pool,
+            workers=args.workers or os.cpu_count() or 1,
         )
         for a, where in done["assignments"].items():
             print(f"{a}: {where['folder']} (numbers frozen in {where['frozen']})")

@@ -122,7 +122,15 @@ def _requirements(root: Path, wheel: Path) -> str:
 
 
 def student_dist(
-    cfg, roster_path, *, id_column=None, assignments=None, to=None, pool_size=None, seed=None
+    cfg,
+    roster_path,
+    *,
+    id_column=None,
+    assignments=None,
+    to=None,
+    pool_size=None,
+    seed=None,
+    workers=1,
 ) -> dict:
     """Build ``dist/student/`` and ``releases/`` (see the module docstring) for the course of
     ``cfg``; returns what was written."""
@@ -157,6 +165,7 @@ def student_dist(
             self_study=settings.self_study_release,
             pool_size=release_record.POOL_SIZE if pool_size is None else pool_size,
             seed=seed,
+            workers=workers,
         )
         (folder / release_record.RECORD_NAME).write_text(json.dumps(record))
         frozen = release_record.frozen_record(a, ids, settings.salt)

@@ -163,6 +163,15 @@ def _entry(ex, params, salt) -> dict:
     }
 
 
+def _roster_entry(job) -> tuple[str, dict]:
+    assignment, student, salt, nonce = job
+    entries = {
+        i: _entry(get(i), get(i).params_for(student, salt), salt)
+        for i in assignment_ids(assignment)
+    }
+    return id_hash(student, nonce), entries
+
+
 def student_record(
     assignment: str,
     students,
@@ -172,16 +181,23 @@ def student_record(
     self_study: bool = False,
     pool_size: int = POOL_SIZE,
     seed: int | None = None,
+    workers: int = 1,
 ) -> dict:
     """The student record of one assignment (see the module docstring). ``seed``: the pool's
-    draws (None: fresh from the operating system)."""
+    draws (None: fresh from the operating system); ``workers``: processes that commit the
+    roster's answers (a commitment costs about a second of CPU per exercise and student)."""
     ids = assignment_ids(assignment)
     nonce = secrets.token_hex(16)
-    roster = {}
-    for s in students:
-        roster[id_hash(s, nonce)] = {
-            i: _entry(get(i), get(i).params_for(s, salt), salt) for i in ids
-        }
+    jobs = [(assignment, s, salt, nonce) for s in students]
+    if workers > 1 and len(jobs) > 1:
+        import multiprocessing
+        from concurrent.futures import ProcessPoolExecutor
+
+        context = multiprocessing.get_context("fork")  # the catalog, loaded, goes along
+        with ProcessPoolExecutor(min(workers, len(jobs)), mp_context=context) as pool:
+            roster = dict(pool.map(_roster_entry, jobs, chunksize=4))
+    else:
+        roster = dict(map(_roster_entry, jobs))
     rng = random.Random(seed if seed is not None else secrets.randbits(64))
     pool = {}
     for i in ids:
