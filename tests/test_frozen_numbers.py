@@ -142,3 +142,58 @@ def test_the_summary_counts_the_kernels_that_drew_otherwise():
     }  # fmt: skip
     text = progress.format_summary([row])
     assert "2 submissions" in text and "rotkit" in text
+
+
+def test_make_grade_keeps_the_released_numbers(tmp_path):
+    """End to end, through the grader and its sandboxed kernels: the release recorded numbers
+    that today's rotkit no longer draws (a draw changed after it); the submissions made then
+    type the statement's angles. Graded with the record: full marks, and the summary counts
+    the kernels that drew otherwise as a course problem; without it: the points are lost."""
+    import shutil
+    import sys
+    from pathlib import Path
+
+    sys.path.insert(0, str(Path(__file__).parent / "fixtures" / "classroom"))
+    import classroom_helpers as h
+
+    from rotkit.classroom import course, pipeline
+    from rotkit.classroom.settings import RotkitCourse
+
+    with_record = h.make_course(tmp_path / "with")
+    salt = RotkitCourse(config=course.load_config(with_record)).salt
+    ex = get("ex3_2a")
+    students = ["100001", "234567"]
+    released = {}
+    for s in students:
+        old = ex.scenario.params_for(f"old-{s}", salt)  # what the release's rotkit drew
+        assert old != ex.scenario.params_for(s, salt)
+        released[s] = {i: release_record.encode(old) for i in ("ex3_2a", "ex3_2b")}
+        deg = {k: round(float(old[k]) * 180 / 3.141592653589793) for k in ("alpha", "beta")}
+        first = f'rot["{old["first"]}"](np.radians({deg["alpha"]}))'
+        second = f'rot["{old["second"]}"](np.radians({deg["beta"]}))'
+        prelude = "import numpy as np\n" + h.PRELUDE
+        nb = h.answered(
+            with_record,
+            prelude + f"R_a = {second} @ {first}",
+            prelude + f"R_b = {first} @ {second}",
+        )
+        h.submit(with_record, s, nb)
+    without = tmp_path / "without"
+    shutil.copytree(with_record, without)
+    (with_record / "releases").mkdir()
+    (with_record / "releases" / f"{h.ASSIGNMENT}.json").write_text(
+        json.dumps({"salt": salt, "students": released})
+    )
+    for root in (with_record, without):
+        pipeline.grade(pipeline.Options(root=str(root), workers=1, progress=False))
+    kept = h.read_grades(with_record / "grades.csv")
+    lost = h.read_grades(without / "grades.csv")
+    assert all(kept[s] == h.MAX_SCORE for s in students), kept
+    assert all(lost[s] < h.MAX_SCORE for s in students), lost
+    from rotkit.classroom import progress
+    from rotkit.classroom.course import coursedir
+
+    (row,) = progress.summary(coursedir(course.load_config(with_record)), [h.ASSIGNMENT])
+    assert row["drew_otherwise"] == students
+    (row,) = progress.summary(coursedir(course.load_config(without)), [h.ASSIGNMENT])
+    assert row["drew_otherwise"] == []
