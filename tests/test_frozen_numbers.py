@@ -144,6 +144,7 @@ def test_the_summary_counts_the_kernels_that_drew_otherwise():
     assert "2 submissions" in text and "rotkit" in text
 
 
+@pytest.mark.filterwarnings("ignore::sqlalchemy.exc.SAWarning")  # nbgrader's own, as elsewhere
 def test_make_grade_keeps_the_released_numbers(tmp_path):
     """End to end, through the grader and its sandboxed kernels: the release recorded numbers
     that today's rotkit no longer draws (a draw changed after it); the submissions made then
