@@ -209,13 +209,7 @@ def test_never_a_pass_the_grader_refuses_near_the_tolerance(exercise_id):
                 data = _data(ex, answer)
                 cm, p = _commitment(exercise_id, student)
                 mine = C.judge(ex, data, p, cm, salt=SALT + student)
-                try:
-                    trusted = ex.judge(data, p, [(LECTURE, dict(ex.params))])
-                except ValueError:
-                    # the trusted check itself raises on a matrix orthogonal within 1e-5
-                    # but not 1e-6 (diagnose._axis_angle_hint → rk.axis_angle): never ✓
-                    assert not mine.passed, (factor, answer)
-                    continue
+                trusted = ex.judge(data, p, [(LECTURE, dict(ex.params))])
                 assert not (mine.passed and not trusted.passed), (factor, answer)
                 seen[factor][0] += trusted.passed
                 seen[factor][1] += mine.passed
@@ -431,3 +425,15 @@ def test_a_rounded_answer_is_told_as_the_grader_tells_it(kind):
             assert mine.message == trusted.message
             near += 1
     assert near or kind != "matrix"
+
+
+MALFORMED = [None, "x", [[1, 2], [3, 4]], [float("nan")] * 4, [[0.0] * 3] * 3, [[0, 0, 0], 1.0],
+             [[0, 0, 0], [0, 0, 0], 1.0, 1.0], 3.0, [1e308] * 3, [[1e308] * 3] * 3]  # fmt: skip
+
+
+@pytest.mark.parametrize("exercise_id", _committed())
+def test_a_malformed_answer_fails_without_a_crash(exercise_id):
+    ex = catalog.get(exercise_id)
+    cm, p = _commitment(exercise_id, IDS[0])
+    for data in MALFORMED:
+        assert not C.judge(ex, data, p, cm, salt=SALT + IDS[0]).passed, data

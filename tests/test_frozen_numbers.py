@@ -9,7 +9,7 @@ from collections import OrderedDict
 
 import pytest
 
-from rotkit.grading import release_record, student, verdict
+from rotkit.grading import identity, release_record, verdict
 from rotkit.grading.catalog import assignment_ids, get
 from rotkit.grading.i18n import _
 from rotkit.grading.payload import make_payload
@@ -103,13 +103,13 @@ def kernel_env(course, monkeypatch):
     monkeypatch.setenv("ROTKIT_STUDENT", STUDENTS[0])
     monkeypatch.setenv("ROTKIT_SALT", SALT)
     monkeypatch.setenv(release_record.FROZEN_ENV, json.dumps(record["students"][STUDENTS[0]]))
-    student.forget()
+    identity.forget()
     yield record
-    student.forget()
+    identity.forget()
 
 
 def test_the_kernel_that_draws_as_the_release_says_nothing(kernel_env):
-    who = student.me("")
+    who = identity.me("")
     assert who.drew_otherwise == () and who.notes == ()
 
 
@@ -118,11 +118,11 @@ def test_the_kernel_that_draws_otherwise_says_so_and_uses_the_release(kernel_env
 
     record = kernel_env
     _change_every_draw(monkeypatch)
-    who = student.me("")
+    who = identity.me("")
     # (a draw may take its numbers from a small set: one more random number need not move it)
     assert len(who.drew_otherwise) > len(DRAWN) // 2 and set(who.drew_otherwise) <= set(DRAWN)
     shown = who._repr_markdown_()
-    assert _(student.DREW_OTHERWISE).split("(")[0].strip() in shown
+    assert _(identity.DREW_OTHERWISE).split("(")[0].strip() in shown
     for i in DRAWN:
         assert release_record.encode(params(i)) == record["students"][STUDENTS[0]][i]
     # the graded cell tells the grader, which counts it as a course problem

@@ -21,7 +21,7 @@ import pytest
 
 from rotkit.grading import catalog
 from rotkit.grading.diagnose import factor_candidates, normalize_factors
-from rotkit.grading.reading import to_plain
+from rotkit.grading.student_objects import to_plain
 
 REPO = Path(__file__).resolve().parents[1]
 ROSTER = ["100001", "234567", "345678"]
@@ -271,7 +271,7 @@ def test_the_key_less_self_check_agrees_with_the_key(dist, assignment):
 def test_a_self_study_release_says_so_and_an_id_off_the_roster_is_told(tmp_path, monkeypatch):
     """In process: a record (no commitment needed) beside the notebook; the identity cell says
     the release ships the key, and an id off the roster gets no numbers."""
-    from rotkit.grading import release_record, student
+    from rotkit.grading import identity, release_record
     from rotkit.grading.i18n import _
 
     nonce = "n" * 32
@@ -284,15 +284,15 @@ def test_a_self_study_release_says_so_and_an_id_off_the_roster_is_told(tmp_path,
     for name in ("ROTKIT_STUDENT", "JUPYTERHUB_USER", "ROTKIT_SALT", "ROTKIT_RECORD"):
         monkeypatch.delenv(name, raising=False)
     try:
-        on = student.me("100001", salt="s", pattern=r"\d{6}", id_source="typed")
-        assert on.student == "100001" and _(student.SELF_STUDY) in on._repr_markdown_()
-        off = student.me(OFF_ROSTER, salt="s", pattern=r"\d{6}", id_source="typed")
+        on = identity.me("100001", salt="s", pattern=r"\d{6}", id_source="typed")
+        assert on.student == "100001" and _(identity.SELF_STUDY) in on._repr_markdown_()
+        off = identity.me(OFF_ROSTER, salt="s", pattern=r"\d{6}", id_source="typed")
         assert off.student is None and "not on this course's list" in off._repr_markdown_()
-        assert _(student.SELF_STUDY) in off._repr_markdown_()
+        assert _(identity.SELF_STUDY) in off._repr_markdown_()
     finally:
         release_record.use_record(None, None)
-        student.forget()
+        identity.forget()
     monkeypatch.chdir(REPO)
-    plain = student.me("100001", salt="s", pattern=r"\d{6}", id_source="typed")
+    plain = identity.me("100001", salt="s", pattern=r"\d{6}", id_source="typed")
     assert plain.student == "100001" and plain.notes == ()
-    student.forget()
+    identity.forget()

@@ -7,7 +7,7 @@ Two records, both JSON, neither secret:
   the instructor) and every exercise of the assignment the parameters drawn, with a
   fingerprint of the draws. The grader installs them (:func:`freeze`) before it judges, and
   passes one student's to the kernel it runs (``ROTKIT_FROZEN``, read by
-  :func:`rotkit.grading.student.me`), so a later change to a draw function cannot change a
+  :func:`rotkit.grading.identity.me`), so a later change to a draw function cannot change a
   released student's numbers.
 - **The student's** :data:`RECORD_NAME` beside the notebooks of each assignment folder of
   ``dist/student/notebooks/`` (:func:`student_record`): the salt, the language, rotkit's
@@ -341,13 +341,13 @@ def commitment(exercise_id: str) -> dict | None:
 
 def function_spec(exercise_id: str):
     """A function exercise's public inputs from the record in use, as a
-    :class:`~rotkit.grading.functions.FunctionSpec` that runs the student's function (it
+    :class:`~rotkit.grading.function_answers.FunctionSpec` that runs the student's function (it
     compares nothing: the commitments do), or None."""
     record = _in_use["record"]
     found = None if record is None else record.get("functions", {}).get(exercise_id)
     if found is None:
         return None
-    from rotkit.grading.functions import FunctionSpec
+    from rotkit.grading.function_answers import FunctionSpec
 
     cases = decode(found["cases"])
     return FunctionSpec(
