@@ -97,7 +97,7 @@ import importlib, importlib.util, json, pkgutil, sys
 import rotkit, rotkit.grading
 from rotkit.grading import catalog
 from rotkit.grading.exercises import Exercise, Key, KeyMissing
-from rotkit.grading.functions import FunctionSpec
+from rotkit.grading.function_answers import FunctionSpec
 found = {"rotkit": rotkit.__file__, "problems": []}
 problems = found["problems"]
 modules = [m.name for m in pkgutil.walk_packages(rotkit.__path__, "rotkit.")]
