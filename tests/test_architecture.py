@@ -101,7 +101,14 @@ LAYERS = [
     {"student_objects"},
     {"diagnose", "checks", "symbolic", "function_answers", "tools"},
     {"kinds", "exercises", "scenario", "variants"},
-    {"registry", "catalog", "catalog.rotations", "catalog.quaternions", "commitments"},
+    {
+        "registry",
+        "catalog",
+        "catalog.rotations",
+        "catalog.quaternions",
+        "commitments",
+        "release_record",
+    },
     {"payload", "notebook", "identity"},
     {"verdict", "classmates"},
 ]

@@ -28,7 +28,10 @@ SALT = "course-salt"
 
 
 def _committed():
-    return [i for i in catalog.ids() if catalog.get(i).kind in C.KINDS_COMMITTED]
+    """The course's committed exercises (not those other test files register: a subprocess
+    without them could not judge them)."""
+    course = [i for a in catalog.MODULES for i in catalog.assignment_ids(a)]
+    return [i for i in course if catalog.get(i).kind in C.KINDS_COMMITTED]
 
 
 @functools.cache

@@ -8,10 +8,11 @@ gradebook at PostgreSQL; the default is nbgrader's SQLite ``gradebook.db`` in th
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from pathlib import Path
 
-from . import collect, course, lms, pipeline, regrade, report
+from . import collect, course, lms, pipeline, regrade, report, student_dist
 
 
 def main(argv=None) -> int:
@@ -82,10 +83,35 @@ def main(argv=None) -> int:
     rd.add_argument("assignments", nargs="*")
     rd.add_argument("--to", default=None, help="the CSV (default: <root>/reports/regrade-diff.csv)")
 
+    sd = sub.add_parser(
+        "student-dist", help="dist/student/: the key-less wheel and the release with its record"
+    )
+    sd.add_argument("assignments", nargs="*")
+    sd.add_argument("--roster", required=True, help=ROSTER_HELP + ", or a plain CSV with 'id'")
+    sd.add_argument("--id-column", default=None, help=ID_HELP)
+    sd.add_argument("--to", default=None, help="the folder (default: <root>/dist/student)")
+    sd.add_argument("--pool", type=int, default=None, help="practice draws per exercise")
+    sd.add_argument("-j", "--workers", type=int, default=0, help="processes (0: one per core)")
+
     args = p.parse_args(argv)
     if args.cmd == "regrade-diff":
         cfg = course.load_config(args.root, args.db_url)
         print(regrade.format_summary(regrade.diff(cfg, args.assignments or None, args.to)))
+        return 0
+    if args.cmd == "student-dist":
+        cfg = course.load_config(args.root, args.db_url)
+        done = student_dist.student_dist(
+            cfg,
+            args.roster,
+            id_column=args.id_column,
+            assignments=args.assignments,
+            to=args.to,
+            pool_size=args.pool,
+            workers=args.workers or os.cpu_count() or 1,
+        )
+        for a, where in done["assignments"].items():
+            print(f"{a}: {where['folder']} (numbers frozen in {where['frozen']})")
+        print(f"{done['students']} students; the wheel: {done['wheel']}")
         return 0
     if args.cmd == "release":
         cfg = course.load_config(args.root, args.db_url)
