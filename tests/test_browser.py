@@ -471,7 +471,9 @@ def test_the_student_turns_the_frame_by_hand(lab, student):
         student.open(FRAME_NOTEBOOK.as_posix())
         _type_id(student, FRAME_NOTEBOOK)
         student.run_all()  # the graded cells fail, blank
-        # Lab's Run All may stop at the first failing graded cell: the student runs on
+        # Run All runs every cell (graded cells are tagged raises-exception), but Lab clears
+        # the "*" of the queued cells after the first failure, so the wait above may end
+        # before the kernel is done: run what has not run yet
         student.run_cells_before(check, skip=course.graded_cells(nb))
         assert student.cell(answer).locator(".jupyter-matplotlib-canvas-div canvas").count(), (
             f"{FRAME_NOTEBOOK}: the frame of cell {answer} is no live canvas; the cell shows "
