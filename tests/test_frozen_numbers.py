@@ -198,3 +198,19 @@ def test_make_grade_keeps_the_released_numbers(tmp_path):
     assert row["drew_otherwise"] == students
     (row,) = progress.summary(coursedir(course.load_config(without)), [h.ASSIGNMENT])
     assert row["drew_otherwise"] == []
+
+
+def test_the_reports_variant_families_are_the_released_numbers(course, monkeypatch):
+    """``make report``'s item statistics file each student under the family of the numbers
+    they were graded on: after a draw changed, the released ones (report calls
+    ``freeze_release`` as the grader does), not today's draw."""
+    from rotkit.classroom import items
+
+    root, record = course
+    families = [i for i in DRAWN if get(i).scenario.families is not None]
+    released = {i: items.student_families(i, STUDENTS, SALT) for i in families}
+    _change_every_draw(monkeypatch)
+    changed = {i: items.student_families(i, STUDENTS, SALT) for i in families}
+    assert changed != released  # the test can fail: today's draw files some students otherwise
+    release_record.freeze_release(root, ASSIGNMENT)
+    assert {i: items.student_families(i, STUDENTS, SALT) for i in families} == released

@@ -36,6 +36,7 @@ from collections import Counter
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from rotkit.grading import release_record
 from rotkit.grading.feedback import CODES
 
 from . import course, submissions
@@ -497,7 +498,8 @@ def report(
     ``to`` (default ``<course>/reports``), with its item statistics
     (:mod:`rotkit.classroom.items`, ``<assignment>-items.csv``); returns (assignment, html,
     csv) of each written. ``params_of(student, exercise)``: a student's released parameters
-    (``None``: the ones the course's salt draws)."""
+    (``None``: the numbers frozen at release, ``releases/<assignment>.json``, for a roster
+    student, else the ones the course's salt draws)."""
     cd = course.coursedir(cfg)
     folder = Path(to) if to else Path(cd.root) / REPORTS
     done = []
@@ -510,6 +512,7 @@ def report(
         rep = collect(cd, a)
         if rep is None or not rep.students:
             continue
+        release_record.freeze_release(cd.root, a)  # the graded numbers, as the grader used
         items = itemstats.item_stats(rep, salt, params_of)
         done.append((a, *write(rep, folder, items)))
     return done
