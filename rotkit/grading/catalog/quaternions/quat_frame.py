@@ -13,6 +13,7 @@ import math
 from dataclasses import replace
 
 import rotkit as rk
+from rotkit.grading import scenario as sc
 from rotkit.grading import variants
 from rotkit.grading.catalog.quaternions import register
 from rotkit.grading.catalog.quaternions.common import CONVERTERS, not_converter
@@ -38,6 +39,10 @@ SCENARIO = Scenario(
     "ex_quat_turn_frame",
     {"q": given_quaternion((1 / math.sqrt(3),) * 3, 2 * math.pi / 3)},
     _draw,
+    families=lambda p: {
+        "axis": sc.dominant_axis(p["q"][1:]),
+        "angle": sc.angle_band(sc.quaternion_angle(p["q"]), edges=(0, 90, 180), signed=False),
+    },
 )
 
 ex_quat_turn_frame = register(

@@ -37,7 +37,12 @@ LECTURE = {
     "third": "y",
     "gamma": math.radians(-70),
 }
-SCENARIO = Scenario("ex3_3_turn_frame", LECTURE, _draw)
+SCENARIO = Scenario(
+    "ex3_3_turn_frame",
+    LECTURE,
+    _draw,
+    families=lambda p: {"axes": p["first"] + p["second"] + p["third"]},
+)
 
 ex3_3_turn_frame = register(
     Exercise(
