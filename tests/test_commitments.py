@@ -54,8 +54,12 @@ def _both(ex, student, data):
 
 
 def test_every_kind_with_numbers_is_committed():
+    """Every kind is committed but a choice (four letters cannot be hidden), a function (its
+    outputs per input category are not committed yet) and a frame turned by hand (judged by
+    the geodesic angle within ``Options.within``, not entry-wise: its ball is not built yet):
+    those three are checked at grading only, and the key-less self-check says so."""
     kinds = {catalog.get(i).kind for i in catalog.ids()}
-    assert kinds - set(C.KINDS_COMMITTED) == {"choice", "function"}
+    assert kinds - set(C.KINDS_COMMITTED) == {"choice", "function", "frame"}
 
 
 @pytest.mark.parametrize("exercise_id", _committed())
@@ -282,9 +286,9 @@ def test_a_symbolic_answer_is_judged_by_its_values():
 
 
 @pytest.mark.parametrize(
-    "exercise_id", [i for i in catalog.ids() if catalog.get(i).kind in ("choice", "function")]
+    "exercise_id", [i for i in catalog.ids() if catalog.get(i).kind not in C.KINDS_COMMITTED]
 )
-def test_a_choice_or_a_function_is_checked_at_grading(exercise_id):
+def test_a_choice_a_function_or_a_frame_is_checked_at_grading(exercise_id):
     ex = catalog.get(exercise_id)
     p = ex.params_for(IDS[0])
     cm = C.commit(ex, p, salt=SALT)
