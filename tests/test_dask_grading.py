@@ -83,6 +83,7 @@ def _outcome(root: Path, students) -> dict:
         state = json.loads((auto / ".rotkit-grading.json").read_text())
         for nb in state["notebooks"].values():
             nb.pop("seconds")  # how long the kernel took: this run's
+        state.pop("run")  # which run graded it (runs.jsonl): this run's
         out[s] = {
             "score": scores[s],
             "verdicts": recorded_verdicts(auto / f"{h.ASSIGNMENT}.ipynb"),
