@@ -40,12 +40,12 @@ ex_quat_log = register(
     Exercise(
         id="ex_quat_log",
         kind="vector",
-        title=N_("The quaternion logarithm near ϑ = π: the principal rotation vector Log q"),
+        title=N_("The quaternion logarithm near θ = π: the principal rotation vector Log q"),
         notebook="05-distances-and-conventions",
         scenario=SCENARIO,
         statement=lambda q: _(
             "$q = {q}$ (scalar first; exact values in `p`). Give `v = Log q`, its rotation "
-            "vector $v = \\vartheta\\,n$ with $\\vartheta \\in [0, \\pi]$, so that "
+            "vector $v = \\theta\\,n$ with $\\theta \\in [0, \\pi]$, so that "
             "Exp(v) = ±q."
         ).format(q=vec(q, 4)),
         tools=Tools(

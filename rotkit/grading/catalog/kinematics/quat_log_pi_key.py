@@ -1,6 +1,6 @@
 """The key of Log q near π (:mod:`.quat_log_pi`): the canonical q, then 2·atan2(‖λ‖, λ0)
-along λ/‖λ‖; the known slips are the sign of q kept (‖v‖ = 2π − ϑ), the quaternion log
-{0, ϑn/2} (half of it) and degrees."""
+along λ/‖λ‖; the known slips are the sign of q kept (‖v‖ = 2π − θ), the quaternion log
+{0, θn/2} (half of it) and degrees."""
 
 from __future__ import annotations
 
@@ -24,19 +24,19 @@ def _mistakes(q):
             naive,
             "wrong",
             N_(
-                "The same rotation, with ϑ outside [0, π]: 2 acos(λ0) of a q with λ0 < 0 is "
-                "2π − ϑ about −n. q and −q are one rotation: take the one with λ0 ≥ 0 first."
+                "The same rotation, with θ outside [0, π]: 2 acos(λ0) of a q with λ0 < 0 is "
+                "2π − θ about −n. q and −q are one rotation: take the one with λ0 ≥ 0 first."
             ),
         ),
         Mistake(
             0.5 * v,
             "half_angle",
             N_(
-                "This is the vector part of the quaternion logarithm, log q = {0, ϑn/2}: the "
-                "rotation vector Log q = ϑ n is twice it."
+                "This is the vector part of the quaternion logarithm, log q = {0, θn/2}: the "
+                "rotation vector Log q = θ n is twice it."
             ),
         ),
-        Mistake(v * 180.0 / math.pi, "degrees", N_("ϑ is in degrees: v = ϑ n with ϑ in radians.")),
+        Mistake(v * 180.0 / math.pi, "degrees", N_("θ is in degrees: v = θ n with θ in radians.")),
     ]
 
 
