@@ -14,7 +14,8 @@ rotkit differs refuses the job (:class:`RefusedJob`); the run then stops with
 course's config without the gradebook's URL and the ids of the classmates
 (:class:`GradingPlugin`); no worker ever sees the gradebook, the solutions or the course folder.
 
-A feedback job is rendered on a worker and written here (:meth:`DaskPool._write_feedback`), so
+A feedback job is rendered on a worker and written here
+(:func:`rotkit.classroom.jobs.write_feedback`), so
 a job that Dask runs twice (its worker died after it had started) still writes once, and the
 worker needs no shared file system. A worker killed mid-job has its jobs run again on another
 by Dask's scheduler; a job that killed ``distributed.scheduler.allowed-failures`` workers is
@@ -276,7 +277,7 @@ def _die_with_parent() -> None:
 
 
 def _render_here(job: jobs.FeedbackJob) -> dict[str, str]:
-    return render_feedback(jobs.Worker.current, job)
+    return jobs.Worker.current.render_feedback(job)
 
 
 def run_remote(remote: RemoteJob):
@@ -315,22 +316,6 @@ def _execute(plugin: GradingPlugin, remote: RemoteJob):
         return plugin.run(jobs.run_execute, job)
     finally:
         shutil.rmtree(folder, ignore_errors=True)
-
-
-def render_feedback(worker: jobs.Worker, job: jobs.FeedbackJob) -> dict[str, str]:
-    """The feedback HTML of each notebook of ``job``, as
-    :meth:`~rotkit.classroom.jobs.Worker.feedback` renders it, not written anywhere."""
-    import nbformat
-
-    exporter, with_notes = worker._feedback_exporter()
-    pages = {}
-    for item in job.notebooks:
-        for pp in with_notes:
-            pp.notes = list(item.notes)
-        resources = {"nbgrader": dict(item.nbgrader), "unique_key": item.name}
-        body, _ = exporter.from_notebook_node(nbformat.from_dict(item.nb), resources=resources)
-        pages[item.name] = body
-    return pages
 
 
 # ------------------------------------------------------------------ in the grader
@@ -426,7 +411,7 @@ class DaskPool:
                 self.ran_on.add(meta)
                 self.answered_by[fut.key] = meta[0]
             if isinstance(job, jobs.FeedbackJob):
-                out = self._write_feedback(job, out)
+                out = jobs.write_feedback(job, out)
             done.set_result(out)
         except RefusedJob as exc:
             done.set_exception(WorkerMismatch(str(exc)))
@@ -447,23 +432,6 @@ class DaskPool:
         finally:
             with self.lock:
                 self.futures.pop(fut.key, None)
-
-    @staticmethod
-    def _write_feedback(job: jobs.FeedbackJob, pages: dict[str, str]) -> str:
-        """The pages into ``job.dest``, as :meth:`~rotkit.classroom.jobs.Worker.feedback`
-        writes them (beside it, then swapped in)."""
-        dest = Path(job.dest)
-        dest.parent.mkdir(parents=True, exist_ok=True)
-        for stale in dest.parent.glob(f".{dest.name}.*"):
-            shutil.rmtree(stale, ignore_errors=True)
-        tmp = dest.with_name(f".{dest.name}.partial-{os.getpid()}")
-        tmp.mkdir()
-        for name, body in pages.items():
-            (tmp / f"{name}.html").write_text(body, encoding="utf-8")
-        if os.path.exists(job.timestamp):
-            shutil.copy(job.timestamp, tmp / "timestamp.txt")
-        jobs._swap_in(tmp, dest)
-        return str(dest)
 
     def renew(self):
         """Nothing to replace: Dask's scheduler reruns the jobs of a worker that died."""

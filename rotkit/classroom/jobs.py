@@ -185,26 +185,39 @@ class Worker:
             self._exporter = (exporter, [pp for pp in pps if pp.has_trait("notes")])
         return self._exporter
 
-    def feedback(self, job: FeedbackJob) -> str:
-        """Render the feedback HTML of one submission (nbgrader's feedback template)."""
+    def render_feedback(self, job: FeedbackJob) -> dict[str, str]:
+        """The feedback HTML of each notebook of a submission (nbgrader's feedback template),
+        by notebook name, not written anywhere (a Dask worker sends it back)."""
         exporter, with_notes = self._feedback_exporter()
-        dest = Path(job.dest)
-        dest.parent.mkdir(parents=True, exist_ok=True)
-        # written beside dest, then swapped in: a killed run leaves no half-written feedback
-        for stale in dest.parent.glob(f".{dest.name}.*"):
-            shutil.rmtree(stale, ignore_errors=True)
-        tmp = dest.with_name(f".{dest.name}.partial-{os.getpid()}")
-        tmp.mkdir()
+        pages = {}
         for item in job.notebooks:
             for pp in with_notes:
                 pp.notes = list(item.notes)
             resources = {"nbgrader": dict(item.nbgrader), "unique_key": item.name}
             body, _ = exporter.from_notebook_node(nbformat.from_dict(item.nb), resources=resources)
-            (tmp / f"{item.name}.html").write_text(body, encoding="utf-8")
-        if os.path.exists(job.timestamp):
-            shutil.copy(job.timestamp, tmp / "timestamp.txt")
-        _swap_in(tmp, dest)
-        return str(dest)
+            pages[item.name] = body
+        return pages
+
+    def feedback(self, job: FeedbackJob) -> str:
+        """Render the feedback HTML of one submission and write it (:func:`write_feedback`)."""
+        return write_feedback(job, self.render_feedback(job))
+
+
+def write_feedback(job: FeedbackJob, pages: dict[str, str]) -> str:
+    """The pages (notebook name → HTML) into ``job.dest``: written beside it, then swapped in,
+    so a killed run leaves no half-written feedback; returns the folder."""
+    dest = Path(job.dest)
+    dest.parent.mkdir(parents=True, exist_ok=True)
+    for stale in dest.parent.glob(f".{dest.name}.*"):
+        shutil.rmtree(stale, ignore_errors=True)
+    tmp = dest.with_name(f".{dest.name}.partial-{os.getpid()}")
+    tmp.mkdir()
+    for name, body in pages.items():
+        (tmp / f"{name}.html").write_text(body, encoding="utf-8")
+    if os.path.exists(job.timestamp):
+        shutil.copy(job.timestamp, tmp / "timestamp.txt")
+    _swap_in(tmp, dest)
+    return str(dest)
 
 
 def _swap_in(new: Path, dest: Path) -> None:

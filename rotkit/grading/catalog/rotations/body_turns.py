@@ -4,7 +4,6 @@ axis; cas b: the turns in the other order."""
 
 from __future__ import annotations
 
-from rotkit.grading import scenario as sc
 from rotkit.grading.catalog.rotations import register
 from rotkit.grading.catalog.rotations.common import PRODUCT_BY_HAND
 from rotkit.grading.catalog.rotations.two_turns import (
@@ -12,6 +11,7 @@ from rotkit.grading.catalog.rotations.two_turns import (
     draw_two_turns,
     turns_a,
     turns_b,
+    two_turns_families,
     two_turns_text,
 )
 from rotkit.grading.exercises import Exercise
@@ -22,11 +22,7 @@ SCENARIO = Scenario(
     "ex3_3a",
     TWO_TURNS,
     draw_two_turns,
-    families=lambda p: {
-        "axes": p["first"] + p["second"],
-        "alpha": sc.angle_band(p["alpha"]),
-        "beta": sc.angle_band(p["beta"]),
-    },
+    families=two_turns_families,
 )
 
 ex3_3a = register(

@@ -64,15 +64,20 @@ def two_turns_text(turns, frame="fixed"):
     return text.format(angle1=deg(t1), axis1=a1, angle2=deg(t2), axis2=a2)
 
 
+def two_turns_families(p) -> dict:
+    """The variant families of two turns (3.2 and 3.3 a): the axes, each angle's band."""
+    return {
+        "axes": p["first"] + p["second"],
+        "alpha": sc.angle_band(p["alpha"]),
+        "beta": sc.angle_band(p["beta"]),
+    }
+
+
 SCENARIO = Scenario(
     "ex3_2a",
     TWO_TURNS,
     draw_two_turns,
-    families=lambda p: {
-        "axes": p["first"] + p["second"],
-        "alpha": sc.angle_band(p["alpha"]),
-        "beta": sc.angle_band(p["beta"]),
-    },
+    families=two_turns_families,
 )
 
 ex3_2a = register(
