@@ -36,11 +36,41 @@ def test_within_the_angle_passes_beyond_it_fails():
     E = rk.rotation_from_factors(THREE, "body")
     for off in (0.0, 1.0, 2.9):
         assert checks.check_frame(_turned(E, off), E).passed, off
-    near = checks.check_frame(_turned(E, 6.0), E)
-    assert not near.passed and near.code == "wrong" and "6°" in near.message
+    near = checks.check_frame(_turned(E, 4.5), E)
+    assert not near.passed and near.code == "wrong" and "4°" in near.message
     far = checks.check_frame(_turned(E, 40.0), E)
     assert not far.passed and "°" not in far.message  # far: no hint to search by
     assert checks.check_frame(_turned(E, 4.0), E, within=math.radians(5)).passed
+
+
+@pytest.mark.parametrize("within_deg", [3.0, 5.0])
+@pytest.mark.parametrize("frame", ["body", "fixed"])
+def test_close_with_its_degrees_only_within_twice_the_tolerance(frame, within_deg):
+    """Dragging the frame while reading the degrees is no way to the points: "close" and
+    how far are told only within 2 × ``within`` (a student who did the three turns, a
+    little imprecisely); beyond, a named mistake or "not the orientation asked for", no
+    number to search by. Through the exercise's kind, as the self-check runs it."""
+    E = rk.rotation_from_factors(THREE, frame)
+    within = math.radians(within_deg)
+    kind, opts = TABLE["frame"], Options(within=within)
+    mistakes = checks.frame_mistakes(THREE, frame)
+
+    def told(R):
+        data = R.tolist()
+        feedback = kind.check(data, E, None, opts)
+        named = kind.known(data, E, mistakes, opts)
+        return feedback if feedback.passed or named is None else named
+
+    close = told(_turned(E, 1.5 * within_deg))
+    assert not close.passed and close.code == "wrong"
+    assert "Close" in close.message and "°" in close.message, close.message
+    for times in (2.5, 3.5, 5.0):
+        off = told(_turned(E, times * within_deg))
+        assert not off.passed and off.code == "wrong", times
+        assert "°" not in off.message and "Close" not in off.message, (times, off.message)
+    # a named mistake, a hand's few degrees off it, is still told by its name
+    fixed = told(_turned(mistakes[0][0], 0.5 * within_deg))
+    assert fixed.code == "wrong_order" and "°" not in fixed.message
 
 
 def test_a_frame_that_is_no_rotation_is_told_so():

@@ -422,7 +422,14 @@ def check_choice_data(data, expected, choices=None) -> Feedback:
 
 #: How far (the geodesic angle, radians) a turned frame may be from the asked orientation.
 FRAME_WITHIN = math.radians(3.0)
-#: A wrong frame at most this many tolerances away is told how far it is ("close").
+#: A wrong frame at most this many tolerances away is told how far it is ("close"): a
+#: student who did the right turns, a little imprecisely. Beyond it the check tells no number
+#: (a named mistake, or "not the orientation asked for"), so that dragging the frame while
+#: reading the degrees is no way to the answer.
+FRAME_HINT = 2.0
+#: The start of a frame exercise (the identity) is kept more than this many tolerances (and
+#: 5°) from every frame the exercise asks for or names (its keys' draw conditions): 4 since the
+#: first term, when the hint reached that far; it stays, so that no student's numbers change.
 FRAME_CLOSE = 4.0
 
 _FRAME_OTHER_AXES = {
@@ -506,8 +513,10 @@ def check_frame(answer, expected, *, within: float = FRAME_WITHIN):
     """A frame turned to an orientation: the widget's ``R`` (or any 3×3 rotation matrix),
     right when its geodesic angle to ``expected`` (3, 3) is at most ``within`` (radians, a
     few degrees: a hand on a mouse is not exact). Codes: ok, not_numeric, wrong_shape,
-    not_finite, not_orthogonal, reflection, inverse, wrong. The exercise's known mistakes
-    (:func:`frame_mistakes`) are told by the kind's ``known``, within the same angle."""
+    not_finite, not_orthogonal, reflection, inverse, wrong. A wrong frame within
+    :data:`FRAME_HINT` × ``within`` is told how far it is; beyond, no number. The exercise's
+    known mistakes (:func:`frame_mistakes`) are told by the kind's ``known``, within the same
+    angle."""
     return check_frame_data(frame_plain(answer), expected, within=within)
 
 
@@ -529,7 +538,7 @@ def check_frame_data(data, expected, *, within=FRAME_WITHIN) -> Feedback:
         )
     if geodesic_angle(A, E.T) <= within:
         return fail("inverse", _(_FRAME_INVERSE))
-    if off <= FRAME_CLOSE * within:
+    if off <= FRAME_HINT * within:
         return fail(
             "wrong",
             _(
