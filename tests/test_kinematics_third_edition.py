@@ -109,6 +109,115 @@ def test_an_assignment_writes_its_angle_with_one_symbol(assignment, lang):
     assert not wrong, wrong
 
 
+def _turn(R, degrees):
+    """R turned a further ``degrees`` about a fixed axis off the coordinate planes."""
+    return rk.rodrigues(np.array([0.3, -0.5, 0.8]) / np.linalg.norm([0.3, -0.5, 0.8]),
+                        math.radians(degrees)) @ R  # fmt: skip
+
+
+def _wrong_answers(ex, p):
+    """Wrong answers of every kind of mistake the checks name for exercise ``ex`` with the
+    numbers ``p``: its key's mistakes, its factors' (the other order, signs, degrees, halved
+    and doubled angles, another axis), the kind's generic ones, and per kind the answers the
+    check diagnoses from the expected one alone (an axis/angle halved, doubled, in degrees, the
+    axis not unit; a quaternion scalar last, not unit; a screw's sense reversed…)."""
+    from rotkit.grading.diagnose import factor_candidates, generic_candidates, normalize_factors
+
+    rule, e = ex.rule, ex.expected_for(p)
+    yield from (m.answer for m in ex.mistakes_for(p))
+    yield from (answer for answer, _code in rule.generic(e))
+    rotations = []
+    factors = ex.factors_for(p)
+    if factors is not None and rule.from_rotation is not None:
+        rep = "quaternion" if ex.kind == "quaternion" else "matrix"
+        rotations += [M for _c, _m, M in factor_candidates(normalize_factors(factors),
+                                                           ex.options.frame, rep)]  # fmt: skip
+    if ex.kind in ("matrix", "quaternion", "frame"):
+        E = rk.quat_to_matrix(e) if ex.kind == "quaternion" else np.asarray(e, dtype=float)
+        rotations += [M for _c, _m, M in generic_candidates(E)]
+        rotations += [_turn(E, 0.05), _turn(E, 5.0), _turn(E, 60.0)]
+    for M in rotations:
+        if ex.kind == "quaternion":
+            if np.allclose(M.T @ M, np.eye(3), atol=1e-9) and np.linalg.det(M) > 0:
+                yield rk.quat_from_matrix(M)
+        else:
+            yield M
+    if ex.kind == "matrix":
+        yield np.ones((3, 3))
+        yield np.diag([1.0, 1.0, -1.0]) @ np.asarray(e)
+    if ex.kind == "quaternion":
+        q = np.asarray(e, dtype=float)
+        yield from (2 * q, q + 1e-4, np.roll(q, -1), rk.quat_conjugate(q))
+    if ex.kind == "axis_angle":
+        n, theta = np.asarray(e[0], dtype=float), float(e[1])
+        other = np.cross(n, [0.6, 0.0, 0.8])
+        other /= np.linalg.norm(other)
+        for angle in (theta / 2, 2 * theta, np.degrees(theta), -theta, theta + 1e-4):
+            yield (n, angle)
+        yield from ((2 * n, theta), (0.0 * n, theta), (other, theta), (other, 0.3))
+    if ex.kind == "screw":
+        n, point, theta, d = (np.asarray(e[0], float), np.asarray(e[1], float), float(e[2]),
+                              float(e[3]))  # fmt: skip
+        for angle, dd in ((np.degrees(theta), d), (-theta, d), (theta, -d), (theta / 2, d)):
+            yield (n, point, angle, dd)
+        yield from ((2 * n, point, theta, d), (n, point + 0.5, theta, d), (-n, point, theta, d))
+    if ex.kind == "transform":
+        T = np.asarray(e, dtype=float)
+        for R in (T[:3, :3].T, _turn(T[:3, :3], 20.0), np.ones((3, 3))):
+            yield np.block([[R, T[:3, 3:]], [T[3:]]])
+        yield from (np.linalg.inv(T), T.T, np.block([[T[:3, :3], -T[:3, 3:]], [T[3:]]]))
+    if ex.kind in ("number", "vector"):
+        x = np.asarray(e, dtype=float)
+        yield from (x / 2, 2 * x, np.degrees(x), -x, x + 0.5)
+    if ex.kind == "symbolic":
+        import sympy as sp
+
+        expr = sp.sympify(e)
+        yield expr.T if hasattr(expr, "T") else -expr
+        for symbol in sorted(expr.free_symbols, key=str):
+            yield from (expr.subs(symbol, symbol / 2), expr.subs(symbol, 2 * symbol))
+    if ex.kind == "choice":
+        yield from (set(), {"none of these"})
+
+
+@pytest.mark.parametrize("lang", ["en", "fr"])
+@pytest.mark.parametrize("assignment", sorted(SYMBOL))
+def test_every_message_of_a_check_writes_the_assignments_angle(assignment, lang):
+    """What a student is told of a wrong answer writes the angle as the assignment does: ϑ
+    in the quaternion chapter, θ in the others, for every mistake the checks name (halved,
+    doubled, degrees, scalar last, the sense of a screw…), in English and in French."""
+    from rotkit.grading import i18n
+    from rotkit.grading.catalog import assignment_ids
+
+    wrong, told = [], 0
+    with i18n.using(lang):
+        for exercise_id in assignment_ids(assignment):
+            ex = exercise(exercise_id)
+            if ex.kind == "function":
+                continue  # run on inputs of its own: tests/test_partial_credit.py
+            for p in (None, ex.params_for(STUDENTS[0])):
+                for answer in _wrong_answers(ex, p):
+                    feedback = ex.check(answer, p)
+                    told += 1
+                    other = _symbols(feedback.message) - {SYMBOL[assignment]}
+                    if other:
+                        wrong.append((exercise_id, feedback.code, feedback.message[:100]))
+    assert told > 100
+    assert not wrong, sorted(set(wrong))
+
+
+@pytest.mark.parametrize("assignment", sorted(SYMBOL))
+def test_every_exercise_checks_with_its_assignments_angle(assignment):
+    """The checks write the angle with the exercise's ``Options.symbol``: each exercise of an
+    assignment sets its assignment's (a new one too, whatever mistakes the test above drives)."""
+    from rotkit.grading.catalog import assignment_ids
+    from rotkit.grading.kinds import Options
+
+    assert {exercise(i).options.symbol for i in assignment_ids(assignment)} == {SYMBOL[assignment]}
+    with pytest.raises(ValueError, match="symbol"):
+        Options(symbol="t")
+
+
 def test_the_quaternion_notebook_prints_the_angle_it_names():
     """quaternions/01 promises ϑ everywhere: no cell prints a θ (only the erratum's remark
     and the check that there is none may name it)."""

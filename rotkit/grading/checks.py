@@ -75,39 +75,50 @@ def check_matrix_data(data, expected, factors=None, *, frame="fixed", atol=ATOL)
 # --- quaternions -------------------------------------------------------------------------------
 
 
-def check_quaternion(answer, expected, factors=None, *, frame: str = "fixed", atol: float = ATOL):
+def check_quaternion(
+    answer, expected, factors=None, *, frame: str = "fixed", atol: float = ATOL, symbol="θ"
+):
     """A unit quaternion, scalar first (λ0, λ1, λ2, λ3); q and −q are the same rotation.
 
     ``expected``: (4,) scalar first; ``factors``/``frame`` as for :func:`check_matrix` (the
     quaternion of the composed rotation). Components must agree within ``atol`` (``TOL``), up to
-    the global sign. Codes: ok, not_numeric, wrong_shape, not_finite, scalar_last, inverse
-    (conjugate), half_angle, degrees, wrong_order, wrong_axis, not_unit, wrong.
+    the global sign; ``symbol``: the letter the messages write the angle with (θ; ϑ in the
+    quaternion chapter, as its lecture). Codes: ok, not_numeric, wrong_shape, not_finite,
+    scalar_last, inverse (conjugate), half_angle, degrees, wrong_order, wrong_axis, not_unit,
+    wrong.
     """
-    return check_quaternion_data(to_plain(answer), expected, factors, frame=frame, atol=atol)
+    return check_quaternion_data(
+        to_plain(answer), expected, factors, frame=frame, atol=atol, symbol=symbol
+    )
 
 
-def check_quaternion_data(data, expected, factors=None, *, frame="fixed", atol=ATOL) -> Feedback:
+def check_quaternion_data(
+    data, expected, factors=None, *, frame="fixed", atol=ATOL, symbol="θ"
+) -> Feedback:
     try:
         q = as_array(data, (4,), _("the quaternion"))
     except Invalid as invalid:
         return _invalid(invalid)
     e = plain(expected, (4,), "expected")
-    return diagnose_quaternion(q, e, factors, frame, atol=atol)
+    return diagnose_quaternion(q, e, factors, frame, atol=atol, symbol=symbol)
 
 
 # --- axis and angle ----------------------------------------------------------------------------
 
 
-def check_axis_angle(axis, angle, expected_axis, expected_angle, *, atol: float = ATOL):
+def check_axis_angle(
+    axis, angle, expected_axis, expected_angle, *, atol: float = ATOL, symbol: str = "θ"
+):
     """A unit axis (3,) and an angle (radians) of a rotation.
 
     Equal as rotations: (n, θ) ≡ (−n, −θ) ≡ (n, θ + 2πk); at θ = π, n ≡ −n; at θ = 0 any
     unit axis. Compared through their Rodrigues matrices, entries within ``atol`` (``TOL``); the
-    axis must have norm 1 within ``UNIT_TOL``. Codes: ok, not_numeric, wrong_shape, not_finite,
-    not_unit, degrees, half_angle, inverse, wrong_axis, wrong.
+    axis must have norm 1 within ``UNIT_TOL``. ``symbol``: the letter the messages write the
+    angle with (θ; ϑ in the quaternion chapter). Codes: ok, not_numeric, wrong_shape,
+    not_finite, not_unit, degrees, half_angle, inverse, wrong_axis, wrong.
     """
     return check_axis_angle_data(
-        [to_plain(axis), to_plain(angle)], expected_axis, expected_angle, atol=atol
+        [to_plain(axis), to_plain(angle)], expected_axis, expected_angle, atol=atol, symbol=symbol
     )
 
 
@@ -118,7 +129,9 @@ def _axis_and_angle(data) -> tuple[np.ndarray, float]:
     return n, theta
 
 
-def check_axis_angle_data(data, expected_axis, expected_angle, *, atol=ATOL) -> Feedback:
+def check_axis_angle_data(
+    data, expected_axis, expected_angle, *, atol=ATOL, symbol="θ"
+) -> Feedback:
     try:
         n, theta = _axis_and_angle(data)
     except Invalid as invalid:
@@ -158,9 +171,15 @@ def check_axis_angle_data(data, expected_axis, expected_angle, *, atol=ATOL) -> 
             ),
         )
     if _close(rk.rodrigues(n, 2 * theta), E, atol):
-        return fail("half_angle", _("The angle is halved: give θ, not θ/2."))
+        return fail(
+            "half_angle",
+            _("The angle is halved: give {theta}, not {theta}/2.").format(theta=symbol),
+        )
     if _close(rk.rodrigues(n, theta / 2), E, atol):
-        return fail("half_angle", _("The angle is doubled: give θ, not 2θ."))
+        return fail(
+            "half_angle",
+            _("The angle is doubled: give {theta}, not 2{theta}.").format(theta=symbol),
+        )
     two_pi = 2 * math.pi
     reduced = math.remainder(theta, two_pi)
     if float(rk.axis_angle(E)[1]) > ATOL and abs(abs(reduced) - float(rk.axis_angle(E)[1])) < ATOL:
@@ -245,16 +264,17 @@ def _is_3x3(data) -> bool:
 # --- screws ------------------------------------------------------------------------------------
 
 
-def check_screw(answer, expected, *, atol: float = ATOL):
+def check_screw(answer, expected, *, atol: float = ATOL, symbol: str = "θ"):
     """Screw parameters ``(axis, point, angle, translation)`` of a rigid motion.
 
     axis: unit (3,); point: any point of the screw axis (3,); angle in radians; translation
     d along the axis. Equal as motions: the point may be anywhere on the axis, (n, θ, d) ≡
     (−n, −θ, −d), θ mod 2π; compared through their 4×4 transforms within ``atol`` (``TOL``).
-    ``expected``: the same 4-tuple. Codes: ok, not_numeric, wrong_shape, not_finite,
+    ``expected``: the same 4-tuple; ``symbol``: the letter the messages write the angle with
+    (θ; ϑ in the quaternion chapter). Codes: ok, not_numeric, wrong_shape, not_finite,
     not_unit, degrees, inverse, wrong_axis, wrong.
     """
-    return check_screw_data(to_plain(answer), expected, atol=atol)
+    return check_screw_data(to_plain(answer), expected, atol=atol, symbol=symbol)
 
 
 def _screw_parts(data):
@@ -267,7 +287,7 @@ def _screw_parts(data):
     )
 
 
-def check_screw_data(data, expected, *, atol=ATOL) -> Feedback:
+def check_screw_data(data, expected, *, atol=ATOL, symbol="θ") -> Feedback:
     try:
         n, p, theta, d = _screw_parts(data)
     except Invalid as invalid:
@@ -297,8 +317,8 @@ def check_screw_data(data, expected, *, atol=ATOL) -> Feedback:
             "inverse",
             _(
                 "The sense of rotation is reversed relative to the translation "
-                "((n, θ, d) ≡ (−n, −θ, −d): flip all three together, or none)."
-            ),
+                "((n, {theta}, d) ≡ (−n, −{theta}, −d): flip all three together, or none)."
+            ).format(theta=symbol),
         )
     if _close(motion(n, p, theta, -d), E, atol):
         return fail("wrong", _("The translation along the axis has the wrong sign."))

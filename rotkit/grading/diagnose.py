@@ -142,14 +142,17 @@ def _degrees_message(which: str) -> str:
     ).format(which=which)
 
 
-def _half_message(rep: str, doubled: bool, which: str) -> str:
+def _half_message(rep: str, doubled: bool, which: str, symbol: str = "θ") -> str:
     if rep == "quaternion":
         if doubled:
             return _(
-                "The full angle ϑ is used where the half angle belongs: "
-                "λ0 = cos(ϑ/2), λ = sin(ϑ/2) n (eq. 11b')."
-            )
-        return _("The angle is halved twice: λ0 = cos(ϑ/2), λ = sin(ϑ/2) n, not ϑ/4 (eq. 11b').")
+                "The full angle {theta} is used where the half angle belongs: "
+                "λ0 = cos({theta}/2), λ = sin({theta}/2) n (eq. 11b')."
+            ).format(theta=symbol)
+        return _(
+            "The angle is halved twice: λ0 = cos({theta}/2), λ = sin({theta}/2) n, not "
+            "{theta}/4 (eq. 11b')."
+        ).format(theta=symbol)
     if doubled:
         return _("{which} is doubled: twice the angle where the angle belongs.").format(which=which)
     return _(
@@ -158,9 +161,11 @@ def _half_message(rep: str, doubled: bool, which: str) -> str:
 
 
 def factor_candidates(
-    factors, frame: str = "fixed", rep: str = "matrix"
+    factors, frame: str = "fixed", rep: str = "matrix", *, symbol: str = "θ"
 ) -> Iterator[tuple[str, str, np.ndarray]]:
-    """The plausible wrong rotations (code, message, matrix), most specific first."""
+    """The plausible wrong rotations (code, message, matrix), most specific first;
+    ``symbol``: the letter the messages write the angle with (θ; ϑ in the quaternion
+    chapter, as its lecture)."""
     n = len(factors)
     other = "body" if frame == "fixed" else "fixed"
     E = compose_factors(factors, frame)
@@ -205,7 +210,7 @@ def factor_candidates(
         which = _which_angle(n)
         yield (
             "half_angle",
-            _half_message(rep, doubled, which),
+            _half_message(rep, doubled, which, symbol),
             compose_factors([(a, t * scale) for a, t in factors], frame),
         )
         if n >= 2 and rep == "matrix":
@@ -213,7 +218,11 @@ def factor_candidates(
                 one = list(factors)
                 one[k] = (factors[k][0], factors[k][1] * scale)
                 which = _which_angle(n, _factor_name(factors, k))
-                yield "half_angle", _half_message(rep, doubled, which), compose_factors(one, frame)
+                yield (
+                    "half_angle",
+                    _half_message(rep, doubled, which, symbol),
+                    compose_factors(one, frame),
+                )
     for k, (axis, angle) in enumerate(factors):
         if not isinstance(axis, str):
             continue
@@ -298,16 +307,19 @@ def structure(A: np.ndarray) -> Feedback | None:
     return None
 
 
-def generic_candidates(E: np.ndarray, rep: str = "matrix") -> Iterator[tuple[str, str, np.ndarray]]:
-    """Wrong rotations built from E alone (no factors): transpose, degrees, half angle."""
+def generic_candidates(
+    E: np.ndarray, rep: str = "matrix", *, symbol: str = "θ"
+) -> Iterator[tuple[str, str, np.ndarray]]:
+    """Wrong rotations built from E alone (no factors): transpose, degrees, half angle
+    (``symbol`` as for :func:`factor_candidates`)."""
     yield "inverse", _inverse_message(rep), E.T
     axis, angle = rk.axis_angle(E)
     angle = float(angle)
     if angle > ATOL:
         which = _which_angle(1)
         yield "degrees", _degrees_message(which), rk.rodrigues(axis, angle * 180 / np.pi)
-        yield "half_angle", _half_message(rep, True, which), rk.rodrigues(axis, 2 * angle)
-        yield "half_angle", _half_message(rep, False, which), rk.rodrigues(axis, angle / 2)
+        yield "half_angle", _half_message(rep, True, which, symbol), rk.rodrigues(axis, 2 * angle)
+        yield "half_angle", _half_message(rep, False, which, symbol), rk.rodrigues(axis, angle / 2)
 
 
 def _axis_angle_hint(A: np.ndarray, E: np.ndarray) -> Feedback | None:
@@ -383,8 +395,11 @@ def diagnose_quaternion(
     frame: str = "fixed",
     *,
     atol: float = ATOL,
+    symbol: str = "θ",
 ) -> Feedback:
-    """The verdict on a (4,) float answer q against the unit quaternion e (q ≡ −q)."""
+    """The verdict on a (4,) float answer q against the unit quaternion e (q ≡ −q);
+    ``symbol``: the letter the messages write the angle with (θ; ϑ in the quaternion
+    chapter)."""
     if _qclose(q, e, atol):
         return ok()
     if _qclose(q, np.roll(e, -1), atol):
@@ -392,8 +407,8 @@ def diagnose_quaternion(
             "scalar_last",
             _(
                 "The quaternion is written scalar last (λ1, λ2, λ3, λ0), as SciPy does; this "
-                "course puts the scalar first: (λ0, λ1, λ2, λ3) with λ0 = cos(ϑ/2)."
-            ),
+                "course puts the scalar first: (λ0, λ1, λ2, λ3) with λ0 = cos({theta}/2)."
+            ).format(theta=symbol),
         )
     norm = float(np.linalg.norm(q))
     E = rk.quat_to_matrix(e)
@@ -401,8 +416,12 @@ def diagnose_quaternion(
         A = rk.quat_to_matrix(q / norm)
         sources = []
         if factors:
-            sources.append(factor_candidates(normalize_factors(factors), frame, rep="quaternion"))
-        sources.append(generic_candidates(E, rep="quaternion"))
+            sources.append(
+                factor_candidates(
+                    normalize_factors(factors), frame, rep="quaternion", symbol=symbol
+                )
+            )
+        sources.append(generic_candidates(E, rep="quaternion", symbol=symbol))
         for source in sources:
             for code, message, M in source:
                 if _close(A, M, atol):
@@ -426,8 +445,8 @@ def diagnose_quaternion(
                         "not_unit",
                         _(
                             "The axis is not a unit vector: normalise it (n = w / ‖w‖) before "
-                            "λ = sin(ϑ/2) n (eq. 11b')."
-                        ),
+                            "λ = sin({theta}/2) n (eq. 11b')."
+                        ).format(theta=symbol),
                     )
         return fail(
             "not_unit",

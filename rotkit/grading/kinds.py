@@ -58,6 +58,10 @@ from rotkit.grading.scenario import SEPARATION
 from rotkit.grading.student_objects import choice_plain, normalize_choice, plain, to_plain
 from rotkit.grading.symbolic import check_symbolic_data
 
+#: The letters an angle is written with: θ (the rotations and kinematics chapters), ϑ (the
+#: quaternion chapter, as the lecture writes it there; DESIGN erratum 8).
+ANGLE_SYMBOLS = ("θ", "ϑ")
+
 
 @dataclass(frozen=True)
 class Options:
@@ -71,7 +75,8 @@ class Options:
     drawn per student, so a wrong one is never "another variant's"; ``angle``: a number
     that is an angle (degrees and half angles are named); ``rows``: the names of a vector
     answer's rows, told when some are wrong; ``within``: the geodesic angle (radians) a
-    frame answer may be off by.
+    frame answer may be off by; ``symbol``: the letter the messages write the angle with,
+    θ, or ϑ in the quaternion chapter (as its lecture); every kind takes it.
     """
 
     frame: str = "fixed"
@@ -82,6 +87,7 @@ class Options:
     angle: bool = False
     rows: tuple[str, ...] | None = None
     within: float = checks.FRAME_WITHIN
+    symbol: str = "θ"
 
     def __post_init__(self):
         if self.frame not in ("fixed", "body"):
@@ -90,6 +96,10 @@ class Options:
             object.__setattr__(self, "choices", tuple(self.choices))
         if self.rows is not None:
             object.__setattr__(self, "rows", tuple(self.rows))
+        if self.symbol not in ANGLE_SYMBOLS:
+            raise ValueError(
+                f"Options.symbol: expected one of {ANGLE_SYMBOLS}, got {self.symbol!r}"
+            )
 
     def set_fields(self) -> set[str]:
         """The fields given another value than the default."""
@@ -321,8 +331,9 @@ class Kind:
     forms: Forms | None = None
 
     def check_options(self, options: Options, where: str) -> None:
-        """ValueError if ``options`` sets a field this kind does not read."""
-        extra = options.set_fields() - self.options
+        """ValueError if ``options`` sets a field this kind does not read (``symbol``: every
+        kind reads it)."""
+        extra = options.set_fields() - self.options - {"symbol"}
         if extra:
             raise ValueError(
                 f"{where}: a {self.name} exercise takes the options {sorted(self.options)}, "
@@ -355,7 +366,9 @@ TABLE: dict[str, Kind] = {
             "a unit quaternion (λ0, λ1, λ2, λ3), scalar first",
             _numbers,
             _array,
-            lambda d, e, f, o: checks.check_quaternion_data(d, e, f, frame=o.frame, atol=o.atol),
+            lambda d, e, f, o: checks.check_quaternion_data(
+                d, e, f, frame=o.frame, atol=o.atol, symbol=o.symbol
+            ),
             _ROTATION_OPTIONS,
             sign_free=True,
             known=_known_arrays(True),
@@ -372,7 +385,9 @@ TABLE: dict[str, Kind] = {
             "a tuple (axis, angle)",
             _numbers,
             _axis_angle,
-            lambda d, e, f, o: checks.check_axis_angle_data(d, e[0], e[1], atol=o.atol),
+            lambda d, e, f, o: checks.check_axis_angle_data(
+                d, e[0], e[1], atol=o.atol, symbol=o.symbol
+            ),
             _ARRAY_OPTIONS,
             # the rotation its numbers make (an angle in degrees read as radians)
             comparable=lambda a: rk.rodrigues(floats(a[0]), float(a[1])),
@@ -394,7 +409,7 @@ TABLE: dict[str, Kind] = {
             "a tuple (axis, point, angle, translation)",
             _numbers,
             _screw,
-            lambda d, e, f, o: checks.check_screw_data(d, e, atol=o.atol),
+            lambda d, e, f, o: checks.check_screw_data(d, e, atol=o.atol, symbol=o.symbol),
             _ARRAY_OPTIONS,
             # the motion its numbers make (an angle in degrees read as radians)
             comparable=lambda a: rk.screw_to_transform(

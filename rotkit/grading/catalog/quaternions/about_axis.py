@@ -11,7 +11,7 @@ from math import pi
 from rotkit.grading import scenario as sc
 from rotkit.grading import variants
 from rotkit.grading.catalog.quaternions import register
-from rotkit.grading.catalog.quaternions.common import not_allowed, rk_names
+from rotkit.grading.catalog.quaternions.common import OPTIONS, not_allowed, rk_names
 from rotkit.grading.exercises import Exercise
 from rotkit.grading.formatting import deg
 from rotkit.grading.i18n import N_, _
@@ -30,6 +30,7 @@ ex3_5 = register(
     Exercise(
         id="ex3_5",
         kind="quaternion",
+        options=OPTIONS,
         title=N_("Exercice 3.5: Exercice 3.4 with quaternions"),
         notebook="02-combined-rotations",
         scenario=SCENARIO,

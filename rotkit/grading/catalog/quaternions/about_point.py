@@ -8,7 +8,7 @@ from math import pi
 from rotkit.grading import scenario as sc
 from rotkit.grading import variants
 from rotkit.grading.catalog.quaternions import register
-from rotkit.grading.catalog.quaternions.common import not_allowed, offset, rk_names
+from rotkit.grading.catalog.quaternions.common import OPTIONS, not_allowed, offset, rk_names
 from rotkit.grading.exercises import Exercise
 from rotkit.grading.formatting import deg, vec
 from rotkit.grading.i18n import N_, _
@@ -29,6 +29,7 @@ ex_rotation_about_point = register(
     Exercise(
         id="ex_rotation_about_point",
         kind="transform",
+        options=OPTIONS,
         title=N_("Rotation by ϑ about the axis along n through p (eq. 13)"),
         notebook="03-cost-and-transforms",
         scenario=SCENARIO,

@@ -7,6 +7,7 @@ The quantities' names are the answer's data (the student types them): not transl
 from __future__ import annotations
 
 from rotkit.grading.catalog.quaternions import register
+from rotkit.grading.catalog.quaternions.common import OPTIONS
 from rotkit.grading.exercises import Exercise
 from rotkit.grading.i18n import N_, _
 from rotkit.grading.scenario import Scenario
@@ -70,7 +71,7 @@ ex_axial_vectors = register(
         title=N_("Which of these quantities are axial vectors?"),
         notebook="03-cost-and-transforms",
         scenario=SCENARIO,
-        options={"choices": AXIAL + POLAR},
+        options={**OPTIONS, "choices": AXIAL + POLAR},
         statement=lambda quantities: _(
             "which of these quantities are **axial** vectors: {quantities}? Give the set of "
             "their names (spelling as listed; case does not matter)."

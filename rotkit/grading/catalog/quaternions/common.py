@@ -13,6 +13,10 @@ from rotkit.grading import variants
 from rotkit.grading.i18n import N_, _
 from rotkit.grading.tools import Tools
 
+#: The options every exercise of part 2 sets: its messages write the angle ϑ, as the
+#: lecture's quaternion chapter and its statements do (the other chapters write θ).
+OPTIONS = {"symbol": "ϑ"}
+
 #: Libraries that rotate for you, whatever the exercise (rotkit's own are named per exercise:
 #: the notebooks' ``params``, ``check`` come from ``rotkit.grading`` and stay allowed).
 LIBRARIES = (

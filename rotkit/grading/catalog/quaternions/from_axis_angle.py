@@ -12,7 +12,7 @@ import numpy as np
 from rotkit.grading import scenario as sc
 from rotkit.grading import variants
 from rotkit.grading.catalog.quaternions import register
-from rotkit.grading.catalog.quaternions.common import CONVERTERS, not_converter
+from rotkit.grading.catalog.quaternions.common import CONVERTERS, OPTIONS, not_converter
 from rotkit.grading.exercises import Exercise
 from rotkit.grading.formatting import deg, vec
 from rotkit.grading.i18n import N_, _
@@ -46,6 +46,7 @@ ex_quat_axis_angle = register(
     Exercise(
         id="ex_quat_axis_angle",
         kind="quaternion",
+        options=OPTIONS,
         title=N_("Quaternion of the rotation by ϑ about w (11b')"),
         notebook="01-quaternions",
         scenario=SCENARIO,

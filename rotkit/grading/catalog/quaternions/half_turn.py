@@ -8,7 +8,7 @@ import numpy as np
 from rotkit.grading import scenario as sc
 from rotkit.grading import variants
 from rotkit.grading.catalog.quaternions import register
-from rotkit.grading.catalog.quaternions.common import CONVERTERS, not_converter
+from rotkit.grading.catalog.quaternions.common import CONVERTERS, OPTIONS, not_converter
 from rotkit.grading.exercises import Exercise
 from rotkit.grading.formatting import bmatrix
 from rotkit.grading.i18n import N_, _
@@ -43,6 +43,7 @@ ex_matrix_to_quat_half_turn = register(
     Exercise(
         id="ex_matrix_to_quat_half_turn",
         kind="quaternion",
+        options=OPTIONS,
         title=N_("Matrix → quaternion of a half turn (ϑ = 180°)"),
         notebook="02-combined-rotations",
         scenario=SCENARIO,

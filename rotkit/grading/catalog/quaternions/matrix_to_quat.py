@@ -9,7 +9,12 @@ import rotkit as rk
 from rotkit.grading import scenario as sc
 from rotkit.grading import variants
 from rotkit.grading.catalog.quaternions import register
-from rotkit.grading.catalog.quaternions.common import CONVERTERS, EX3_2_PARAMS, not_converter
+from rotkit.grading.catalog.quaternions.common import (
+    CONVERTERS,
+    EX3_2_PARAMS,
+    OPTIONS,
+    not_converter,
+)
 from rotkit.grading.exercises import Exercise
 from rotkit.grading.formatting import bmatrix, deg
 from rotkit.grading.i18n import N_, _
@@ -37,6 +42,7 @@ ex_matrix_to_quat_3_2b = register(
     Exercise(
         id="ex_matrix_to_quat_3_2b",
         kind="quaternion",
+        options=OPTIONS,
         title=N_("Matrix → quaternion on Exercice 3.2 b)"),
         notebook="02-combined-rotations",
         scenario=SCENARIO,

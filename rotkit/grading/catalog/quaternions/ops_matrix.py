@@ -2,7 +2,12 @@
 (03-cost-and-transforms)."""
 
 from rotkit.grading.catalog.quaternions import register
-from rotkit.grading.catalog.quaternions.common import COUNT_RULE, chain_statement, draw_chain
+from rotkit.grading.catalog.quaternions.common import (
+    COUNT_RULE,
+    OPTIONS,
+    chain_statement,
+    draw_chain,
+)
 from rotkit.grading.exercises import Exercise
 from rotkit.grading.i18n import N_
 from rotkit.grading.scenario import Scenario
@@ -11,6 +16,7 @@ ex_ops_matrix = register(
     Exercise(
         id="ex_ops_matrix",
         kind="vector",
+        options=OPTIONS,
         title=N_("Composing k rotations as matrices: (multiplications, additions)"),
         notebook="03-cost-and-transforms",
         scenario=Scenario(

@@ -2,7 +2,7 @@
 (03-cost-and-transforms)."""
 
 from rotkit.grading.catalog.quaternions import register
-from rotkit.grading.catalog.quaternions.common import COUNT_RULE
+from rotkit.grading.catalog.quaternions.common import COUNT_RULE, OPTIONS
 from rotkit.grading.exercises import Exercise
 from rotkit.grading.i18n import N_, _
 from rotkit.grading.scenario import Scenario
@@ -11,6 +11,7 @@ ex_ops_rotate_vector = register(
     Exercise(
         id="ex_ops_rotate_vector",
         kind="vector",
+        options=OPTIONS,
         title=N_("Rotating m vectors with a matrix, R v: (multiplications, additions)"),
         notebook="03-cost-and-transforms",
         scenario=Scenario(

@@ -16,7 +16,7 @@ import rotkit as rk
 from rotkit.grading import scenario as sc
 from rotkit.grading import variants
 from rotkit.grading.catalog.quaternions import register
-from rotkit.grading.catalog.quaternions.common import CONVERTERS, not_converter
+from rotkit.grading.catalog.quaternions.common import CONVERTERS, OPTIONS, not_converter
 from rotkit.grading.exercises import Exercise
 from rotkit.grading.formatting import vec
 from rotkit.grading.i18n import N_, _
@@ -52,7 +52,7 @@ ex_quat_turn_frame = register(
         title=N_("The frame of a quaternion, turned by hand"),
         notebook="02-combined-rotations",
         scenario=SCENARIO,
-        options={"within": math.radians(3.0)},
+        options={**OPTIONS, "within": math.radians(3.0)},
         statement=lambda q: _(
             "$Q = {q}$ (scalar first; all digits in `params`). Turn the frame `frame_q` with "
             "the mouse to the orientation $Q$ gives the body (within 3°): read its axis and "

@@ -13,7 +13,12 @@ import rotkit as rk
 from rotkit.grading import scenario as sc
 from rotkit.grading import variants
 from rotkit.grading.catalog.quaternions import register
-from rotkit.grading.catalog.quaternions.common import CONVERTERS, EX3_2_PARAMS, not_converter
+from rotkit.grading.catalog.quaternions.common import (
+    CONVERTERS,
+    EX3_2_PARAMS,
+    OPTIONS,
+    not_converter,
+)
 from rotkit.grading.exercises import Exercise
 from rotkit.grading.formatting import deg, vec
 from rotkit.grading.i18n import N_, _
@@ -41,6 +46,7 @@ ex_quat_to_matrix_3_2a = register(
     Exercise(
         id="ex_quat_to_matrix_3_2a",
         kind="matrix",
+        options=OPTIONS,
         title=N_("Quaternion → matrix on Exercice 3.2 a)"),
         notebook="02-combined-rotations",
         scenario=SCENARIO,

@@ -8,7 +8,7 @@ from math import pi
 from rotkit.grading import scenario as sc
 from rotkit.grading import variants
 from rotkit.grading.catalog.quaternions import register
-from rotkit.grading.catalog.quaternions.common import not_allowed, quaternion, rk_names
+from rotkit.grading.catalog.quaternions.common import OPTIONS, not_allowed, quaternion, rk_names
 from rotkit.grading.exercises import Exercise
 from rotkit.grading.formatting import vec
 from rotkit.grading.i18n import N_, _
@@ -35,6 +35,7 @@ ex_quat_rotate_vector = register(
     Exercise(
         id="ex_quat_rotate_vector",
         kind="vector",
+        options=OPTIONS,
         title=N_("The vector Q {0, v} Q* (two products (11g))"),
         notebook="02-combined-rotations",
         scenario=SCENARIO,

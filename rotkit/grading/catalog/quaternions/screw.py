@@ -11,7 +11,7 @@ import rotkit as rk
 from rotkit.grading import scenario as sc
 from rotkit.grading import variants
 from rotkit.grading.catalog.quaternions import register
-from rotkit.grading.catalog.quaternions.common import not_allowed, offset, rk_names
+from rotkit.grading.catalog.quaternions.common import OPTIONS, not_allowed, offset, rk_names
 from rotkit.grading.exercises import Exercise
 from rotkit.grading.formatting import bmatrix
 from rotkit.grading.i18n import N_, _
@@ -55,6 +55,7 @@ ex_screw = register(
     Exercise(
         id="ex_screw",
         kind="screw",
+        options=OPTIONS,
         title=N_("Screw parameters of T: (axis, point on the axis, angle, translation)"),
         notebook="03-cost-and-transforms",
         scenario=SCENARIO,

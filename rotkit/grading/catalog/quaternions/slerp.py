@@ -10,7 +10,7 @@ import numpy as np
 
 from rotkit.grading import variants
 from rotkit.grading.catalog.quaternions import register
-from rotkit.grading.catalog.quaternions.common import not_allowed, quaternion, rk_names
+from rotkit.grading.catalog.quaternions.common import OPTIONS, not_allowed, quaternion, rk_names
 from rotkit.grading.exercises import Exercise
 from rotkit.grading.formatting import num, vec
 from rotkit.grading.i18n import N_, _
@@ -52,6 +52,7 @@ ex_slerp = register(
     Exercise(
         id="ex_slerp",
         kind="quaternion",
+        options=OPTIONS,
         title=N_("slerp(Q0, Q1, t) along the shorter arc"),
         notebook="02-combined-rotations",
         scenario=SCENARIO,

@@ -6,7 +6,7 @@ from __future__ import annotations
 from rotkit.grading import scenario as sc
 from rotkit.grading import variants
 from rotkit.grading.catalog.quaternions import register
-from rotkit.grading.catalog.quaternions.common import CONVERTERS, not_converter, quaternion
+from rotkit.grading.catalog.quaternions.common import CONVERTERS, OPTIONS, not_converter, quaternion
 from rotkit.grading.exercises import Exercise
 from rotkit.grading.formatting import vec
 from rotkit.grading.i18n import N_, _
@@ -36,6 +36,7 @@ ex_quat_to_axis_angle = register(
     Exercise(
         id="ex_quat_to_axis_angle",
         kind="axis_angle",
+        options=OPTIONS,
         title=N_("Axis and angle of the quaternion Q (11b)"),
         notebook="01-quaternions",
         scenario=SCENARIO,

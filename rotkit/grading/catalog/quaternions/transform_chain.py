@@ -9,7 +9,12 @@ import rotkit as rk
 from rotkit.grading import scenario as sc
 from rotkit.grading import variants
 from rotkit.grading.catalog.quaternions import register
-from rotkit.grading.catalog.quaternions.common import not_allowed, random_transform, rk_names
+from rotkit.grading.catalog.quaternions.common import (
+    OPTIONS,
+    not_allowed,
+    random_transform,
+    rk_names,
+)
 from rotkit.grading.exercises import Exercise
 from rotkit.grading.formatting import bmatrix
 from rotkit.grading.i18n import N_, _
@@ -35,6 +40,7 @@ ex_transform_chain = register(
     Exercise(
         id="ex_transform_chain",
         kind="transform",
+        options=OPTIONS,
         title=N_("A chain of three frames: ¹T₂ from ⁰T₁ and ⁰T₂"),
         notebook="03-cost-and-transforms",
         scenario=SCENARIO,

@@ -9,7 +9,7 @@ import rotkit as rk
 from rotkit.grading import scenario as sc
 from rotkit.grading import variants
 from rotkit.grading.catalog.quaternions import register
-from rotkit.grading.catalog.quaternions.common import not_allowed, random_transform
+from rotkit.grading.catalog.quaternions.common import OPTIONS, not_allowed, random_transform
 from rotkit.grading.exercises import Exercise
 from rotkit.grading.formatting import bmatrix
 from rotkit.grading.i18n import N_, _
@@ -29,6 +29,7 @@ ex_transform_inverse = register(
     Exercise(
         id="ex_transform_inverse",
         kind="transform",
+        options=OPTIONS,
         title=N_("The inverse T⁻¹ of a homogeneous transform (12)"),
         notebook="03-cost-and-transforms",
         scenario=SCENARIO,

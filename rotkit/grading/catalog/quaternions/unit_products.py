@@ -15,7 +15,7 @@ import numpy as np
 
 from rotkit.grading import variants
 from rotkit.grading.catalog.quaternions import register
-from rotkit.grading.catalog.quaternions.common import not_allowed, rk_names
+from rotkit.grading.catalog.quaternions.common import OPTIONS, not_allowed, rk_names
 from rotkit.grading.exercises import Exercise
 from rotkit.grading.i18n import N_, _
 from rotkit.grading.scenario import Scenario
@@ -105,7 +105,7 @@ ex_unit_products = register(
         title=N_("Products of imaginary units (11e)"),
         notebook="01-quaternions",
         scenario=SCENARIO,
-        options={"rows": PRODUCT_ROWS},
+        options={**OPTIONS, "rows": PRODUCT_ROWS},
         statement=_statement,
         data=lambda products: {
             "factors": {label: variants.plain(unit_product_factors(label)) for label in products}
