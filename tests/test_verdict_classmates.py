@@ -346,3 +346,83 @@ def test_payload_made_by_the_notebook_is_judged_the_same():
     made = make_payload(exercise, exercise.serialize(exercise.expected_for(p)))
     fb = verdict("ex3_2a", made, student=CLASS[2], salt=salt, others=CLASS)
     assert fb.code == "other_variant" and fb.points == 0
+
+
+# --- a frame: the cells of its canonical quaternion, for the geodesic tolerance ---------------
+
+
+def _random_axis(rng) -> np.ndarray:
+    v = rng.normal(size=3)
+    return v / np.linalg.norm(v)
+
+
+@pytest.mark.parametrize("exercise_id", ["ex3_3_turn_frame", "ex_quat_turn_frame"])
+def test_a_frame_is_indexed_and_every_classmate_it_is_right_for_is_found(exercise_id):
+    """The frame kind has forms: a wrong frame is looked up, not compared with the class. Every
+    frame the exact check says ✓ to for a classmate (turned up to the tolerance, in any
+    direction, q or −q, rounded to the four decimals the widget keeps, orthogonal only within
+    its 1e-5) has that classmate among its candidates, and the candidates are few."""
+    import rotkit as rk
+    from rotkit.grading.kinds import FRAME_WITHIN_MAX, TABLE
+
+    assert TABLE["frame"].forms is not None
+    exercise = get(exercise_id)
+    within = exercise.options.within
+    salt, others = f"frames-{exercise_id}", _class(300)
+    index = classmates.index_for(exercise, salt, others)
+    assert index.indexed
+    rng = np.random.default_rng(7)
+    found = 0
+    for k, other in enumerate(others[:60]):
+        E = np.asarray(exercise.expected_for(exercise.params_for(other, salt)))
+        for off in (0.0, 0.5, 0.999):
+            A = rk.rodrigues(_random_axis(rng), off * within) @ E
+            if k % 3 == 1:  # the kept call's four decimals, put back onto SO(3) by the widget
+                U, _s, Vt = np.linalg.svd(np.round(A, 4))
+                A = U @ Vt
+            if k % 3 == 2:
+                A = A @ (np.eye(3) + 4e-6 * np.diag([1.0, -1.0, 1.0]))  # orthogonal within 1e-5
+            data = A.tolist()
+            if exercise.check_data(data, exercise.params_for(other, salt)).passed:
+                found += 1
+                assert other in index.candidates(data).classmates, (other, off)
+        # a frame beyond 2 × the index's angle in any direction: not a candidate
+        far = rk.rodrigues(_random_axis(rng), 6 * FRAME_WITHIN_MAX) @ E
+        assert other not in index.candidates(far.tolist()).classmates
+    assert found >= 170  # all but the few turned 0.999 × within off a kept matrix
+    sizes = [len(index.candidates(rk.rodrigues(_random_axis(rng), 1.0).tolist()).classmates)
+             for _ in range(50)]  # fmt: skip
+    assert sum(sizes) / len(sizes) <= 0.01 * len(others), sizes  # ~0.8 of 300 classmates
+    assert index.candidates(np.diag([1.0, 1.0, -1.0]).tolist()) == (False, [])  # a reflection
+    assert index.candidates(np.ones((3, 3)).tolist()) == (False, [])
+
+
+def test_a_frame_on_the_borders_of_the_grid_still_finds_its_classmate():
+    """The worst case of the proof: a classmate's quaternion whose components sit on cell
+    borders, and answers at the full tolerance either side of them."""
+    import rotkit as rk
+    from rotkit.grading import kinds
+
+    h = kinds._FRAME_CELL
+    # a unit quaternion with three components on borders (k + ½) h, the scalar making it unit
+    q = np.array([0.0, 1.5 * h, -2.5 * h, 0.5 * h])
+    q[0] = math.sqrt(1.0 - float(q[1:] @ q[1:]))
+    E = rk.quat_to_matrix(q)
+    exercise = register(
+        define(id="test_frame_borders", kind="frame", expected=lambda: E), replace=True
+    )
+    index = classmates.Index(exercise, "borders", [])
+    rng = np.random.default_rng(3)
+    for _turn in range(200):
+        A = rk.rodrigues(_random_axis(rng), exercise.options.within * 0.9999) @ E
+        assert exercise.check_data(A.tolist()).passed
+        assert index.candidates(A.tolist()).lecture
+    assert not index.candidates(rk.rodrigues([0, 0, 1.0], 0.5) @ E).lecture
+
+
+def test_a_frame_exercise_may_not_ask_for_more_than_the_index_is_cut_for():
+    from rotkit.grading.kinds import FRAME_WITHIN_MAX, Options
+
+    Options(within=FRAME_WITHIN_MAX)
+    with pytest.raises(ValueError, match="within"):
+        Options(within=FRAME_WITHIN_MAX * 1.01)

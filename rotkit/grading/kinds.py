@@ -40,6 +40,8 @@ Layer 4 of :mod:`rotkit.grading`: uses the checks, knows nothing of exercises or
 
 from __future__ import annotations
 
+import itertools
+import math
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field, fields
 from typing import Any
@@ -96,6 +98,12 @@ class Options:
             object.__setattr__(self, "choices", tuple(self.choices))
         if self.rows is not None:
             object.__setattr__(self, "rows", tuple(self.rows))
+        if not 0.0 < self.within <= FRAME_WITHIN_MAX:
+            raise ValueError(
+                f"Options.within: a frame's tolerance is a few degrees, at most "
+                f"{math.degrees(FRAME_WITHIN_MAX):g}° (the classmates' index is cut for it), "
+                f"got {math.degrees(self.within):g}°"
+            )
         if self.symbol not in ANGLE_SYMBOLS:
             raise ValueError(
                 f"Options.symbol: expected one of {ANGLE_SYMBOLS}, got {self.symbol!r}"
@@ -304,6 +312,65 @@ def _known_frames(data, expected, mistakes, options: Options) -> Feedback | None
     return None
 
 
+#: The largest ``Options.within`` a frame exercise may set (radians): the classmates' index
+#: of a frame (:data:`_FRAME_FORMS`) is cut for it, so that it finds every classmate within.
+FRAME_WITHIN_MAX = 2.0 * checks.FRAME_WITHIN
+#: The group of a frame's forms in the classmates' index.
+_FRAME_GROUP = "frame: cells of the canonical quaternion"
+#: A rotation within the check's angle of the asked one, once the answer is put onto SO(3)
+#: (the check reads it as it is, orthogonal within ORTHO_TOL = 1e-5: its angle moves by less
+#: than 4e-5 rad), and the rounding of the quaternions (1e-15), with room to spare.
+_FRAME_SLACK = 1e-4
+#: How far (each component) the quaternion of a right frame may be from the expected one's
+#: (q or −q): 2 sin(φ/4) is ‖q₁ − q₂‖ for the nearer sign of two unit quaternions of rotations
+#: φ apart (|q₁·q₂| = cos(φ/2)), and a component differs by at most the norm.
+_FRAME_RADIUS = 2.0 * math.sin((FRAME_WITHIN_MAX + _FRAME_SLACK) / 4.0) + 1e-9
+#: The side of a cell of the frames' grid (quaternion units): a component's interval of
+#: 2 × _FRAME_RADIUS meets at most two cells, so an answer looks in at most 2⁴ = 16.
+_FRAME_CELL = 2.0 * _FRAME_RADIUS
+
+
+def _frame_cells(q: np.ndarray) -> list[float]:
+    return [float(math.floor(x / _FRAME_CELL + 0.5)) for x in q.tolist()]
+
+
+def _frame_expected(value):
+    q = rk.quat_from_matrix(floats(value))
+    return [(_FRAME_GROUP, np.asarray(_frame_cells(s * q))) for s in (1.0, -1.0)]
+
+
+def _frame_answer(data, shapes):
+    """The cells a right frame's quaternion may be in, read as the check reads the answer."""
+    A = as_array(data, (3, 3))
+    if checks.structure(A) is not None:
+        raise CannotPass
+    U, _s, Vt = np.linalg.svd(A)
+    q = rk.quat_from_matrix(U @ Vt)
+    ranges = [
+        range(int(math.floor((x - _FRAME_RADIUS) / _FRAME_CELL + 0.5)),
+              int(math.floor((x + _FRAME_RADIUS) / _FRAME_CELL + 0.5)) + 1)
+        for x in q.tolist()
+    ]  # fmt: skip
+    return [
+        (_FRAME_GROUP, np.asarray(cells, dtype=np.float64)) for cells in itertools.product(*ranges)
+    ]
+
+
+#: A frame by the cells of its canonical unit quaternion (q ≡ −q: both signs of the expected
+#: one are indexed) on a grid of side :data:`_FRAME_CELL`, for the check's geodesic tolerance
+#: (up to :data:`FRAME_WITHIN_MAX`); an answer gives every cell a right frame's quaternion may
+#: be in. The index gets whole numbers (cell indices), which its own rounding keeps as they
+#: are. *Why every classmate the exact check says ✓ to is found*: ✓ means the answer A is a
+#: rotation within ORTHO_TOL and its geodesic angle to the classmate's E is ≤ ``within`` ≤
+#: FRAME_WITHIN_MAX; A's nearest rotation is then within FRAME_WITHIN_MAX + _FRAME_SLACK of
+#: E, so for one sign σ every component of σq_E is within _FRAME_RADIUS of A's quaternion's,
+#: hence (the rounding x ↦ ⌊x/h + ½⌋ never decreases) its cell index lies in the ranges the
+#: answer enumerates: one of the answer's forms is the very vector of whole numbers the index
+#: holds for σq_E, and the index looks an answer's form up in (at least) its own cell, under
+#: the same rounding. It never decides: each hit is confirmed by the exact check.
+_FRAME_FORMS = Forms(_frame_expected, _frame_answer)
+
+
 def _frame_comparable(answer) -> np.ndarray:
     """A frame as the array two frames are told apart by, entry-wise within
     :data:`~rotkit.grading.scenario.SEPARATION`: its matrix scaled so that two
@@ -467,6 +534,7 @@ TABLE: dict[str, Kind] = {
             known=_known_frames,
             comparable=_frame_comparable,
             generic=lambda e: [(floats(e).T, "inverse")],
+            forms=_FRAME_FORMS,
         ),
         Kind(
             "function",
