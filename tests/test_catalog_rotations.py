@@ -6,7 +6,6 @@ from __future__ import annotations
 
 import json
 import re
-import time
 
 import numpy as np
 import pytest
@@ -434,13 +433,38 @@ def test_axis_angle_that_calls_rotkit_is_refused(name):
     assert (passed, code) == (False, "forbidden")
 
 
-def test_self_checks_answer_fast():
+def test_a_repeated_self_check_recomputes_nothing(monkeypatch, lecture_numbers):
+    """What keeps a self-check fast (its time: benchmarks/bench_latency.py): the second check
+    of an exercise draws nothing and computes no expected answer again (the exercise's cache),
+    and a function answer is run once on each input, no more."""
+    from rotkit.grading.exercises import Exercise
+    from rotkit.grading.scenario import Scenario
+
+    counts = {"draws": 0, "expected": 0, "runs": 0}
+    draw, compute = Scenario.draw_params, Exercise._compute_expected
+
+    def counting_draw(self, rng):
+        counts["draws"] += 1
+        return draw(self, rng)
+
+    def counting_compute(self, p):
+        counts["expected"] += 1
+        return compute(self, p)
+
+    def counted_rodrigues(axis, angle):
+        counts["runs"] += 1
+        return good_rodrigues(axis, angle)
+
+    monkeypatch.setattr(Scenario, "draw_params", counting_draw)
+    monkeypatch.setattr(Exercise, "_compute_expected", counting_compute)
     for exercise_id, answer in [
         ("ex3_2a", R_32A),
-        ("ex_rodrigues", good_rodrigues),
+        ("ex_rodrigues", counted_rodrigues),
         ("ex3_1", rk.sym.rot_y(phi)),
     ]:
-        check(exercise_id, answer)  # first call: imports and caches
-        start = time.perf_counter()
-        check(exercise_id, answer)
-        assert time.perf_counter() - start < 0.5, exercise_id
+        assert check(exercise_id, answer).passed  # the first call: imports and caches
+        counts.update(draws=0, expected=0, runs=0)
+        assert check(exercise_id, answer).passed
+        spec = exercise(exercise_id).key.function
+        runs = 0 if spec is None else len(spec.cases()) + FRESH_COUNT
+        assert counts == {"draws": 0, "expected": 0, "runs": runs}, exercise_id

@@ -1,7 +1,5 @@
 """check_symbolic: equivalence by probes and bounded simplification; the safe tree form."""
 
-import time
-
 import numpy as np
 import pytest
 import sympy as sp
@@ -70,13 +68,38 @@ def test_extra_symbol_is_named():
     assert feedback.code == "not_equivalent" and "x" in feedback.message
 
 
-def test_big_expressions_stay_bounded():
+def test_big_expressions_stay_bounded(monkeypatch):
+    """What bounds a check's time on a big expression: simplify() is never called, and the
+    exact steps (expand, expand_trig, cancel) only see expressions of at most MAX_EXACT_OPS
+    operations (trigsimp: 40); the probes decide the rest."""
+    from rotkit.grading import symbolic
+
     x = sp.Symbol("x")
     huge = sp.expand((x + phi + 1) ** 12)
-    start = time.perf_counter()
+    assert sp.count_ops(huge) > symbolic.MAX_EXACT_OPS
+    seen = {}
+
+    def recording(name, limit):
+        original = getattr(sp, name)
+
+        def step(expr, *args, **kwargs):
+            seen.setdefault(name, []).append(sp.count_ops(expr))
+            assert sp.count_ops(expr) <= limit, (name, sp.count_ops(expr))
+            return original(expr, *args, **kwargs)
+
+        monkeypatch.setattr(sp, name, step)
+
+    def never(*args, **kwargs):
+        raise AssertionError("simplify() was called")
+
+    monkeypatch.setattr(sp, "simplify", never)
+    for name in ("expand", "expand_trig", "cancel"):
+        recording(name, symbolic.MAX_EXACT_OPS)
+    recording("trigsimp", 40)
     assert check_symbolic(huge, (x + phi + 1) ** 12).passed
     assert not check_symbolic(huge + 1, (x + phi + 1) ** 12).passed
-    assert time.perf_counter() - start < 5.0
+    # a difference the probes cannot decide (undefined at random points) reaches the steps
+    assert check_symbolic(sp.sqrt(-(phi**2) - 1) * 0 + sp.cos(phi), sp.cos(phi)).passed
 
 
 def test_tree_round_trip_is_exact():
