@@ -359,8 +359,9 @@ def _frame_answer(data, shapes):
 #: A frame by the cells of its canonical unit quaternion (q ≡ −q: both signs of the expected
 #: one are indexed) on a grid of side :data:`_FRAME_CELL`, for the check's geodesic tolerance
 #: (up to :data:`FRAME_WITHIN_MAX`); an answer gives every cell a right frame's quaternion may
-#: be in. The index gets whole numbers (cell indices), which its own rounding keeps as they
-#: are. *Why every classmate the exact check says ✓ to is found*: ✓ means the answer A is a
+#: be in. The index gets whole numbers (cell indices): equal numbers, equal keys under its own
+#: rounding (and distinct ones apart, its cell being far below 1; that is only selectivity).
+#: *Why every classmate the exact check says ✓ to is found*: ✓ means the answer A is a
 #: rotation within ORTHO_TOL and its geodesic angle to the classmate's E is ≤ ``within`` ≤
 #: FRAME_WITHIN_MAX; A's nearest rotation is then within FRAME_WITHIN_MAX + _FRAME_SLACK of
 #: E, so for one sign σ every component of σq_E is within _FRAME_RADIUS of A's quaternion's,
