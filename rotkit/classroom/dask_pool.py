@@ -157,11 +157,15 @@ class GradingPlugin(WorkerPlugin):
     process's own; each holds its :class:`~rotkit.classroom.jobs.Worker` on a sandbox slot
     (:func:`_init_slot`, what :func:`~rotkit.classroom.jobs.init_worker` does locally)."""
 
-    def __init__(self, name: str, cfg, isolate: bool, classmates_of: dict[str, list[str]]):
+    def __init__(
+        self, name: str, cfg, isolate: bool, classmates_of: dict[str, list[str]],
+        index: bytes | None = None,
+    ):  # fmt: skip
         self.name = name
         self.cfg = cfg
         self.isolate = isolate
         self.classmates_of = classmates_of
+        self.index = index  # the run's classmates' index (jobs.classmates_index), once
         self.folder = None
         self.n = 1
         self.pool = None
@@ -203,7 +207,7 @@ class GradingPlugin(WorkerPlugin):
                 multiprocessing.current_process().daemon = False
                 self.pool = ProcessPoolExecutor(
                     self.n, mp_context=ctx, initializer=_init_slot,
-                    initargs=(self.cfg, boxes, free, os.getpid()),
+                    initargs=(self.cfg, boxes, free, os.getpid(), self.index),
                 )  # fmt: skip
             return self.pool
 
@@ -248,7 +252,7 @@ def _boxes(n: int, isolate: bool) -> list:
         return _BOXES[isolate][:n]
 
 
-def _init_slot(cfg, boxes, free, parent: int) -> None:
+def _init_slot(cfg, boxes, free, parent: int, index: bytes | None = None) -> None:
     """A slot process's initializer: its :class:`~rotkit.classroom.jobs.Worker`, on a sandbox
     slot of its own, the checks imported before any kernel output is judged. It dies with
     the Dask worker (PR_SET_PDEATHSIG): a worker killed mid-job leaves no process that would
@@ -258,6 +262,7 @@ def _init_slot(cfg, boxes, free, parent: int) -> None:
     if os.getppid() != parent:  # the worker died before the signal was asked for
         os._exit(1)
     jobs.Worker.current = jobs.Worker(cfg, boxes[free.get()])
+    jobs._install_index(index)
     try:
         from .preprocessors import RecomputeVerdicts, load_function
 
@@ -326,7 +331,7 @@ class DaskPool:
     gives a :class:`concurrent.futures.Future`, resolved once the worker's answer is here
     (a feedback's pages written); ``n`` is the workers' thread count, read at each fill."""
 
-    def __init__(self, opts, cfg, assignments, wait_for: float = 60.0):
+    def __init__(self, opts, cfg, assignments, wait_for: float = 60.0, index=None):
         from distributed import Client
 
         self.cfg = cfg
@@ -338,13 +343,13 @@ class DaskPool:
         self.answered_by = {}  # job key -> the address of the worker whose answer it is
         self.client = Client(opts.scheduler, set_as_default=False)
         try:
-            self._start(opts, cfg, assignments, wait_for)
+            self._start(opts, cfg, assignments, wait_for, index)
         except BaseException:
             self.client.close()
             raise
         self.status = f"Dask workers of {opts.scheduler} (their sandbox: root, bubblewrap)"
 
-    def _start(self, opts, cfg, assignments, wait_for):
+    def _start(self, opts, cfg, assignments, wait_for, index=None):
         try:
             self.client.wait_for_workers(1, timeout=wait_for)
         except Exception as exc:  # noqa: BLE001 - TimeoutError, by version
@@ -355,9 +360,8 @@ class DaskPool:
         self._check_workers()
         sent = copy.deepcopy(cfg)
         sent.CourseDirectory.pop("db_url", None)  # never sent: the gradebook's URL
-        plugin = GradingPlugin(
-            self.name, sent, opts.isolate, {a: classmates(cfg, a) for a in assignments}
-        )
+        mates = {a: classmates(cfg, a) for a in assignments}
+        plugin = GradingPlugin(self.name, sent, opts.isolate, mates, index=index)
         self.client.register_plugin(plugin, name=self.name)
 
     @property

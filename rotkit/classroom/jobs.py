@@ -232,10 +232,38 @@ def _swap_in(new: Path, dest: Path) -> None:
 # ------------------------------------------------------------------ in a pool process
 
 
-def init_worker(opts: dict, boxes, slots) -> None:
-    """Pool initializer: this process's :class:`Worker`, on a sandbox slot of its own."""
+def classmates_index(cfg, assignments) -> bytes:
+    """The classmates' indexes of the verdicts of a run's ``assignments``, built once in the
+    instructor's process for every worker (:func:`rotkit.grading.classmates.share`): the
+    exercises of the assignment's source notebooks and of the catalog, the course's salt,
+    the classmates :func:`~rotkit.classroom.preprocessors.recomputeverdicts.classmates`
+    gives, from the numbers frozen at release when the release recorded them (no draw)."""
+    from rotkit.grading import catalog, classmates, variants
+
+    from .judge import exercises_in
+    from .preprocessors.recomputeverdicts import classmates as ids_of
+    from .preprocessors.recomputeverdicts import freeze_release
+    from .settings import RotkitCourse
+
+    cd = course.coursedir(cfg)
+    salt = RotkitCourse(config=cfg).salt or variants.DEFAULT_SALT
+    parts = []
+    for a in assignments:
+        freeze_release(cfg, a)
+        found = list(catalog.assignment_ids(a))
+        for path in sorted(Path(cd.root, cd.source_directory, a).glob("*.ipynb")):
+            nb = nbformat.read(str(path), as_version=4)
+            found += [i for c in nb.cells if c.cell_type == "code" for i in exercises_in(c.source)]
+        parts.append((found, salt, ids_of(cfg, a)))
+    return classmates.share(parts)
+
+
+def init_worker(opts: dict, boxes, slots, index: bytes | None = None) -> None:
+    """Pool initializer: this process's :class:`Worker`, on a sandbox slot of its own;
+    ``index``: the run's :func:`classmates_index`, installed before anything is judged."""
     cfg = course.load_config(opts["root"], opts["db_url"], Config(opts["overrides"]))
     Worker.current = Worker(cfg, boxes[slots.get()])
+    _install_index(index)
     # the checks are imported once per worker, before any kernel output is judged
     try:
         from .preprocessors import RecomputeVerdicts, load_function
@@ -243,6 +271,12 @@ def init_worker(opts: dict, boxes, slots) -> None:
         load_function(RecomputeVerdicts(config=cfg).verdict_function)
     except Exception:  # noqa: BLE001 - reported per cell later
         pass
+
+
+def _install_index(index: bytes | None) -> None:
+    from rotkit.grading import classmates
+
+    classmates.install(index)
 
 
 def run_execute(job: ExecuteJob) -> list[NotebookResult]:

@@ -79,21 +79,22 @@ def Writer(opts: Options) -> GradebookWriter:  # noqa: N802 - the name __main__ 
 class _Pool:
     """The worker processes, replaced as a whole when one of them crashes."""
 
-    def __init__(self, opts: Options, boxes, n: int):
+    def __init__(self, opts: Options, boxes, n: int, index: bytes | None = None):
         self.ctx = multiprocessing.get_context("spawn")
         self.args = (dict(opts.__dict__), boxes)
+        self.index = index  # the run's classmates' index (jobs.classmates_index)
         self.n = n
         self.pool = self._new()
         self.status, self.isolated = sandbox.status()[1], boxes[0].isolated
 
     @classmethod
-    def local(cls, opts: Options, locked, n: int) -> _Pool:
+    def local(cls, opts: Options, locked, n: int, index: bytes | None = None) -> _Pool:
         """``n`` worker processes on this machine, each on a sandbox slot of its own."""
         boxes = sandbox.sandboxes(n, isolate=opts.isolate)
         leaks = sandbox.probe(boxes[0], locked)
         if leaks:
             print("WARNING: the student user can read: " + ", ".join(leaks), file=sys.stderr)
-        return cls(opts, boxes, n)
+        return cls(opts, boxes, n, index)
 
     def _new(self):
         slots = self.ctx.Queue()
@@ -101,7 +102,7 @@ class _Pool:
             slots.put(k)
         return ProcessPoolExecutor(
             self.n, mp_context=self.ctx, initializer=jobs.init_worker,
-            initargs=(*self.args, slots),
+            initargs=(*self.args, slots, self.index),
         )  # fmt: skip
 
     def submit(self, job):
@@ -238,12 +239,14 @@ def _grade(opts: Options, writer: GradebookWriter) -> dict:
     skipped = len(subs) - len(todo)
     n = opts.workers or default_workers()
     n = max(1, min(n, len(todo) or 1))
+    # the verdicts' classmates' index, built here once for every worker
+    index = jobs.classmates_index(writer.cfg, sorted({a for a, _ in todo})) if todo else None
     if opts.scheduler:  # the workers of a Dask scheduler, on other machines
         from .dask_pool import DaskPool
 
-        pool = DaskPool(opts, writer.cfg, assignments)
+        pool = DaskPool(opts, writer.cfg, assignments, index=index)
     else:
-        pool = _Pool.local(opts, locked, n)
+        pool = _Pool.local(opts, locked, n, index)
     progress = Progress(len(todo), opts.progress)
     if opts.progress:
         print(

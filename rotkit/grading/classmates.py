@@ -26,21 +26,30 @@ cells, or a classmate whose expected answer cannot be read, is not filtered: eve
 classmate is a candidate (checked in full). An answer that cannot pass any check (not
 numbers, the wrong shape, not finite, an axis that is not unit) has no candidate.
 
-Indexes are built lazily, on the first wrong answer of an exercise, and kept per (exercise,
-salt, classmates' ids) in a small LRU (:data:`MAX_INDEXES`): once per assignment and worker
-process. Building costs a draw per classmate (:meth:`Exercise.params_for`, whose check that
-the variant is well posed dominates: a few ms each), what the old verdict paid for every
-answer; the draws stay in the exercises' caches, so a build cut short by the grader's time
-limit resumes where it stopped. Memory: 12 bytes per indexed answer (a sorted int64 hash and
-an int32 position), two per classmate for a quaternion; 1,000 classmates × the whole catalog
-is under 1 MB (the draws cached by the exercises weigh more: about 1.7 KB per classmate and
-exercise, bounded by :data:`rotkit.grading.exercises.CACHE_SIZE`).
+A grading run builds its indexes once, in the instructor's process (:func:`share`, from the
+numbers frozen at release when there are: no draw at all), and every worker installs those
+bytes (:func:`install`) before it judges. Otherwise (a verdict outside a run, an index the run
+did not send) an index is built lazily, on the first wrong answer of an exercise, and kept per
+(exercise, salt, classmates' ids) in a small LRU (:data:`MAX_INDEXES`): once per assignment
+and worker process. The cells' keys are a hash that is the same in every process
+(:func:`_key`), so that an index built in one process is looked up in another.
+
+Building costs a draw per classmate (:meth:`Exercise.params_for`, whose check that the
+variant is well posed dominates: a few ms each; nothing when the numbers are frozen), what
+the old verdict paid for every answer; the draws stay in the exercises' caches, so a build
+cut short by the grader's time limit resumes where it stopped. Memory: 12 bytes per indexed
+answer (a sorted int64 hash and an int32 position), two per classmate for a quaternion;
+1,000 classmates × the whole catalog is under 1 MB (the draws cached by the exercises weigh
+more: about 1.7 KB per classmate and exercise, bounded by
+:data:`rotkit.grading.exercises.CACHE_SIZE`).
 """
 
 from __future__ import annotations
 
+import hashlib
 import itertools
 import math
+import pickle
 import threading
 from collections import OrderedDict
 from collections.abc import Iterable, Sequence
@@ -48,6 +57,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from rotkit.grading.catalog import get
 from rotkit.grading.exercises import Exercise
 from rotkit.grading.kinds import CannotPass, kind
 from rotkit.grading.plain_arrays import Invalid
@@ -79,8 +89,20 @@ def _cell(x: float, h: float) -> int:
     return math.floor(x / h + 0.5)
 
 
+def _token(group) -> bytes:
+    """``group`` as bytes that are the same in every process: a choice's names sorted (the
+    order of a frozenset, as Python's ``hash`` of a string, changes from process to
+    process), a shape by its ``repr``."""
+    if isinstance(group, frozenset):
+        return b"c" + "\x1f".join(sorted(map(str, group))).encode()
+    return b"s" + repr(group).encode()
+
+
 def _key(group, cells: Sequence[int]) -> int:
-    return hash((group, *cells))
+    """The cell's key: a 64-bit BLAKE2b of the group and the cell's numbers, the same in
+    every process (an index built by the instructor is looked up in the workers)."""
+    text = _token(group) + b"|" + ",".join(map(str, cells)).encode()
+    return int.from_bytes(hashlib.blake2b(text, digest_size=8).digest(), "little", signed=True)
 
 
 def _probes(group, values: np.ndarray | None, h: float, atol: float) -> list[int] | None:
@@ -88,7 +110,7 @@ def _probes(group, values: np.ndarray | None, h: float, atol: float) -> list[int
     more than MAX_PROBES). The check accepts |x − e| ≤ atol (+ 1e-9 |e| for a number): the
     slack of twice that covers it with the rounding of the arithmetic to spare."""
     if values is None:
-        return [hash(group)]
+        return [_key(group, ())]
     ranges = []
     count = 1
     for x in values.tolist():
@@ -140,13 +162,29 @@ class Index:
                         shapes.setdefault(group)
                         keys.append(_key(group, [_cell(x, self._h) for x in values.tolist()]))
                     else:
-                        keys.append(hash(group))
+                        keys.append(_key(group, ()))
                     rows.append(row)
         order = np.argsort(np.asarray(keys, dtype=np.int64), kind="stable")
         self._keys = np.asarray(keys, dtype=np.int64)[order]
         self._rows = np.asarray(rows, dtype=np.int32)[order]
         self._always = np.asarray(always, dtype=np.int32)
         self._shapes = tuple(shapes)
+
+    #: what :func:`share` sends of an index (the exercise goes by its id)
+    _STATE = ("indexed", "_h", "_keys", "_rows", "_always", "_shapes")
+
+    def _state(self) -> tuple:
+        return tuple(getattr(self, name) for name in self._STATE)
+
+    @classmethod
+    def _restored(cls, exercise: Exercise, salt: str, others: tuple, state: tuple) -> Index:
+        """The index :func:`share` sent, in this process: nothing drawn, nothing computed."""
+        index = cls.__new__(cls)
+        index.exercise, index.salt, index.others = exercise, salt, others
+        index._forms = kind(exercise.kind).forms
+        for name, value in zip(cls._STATE, state, strict=True):
+            setattr(index, name, value)
+        return index
 
     @property
     def nbytes(self) -> int:
@@ -186,6 +224,8 @@ class Index:
 
 
 _INDEXES: OrderedDict[tuple, Index] = OrderedDict()
+#: the indexes :func:`install` received (the instructor's, built once per run): not evicted
+_SHARED: dict[tuple, Index] = {}
 _LOCK = threading.Lock()
 
 
@@ -197,6 +237,9 @@ def index_for(exercise: Exercise, salt: str, others: Iterable[str]) -> Index:
     others = tuple(others)
     key = (exercise, salt, others)
     with _LOCK:
+        index = _SHARED.get(key)
+        if index is not None:
+            return index
         index = _INDEXES.get(key)
         if index is not None:
             _INDEXES.move_to_end(key)
@@ -211,9 +254,67 @@ def index_for(exercise: Exercise, salt: str, others: Iterable[str]) -> Index:
 
 
 def forget() -> None:
-    """Drop every index (the next wrong answer of each exercise builds its own again)."""
+    """Drop every index, those :func:`install` received too (the next wrong answer of each
+    exercise builds its own again)."""
     with _LOCK:
         _INDEXES.clear()
+        _SHARED.clear()
 
 
-__all__ = ["Index", "cell_size", "forget", "index_for"]
+# --- built once per run, sent to the workers -------------------------------------------------
+
+#: The format of :func:`share`'s bytes.
+SHARE_FORMAT = 1
+
+
+def share(parts: Iterable[tuple[Iterable[str], str, Iterable[str]]]) -> bytes:
+    """The indexes of a grading run, built here once, as bytes for every worker to
+    :func:`install` (pickled: they go from the instructor's process to its own workers).
+    ``parts``: ``(exercise ids, salt, classmates' ids)``, one per assignment; an exercise
+    without a draw has no index (:func:`~rotkit.grading.verdict` asks for none).
+
+    Each classmate's numbers are :meth:`Exercise.params_for`'s: the numbers frozen at
+    release when they were installed first
+    (:func:`rotkit.grading.release_record.freeze_release`: then nothing is drawn, the cost
+    is an expected answer per classmate and exercise), else a draw each. The bytes hold
+    keys, not numbers: 12 bytes per indexed answer, the ids once per part."""
+    sent = []
+    for exercise_ids, salt, others in parts:
+        others = tuple(others)
+        states = {}
+        for exercise_id in dict.fromkeys(exercise_ids):
+            try:
+                exercise = get(exercise_id)
+            except KeyError:  # not an exercise of this catalog: the verdict says so itself
+                continue
+            if exercise.draw is not None:
+                states[exercise_id] = Index(exercise, salt, others)._state()
+        sent.append((salt, others, states))
+    return pickle.dumps({"format": SHARE_FORMAT, "parts": sent}, pickle.HIGHEST_PROTOCOL)
+
+
+def install(data: bytes | None) -> int:
+    """Use the indexes of :func:`share`'s bytes in this process (a worker, once, before it
+    judges): :func:`index_for` then builds none of them; returns how many. An exercise this
+    catalog has not is skipped; bytes of another format install nothing (every index is
+    then built here on first use, as without them). The verdicts are the same either way:
+    an index only filters, the exact check decides."""
+    if not data:
+        return 0
+    bundle = pickle.loads(data)
+    if not isinstance(bundle, dict) or bundle.get("format") != SHARE_FORMAT:
+        return 0
+    restored = {}
+    for salt, others, states in bundle["parts"]:
+        for exercise_id, state in states.items():
+            try:
+                exercise = get(exercise_id)
+            except KeyError:
+                continue
+            restored[(exercise, salt, others)] = Index._restored(exercise, salt, others, state)
+    with _LOCK:
+        _SHARED.update(restored)
+    return len(restored)
+
+
+__all__ = ["Index", "cell_size", "forget", "index_for", "install", "share"]
