@@ -8,7 +8,7 @@ against each of them; the new one (``rotkit.grading.verdict``) checks a right an
 looks a wrong one up in an index of the classmates' expected answers
 (:mod:`rotkit.grading.classmates`), built on the exercise's first wrong answer.
 
-The 19 drawn matrix and quaternion exercises of the catalog; for each class size a fresh
+The drawn matrix and quaternion exercises of the catalog (22 today); for each class size a fresh
 salt, then, as a grader worker meets them:
 
 - *first wrong answer*: one per exercise, the new path; it draws the class (once per worker
@@ -19,7 +19,18 @@ salt, then, as a grader worker meets them:
   are then cached too: the old algorithm at its best; as shipped, its cache emptied itself
   at 256 entries and it drew the class again for every answer).
 
-Reported: ms per answer; new(N) / new(10) (goal ≤ 1.5); old / new; the index's memory.
+Then the index of a grading run (issue 19 §1, last cost): ``make grade`` builds it once in the
+instructor's process (:func:`rotkit.grading.classmates.share`) from the numbers frozen at
+release, and each worker installs the bytes instead of drawing the class:
+
+- *shared build*: ``share`` of those exercises from the class's frozen numbers (recorded as
+  ``releases/<a>.json`` would, every draw and expected answer forgotten first), once per run;
+- *install*: ``install`` of those bytes in a worker (the rest of the answers above are judged
+  with the installed index, as a worker does);
+- beside them the *first wrong answer* above: the build each worker paid before, by drawing.
+
+Reported: ms per answer; new(N) / new(10) (goal ≤ 1.5); old / new; the index's memory; the
+build per worker (drawn) beside the shared build per run and its install per worker.
 ``BENCH_VERDICT_SIZES=10,100`` for other sizes. Goal: ≤ 2 ms per answer at 1,000.
 """
 
@@ -101,6 +112,8 @@ def one_size(n: int) -> dict:
                               others=others)  # fmt: skip
         assert code not in ("ok", "other_variant"), (e, code)
         out["first"] += seconds
+    if hasattr(classmates, "share"):
+        out.update(shared_build(ids, salt, others))
     paths = [("new", verdict, graded, REPEAT)]
     if classmates is not None:  # the old path, on fewer answers where it takes seconds each
         out["old"] = {"right": [], "wrong": []}
@@ -117,10 +130,29 @@ def one_size(n: int) -> dict:
                         assert code not in ("ok", "other_variant"), (path, e, code)
                     out[path][which].append(seconds)
     if classmates is not None:
-        out["index bytes"] = sum(
-            index.nbytes for key, index in classmates._INDEXES.items() if key[1] == salt
-        )
+        indexes = {**classmates._INDEXES, **getattr(classmates, "_SHARED", {})}
+        out["index bytes"] = sum(index.nbytes for key, index in indexes.items() if key[1] == salt)
     return out
+
+
+def shared_build(ids, salt, others) -> dict:
+    """The run's index from the class's frozen numbers: ``share`` once (nothing drawn, every
+    expected answer computed), then ``install`` in this process as a worker does."""
+    from rotkit.grading import release_record
+
+    recorded = {s: {e: get(e).params_for(s, salt) for e in ids} for s in others}
+    for e in ids:  # a fresh instructor's process: only the record knows the numbers
+        get(e).scenario._drawn.clear()
+        get(e)._cache.clear()
+    for student, params in recorded.items():
+        release_record.freeze(params, student, salt)
+    start = time.perf_counter()
+    data = classmates.share([(ids, salt, others)])
+    built = time.perf_counter() - start
+    classmates.forget()
+    start = time.perf_counter()
+    classmates.install(data)
+    return {"shared": built, "install": time.perf_counter() - start, "bytes": len(data)}
 
 
 def main():
@@ -163,6 +195,20 @@ def main():
         )
     worst = max(1e3 * np.mean(rows[-1]["new"][w]) for w in ("right", "wrong"))
     print(f"goal: ≤ 2 ms per answer at {SIZES[-1]} classmates: {worst:.2f} ms")
+    if "shared" in rows[0]:
+        print(
+            f"\nthe index of {len(ids)} exercises: built by each worker (drawn) before, once "
+            "per run now (from the frozen numbers) and installed by each worker"
+        )
+        print(f"{'classmates':>10} | {'per worker, drawn':>17} | {'per run, frozen':>15} "
+              f"{'drawn/frozen':>12} | {'install':>9} {'bytes':>10}")  # fmt: skip
+        for row in rows:
+            print(
+                f"{row['n']:>10} | {row['first']:15.2f} s | {row['shared']:13.2f} s "
+                f"{row['first'] / row['shared']:12.1f} | {1e3 * row['install']:6.1f} ms "
+                f"{row['bytes'] / 1024:6.1f} KiB",
+                flush=True,
+            )
 
 
 if __name__ == "__main__":

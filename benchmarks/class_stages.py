@@ -9,17 +9,25 @@ workers (nothing in the pipeline is changed for it):
   real pipeline (``make grade``, one worker, sandboxed kernels) for a student handing in the
   solutions and one handing in the blank release; the seconds each notebook's kernel took,
   as the workers record them in the grading record;
-- **verdict** (depends on N: a wrong answer is tried against every classmate's numbers, for
-  ``other_variant``): ``rotkit.grading.verdict`` on the answers those kernels published
+- **verdict** (a wrong answer is looked up among the classmates' expected answers, for
+  ``other_variant``): ``rotkit.grading.verdict`` on every answer those kernels published
   (kept by a preprocessor put before ``RecomputeVerdicts`` in the config), judged for the
   student who gave them (right), for another student whose classmates include them (another
-  variant's answer) or not (wrong), with N classmates; cold (the first submission a worker
-  judges: every classmate's numbers drawn) and warm (the next ones);
+  variant's answer) or not (wrong), in a class of N, with the run's classmates' index
+  installed as ``make grade``'s workers have it;
 - **tools rule** (sampled): each answered exercise's ``forbidden`` on the submitted cells;
 - **feedback page** (sampled): ``feedback_html``'s exporter on each autograded notebook;
 - **writer, export, report** (depend on N): :mod:`benchmarks.bench_gradebook` on SQLite
   (the writer: one more submission of ``kinematics`` in a gradebook of N students; the
   export and the report per student).
+
+Paid once per run, not per submission: the classmates' index
+(:func:`rotkit.grading.classmates.share` of the three assignments, in the instructor's
+process), from the numbers frozen at release, and drawn (a release without a roster; also
+what each worker paid for itself before the index was shared); its install in a worker; the
+canary (the solutions graded before the class, sampled on the course: it does not depend on
+N). The machine's load average is sampled during the run (the ratios in one run are the
+point, not the seconds). ``ROTKIT_BENCH_CLASS_JSON=path`` also writes the measures there.
 """
 
 from __future__ import annotations
@@ -112,8 +120,9 @@ def sample_course(base: Path) -> dict:
     if result["errors"]:
         raise RuntimeError(f"the sample course had grader errors: {result['errors']}")
     cfg = course.load_config(root)
+    (base / "canary.json").write_text(json.dumps(result["canary"]["seconds"]))  # kept with it
     return {"root": root, "cfg": cfg, "assignments": assignments, "right": right,
-            "blank": blank, "kept": kept}  # fmt: skip
+            "blank": blank, "kept": kept, "canary_s": result["canary"]["seconds"]}  # fmt: skip
 
 
 def kernel_seconds(sample) -> float:
@@ -135,44 +144,90 @@ def _answers(sample, student, a):
         yield data["cells"], {int(k): v for k, v in data["answers"].items()}
 
 
-def verdict_seconds(sample, n: int, limit: int | None = None) -> dict:
-    """Seconds of verdicts per submission with ``n`` classmates, per kind; cold and warm.
-    ``limit``: judge only the first ``limit`` answers of each assignment and scale by the
-    number of answers (a wrong answer is tried against every classmate: at N = 1,000 each
-    one takes long enough for a sample to tell)."""
+def _course_ids(sample) -> dict[str, list[str]]:
+    """Per assignment, the exercises its verdicts may meet (the run's index has them)."""
+    from rotkit.grading import catalog
+
+    out = {}
+    for a in sample["assignments"]:
+        found = list(catalog.assignment_ids(a))
+        found += [p["exercise"] for _, answers in _answers(sample, sample["right"], a)
+                  for ps in answers.values() for p in ps]  # fmt: skip
+        out[a] = list(dict.fromkeys(found))
+    return out
+
+
+def _fresh(ids) -> None:
+    """A fresh process: no classmate's numbers drawn, no expected answer computed, no index."""
+    from rotkit.grading import catalog, classmates
+
+    classmates.forget()
+    for i in ids:
+        ex = catalog.get(i)
+        ex.scenario._drawn.clear()
+        ex._cache.clear()
+
+
+def verdict_seconds(sample, n: int) -> dict:
+    """The verdicts of a class of ``n`` with the run's classmates' index, as ``make grade``
+    gives it to its workers (:func:`rotkit.classroom.jobs.classmates_index`): its one-time
+    build in the instructor's process, drawn (no release record; what each worker paid
+    before, for itself) and from the numbers frozen at release; its install in a worker;
+    then, per submission and kind, every answer of the sample judged with it."""
     from rotkit.classroom.settings import RotkitCourse
-    from rotkit.grading import registry, verdict
+    from rotkit.grading import classmates, get, release_record, verdict
 
     salt = RotkitCourse(config=sample["cfg"]).salt
     x = sample["right"]
-    classmates = _ids(n - 1)
+    mates = _ids(n - 1)
+    with_x = [*mates[: n // 2], x, *mates[n // 2 :]]  # a class of n: X's answers are its own
     cases = {
-        "right": (x, [x, *classmates]),
-        "wrong": (classmates[0], classmates),  # X's numbers are nobody's in this class
-        "other_variant": (classmates[0], [*classmates[: n // 2], x, *classmates[n // 2 :]]),
+        "right": (x, with_x),
+        "wrong": (mates[0], mates),  # X's numbers are nobody's in this class
+        "other_variant": (mates[0], with_x),
     }
+    per_assignment = _course_ids(sample)
+    every = [i for ids in per_assignment.values() for i in ids]
+    parts = [(ids, salt, with_x) for ids in per_assignment.values()]
     out = {}
-    # past 256 students an exercise's cache of drawn numbers is cleared as it fills
-    # (Exercise._cached): warm is cold again
-    for warm in (False, True) if n <= 256 else (False,):
-        if not warm:  # a fresh worker: no classmate's numbers drawn yet
-            for ex in registry._REGISTRY.values():
-                ex._cache.clear()
+    _fresh(every)
+    t = time.perf_counter()
+    classmates.share(parts)
+    out["index drawn"] = time.perf_counter() - t
+    recorded = {s: {i: get(i).params_for(s, salt) for i in every} for s in {*with_x, *mates}}
+    _fresh(every)
+    for student, params in recorded.items():
+        release_record.freeze(params, student, salt)
+    try:
+        t = time.perf_counter()
+        shared = classmates.share(parts)
+        out["index frozen"] = time.perf_counter() - t
+        out["index bytes"] = len(shared)
+        other = classmates.share([(ids, salt, mates) for ids in per_assignment.values()])
+        classmates.forget()
+        t = time.perf_counter()
+        classmates.install(shared)
+        out["index install"] = time.perf_counter() - t
+        classmates.install(other)
         for kind, (student, others) in cases.items():
             per = []
             for a in sample["assignments"]:
                 answers = [p for _, found in _answers(sample, x, a) for ps in found.values()
                            for p in ps]  # fmt: skip
-                judged = answers[:limit] if limit else answers
                 t = time.perf_counter()
-                for p in judged:
+                for p in answers:
                     verdict(p["exercise"], p, student=student, salt=salt, others=others)
-                per.append((time.perf_counter() - t) * len(answers) / max(len(judged), 1))
-            out[(kind, "warm" if warm else "cold")] = statistics.fmean(per)
-    for kind in cases:
-        out.setdefault((kind, "warm"), out[(kind, "cold")])
-    for temp in ("cold", "warm"):
-        out[("blank", temp)] = 0.0  # no answer reached the grader: nothing to judge
+                per.append(time.perf_counter() - t)
+            out[kind] = statistics.fmean(per)
+        out["blank"] = 0.0  # no answer reached the grader: nothing to judge
+        built = len(classmates._INDEXES)
+        assert built == 0, f"the verdicts built {built} indexes of their own"
+    finally:
+        for i in every:
+            frozen = get(i).scenario.frozen
+            for student in recorded:
+                frozen.pop((salt, student), None)
+        _fresh(every)
     return out
 
 
@@ -226,9 +281,44 @@ def feedback_seconds(sample) -> float:
     return statistics.fmean(per)
 
 
+class LoadAverage:
+    """The machine's 1-minute load average, sampled every ``every`` seconds while it runs."""
+
+    def __init__(self, every: float = 10.0):
+        import threading
+
+        self.every, self.samples = every, [os.getloadavg()[0]]
+        self._stop = threading.Event()
+        self._thread = threading.Thread(target=self._run, daemon=True)
+
+    def _run(self):
+        while not self._stop.wait(self.every):
+            self.samples.append(os.getloadavg()[0])
+
+    def __enter__(self):
+        self._thread.start()
+        return self
+
+    def __exit__(self, *exc):
+        self._stop.set()
+        self._thread.join()
+        self.samples.append(os.getloadavg()[0])
+
+    def summary(self) -> dict:
+        return {"min": min(self.samples), "mean": statistics.fmean(self.samples),
+                "max": max(self.samples), "n": len(self.samples)}  # fmt: skip
+
+
 def measure(sizes=SIZES, sample_dir: str | None = None) -> dict:
     """Every stage at each size; ``sample_dir``: a sample course already graded (the folder
     a previous run kept with ``ROTKIT_BENCH_KEEP=1``), not graded again."""
+    with LoadAverage() as load:
+        m = _measure(sizes, sample_dir)
+    m["load"] = load.summary()
+    return m
+
+
+def _measure(sizes, sample_dir) -> dict:
     from benchmarks import bench_gradebook
     from rotkit.classroom import course
 
@@ -240,6 +330,8 @@ def measure(sizes=SIZES, sample_dir: str | None = None) -> dict:
             names = sorted(p.name for p in (root / "solutions").iterdir())
             sample = {"root": root, "cfg": course.load_config(root), "right": RIGHT,
                       "blank": BLANK, "kept": base / "payloads", "assignments": names}  # fmt: skip
+            canary = base / "canary.json"
+            sample["canary_s"] = json.loads(canary.read_text()) if canary.is_file() else None
         else:
             sample = sample_course(base)
         sample_s = time.perf_counter() - t
@@ -247,9 +339,12 @@ def measure(sizes=SIZES, sample_dir: str | None = None) -> dict:
             "kernel": kernel_seconds(sample),
             "tools rule": tools_seconds(sample),
             "feedback page": feedback_seconds(sample),
+            "canary": sample["canary_s"],
         }
-        verdicts = {n: verdict_seconds(sample, n, None if n < 100 else 2 if n < 1000 else 1)
-                    for n in sizes}  # fmt: skip
+        verdicts = {}
+        for n in sizes:
+            verdicts[n] = verdict_seconds(sample, n)
+            print(f"  verdicts N={n}: done", file=sys.stderr, flush=True)
     finally:
         if not sample_dir and not os.environ.get("ROTKIT_BENCH_KEEP"):
             shutil.rmtree(base, ignore_errors=True)
@@ -268,10 +363,7 @@ def rows(m: dict) -> dict[str, list[float]]:
     out = {}
     sizes = m["sizes"]
     out["kernel"] = [m["fixed"]["kernel"]] * len(sizes)
-    for temp in ("cold", "warm"):
-        out[f"verdict ({temp})"] = [
-            statistics.fmean(m["verdicts"][n][(k, temp)] for k in KINDS) for n in sizes
-        ]
+    out["verdict"] = [statistics.fmean(m["verdicts"][n][k] for k in KINDS) for n in sizes]
     # a blank submission answers nothing: no tools rule to apply
     out["tools rule"] = [m["fixed"]["tools rule"] * 3 / 4] * len(sizes)
     out["feedback page"] = [m["fixed"]["feedback page"]] * len(sizes)
@@ -282,20 +374,47 @@ def rows(m: dict) -> dict[str, list[float]]:
     return out
 
 
+def per_run(m: dict) -> dict[str, list[float]]:
+    """Seconds paid once per run (not per submission) at each N."""
+    sizes, v = m["sizes"], m["verdicts"]
+    out = {
+        "index, frozen numbers": [v[n]["index frozen"] for n in sizes],
+        "index, drawn": [v[n]["index drawn"] for n in sizes],
+        "index install/worker": [v[n]["index install"] for n in sizes],
+    }
+    if m["fixed"].get("canary") is not None:
+        out["canary"] = [m["fixed"]["canary"]] * len(sizes)
+    return out
+
+
+def _line(name, values, unit="ms") -> str:
+    scale = 1e3 if unit == "ms" else 1.0
+    ratio = values[-1] / values[0] if values[0] else float("nan")
+    return (f"{name:<22}" + "".join(f" {v * scale:>9.1f} {unit:<2}" for v in values)
+            + f" {ratio:>6.2f}x")  # fmt: skip
+
+
 def table(m: dict) -> str:
     sizes = m["sizes"]
     r = rows(m)
-    head = f"{'stage':<18}" + "".join(f" {'N=' + str(n):>12}" for n in sizes) + f" {'ratio':>7}"
+    head = f"{'per submission':<22}" + "".join(f" {'N=' + str(n):>12}" for n in sizes)
+    head += f" {'ratio':>7}"
     lines = [head, "-" * len(head)]
-    for stage, values in r.items():
-        ratio = values[-1] / values[0] if values[0] else float("nan")
-        lines.append(f"{stage:<18}" + "".join(f" {v * 1e3:>9.1f} ms" for v in values)
-                     + f" {ratio:>6.2f}x")  # fmt: skip
-    totals = [sum(r[s][i] for s in r if s != "verdict (cold)") for i in range(len(sizes))]
-    lines.append(f"{'total (warm)':<18}" + "".join(f" {v * 1e3:>9.1f} ms" for v in totals)
-                 + f" {totals[-1] / totals[0]:>6.2f}x")  # fmt: skip
+    lines += [_line(stage, values) for stage, values in r.items()]
+    totals = [sum(r[s][i] for s in r) for i in range(len(sizes))]
+    lines.append(_line("total", totals))
     peak = [m["gradebook"][n]["peak_mb"] for n in sizes]
-    lines.append(f"{'writer peak RSS':<18}" + "".join(f" {p:>9.0f} MB" for p in peak))
+    lines.append(f"{'writer peak RSS':<22}" + "".join(f" {p:>9.0f} MB" for p in peak))
+    lines += ["", f"{'per run':<22}" + head[22:], "-" * len(head)]
+    lines += [_line(stage, values, "ms" if "install" in stage else "s")
+              for stage, values in per_run(m).items()]  # fmt: skip
+    size = [m["verdicts"][n]["index bytes"] / 1024 for n in sizes]
+    lines.append(f"{'index bytes':<22}" + "".join(f" {k:>8.0f} KiB" for k in size))
+    load = m.get("load")
+    if load:
+        lines.append(f"\nload average (1 min) during the run: {load['min']:.1f} to "
+                     f"{load['max']:.1f}, mean {load['mean']:.1f} ({load['n']} samples), "
+                     f"{os.cpu_count()} cores")  # fmt: skip
     return "\n".join(lines)
 
 
@@ -309,10 +428,22 @@ def main(sizes=None, sample_dir=None) -> dict:
     print(
         "kernel, tools rule, feedback page: sampled on the course (right and blank "
         "submissions); export: grades.csv rows + LMS grades; report: make report + summary;"
-        "\nverdict: at N = 100 two answers per assignment judged, at 1,000 one, scaled to all"
+        "\nverdict: every answer judged with the run's classmates' index installed; per run: "
+        "the index built by the instructor (from the frozen numbers, or drawn: what each "
+        "worker paid before), its install in each worker, the canary"
     )
     print(table(m))
+    out = os.environ.get("ROTKIT_BENCH_CLASS_JSON")
+    if out:
+        Path(out).write_text(json.dumps(_jsonable(m), indent=1))
     return m
+
+
+def _jsonable(m: dict) -> dict:
+    return {k: v for k, v in m.items() if k not in ("gradebook",)} | {
+        "gradebook": {str(n): g for n, g in m["gradebook"].items()},
+        "verdicts": {str(n): v for n, v in m["verdicts"].items()},
+    }
 
 
 if __name__ == "__main__":
