@@ -252,7 +252,10 @@ def classmates_index(cfg, assignments) -> bytes:
         freeze_release(cfg, a)
         found = list(catalog.assignment_ids(a))
         for path in sorted(Path(cd.root, cd.source_directory, a).glob("*.ipynb")):
-            nb = nbformat.read(str(path), as_version=4)
+            try:
+                nb = nbformat.read(str(path), as_version=4)
+            except Exception:  # noqa: BLE001 - the canary says what is wrong with it
+                continue
             found += [i for c in nb.cells if c.cell_type == "code" for i in exercises_in(c.source)]
         parts.append((found, salt, ids_of(cfg, a)))
     return classmates.share(parts)
