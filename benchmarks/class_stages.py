@@ -157,15 +157,28 @@ def _course_ids(sample) -> dict[str, list[str]]:
     return out
 
 
+def _computed_forgotten(ids) -> None:
+    """No expected answer computed: the exercises' caches and the answer keys' own
+    (``functools`` caches of the catalog's modules, e.g. the gyro lab's simulated runs)."""
+    from rotkit.grading import catalog
+
+    for i in ids:
+        catalog.get(i)._cache.clear()
+    for name, module in list(sys.modules.items()):
+        if name.startswith("rotkit.grading.catalog") and module is not None:
+            for value in list(vars(module).values()):
+                if callable(getattr(value, "cache_clear", None)):
+                    value.cache_clear()
+
+
 def _fresh(ids) -> None:
     """A fresh process: no classmate's numbers drawn, no expected answer computed, no index."""
     from rotkit.grading import catalog, classmates
 
     classmates.forget()
     for i in ids:
-        ex = catalog.get(i)
-        ex.scenario._drawn.clear()
-        ex._cache.clear()
+        catalog.get(i).scenario._drawn.clear()
+    _computed_forgotten(ids)
 
 
 def verdict_seconds(sample, n: int) -> dict:
@@ -173,7 +186,9 @@ def verdict_seconds(sample, n: int) -> dict:
     gives it to its workers (:func:`rotkit.classroom.jobs.classmates_index`): its one-time
     build in the instructor's process, drawn (no release record; what each worker paid
     before, for itself) and from the numbers frozen at release; its install in a worker;
-    then, per submission and kind, every answer of the sample judged with it."""
+    then, per submission and kind, every answer of the sample judged with it, nothing of the
+    student's computed before (a worker meets each submission once: its own expected
+    answers, mistakes and simulated runs are part of its cost, whatever N)."""
     from rotkit.classroom.settings import RotkitCourse
     from rotkit.grading import classmates, get, release_record, verdict
 
@@ -214,6 +229,8 @@ def verdict_seconds(sample, n: int) -> dict:
             for a in sample["assignments"]:
                 answers = [p for _, found in _answers(sample, x, a) for ps in found.values()
                            for p in ps]  # fmt: skip
+                # a worker meets each student once: nothing of theirs computed before
+                _computed_forgotten(every)
                 t = time.perf_counter()
                 for p in answers:
                     verdict(p["exercise"], p, student=student, salt=salt, others=others)

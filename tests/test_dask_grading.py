@@ -255,3 +255,31 @@ def test_jobs_run_in_a_slot_process_main_thread(course_src, cluster):
     assert answers  # each worker alive now (the killed one restarts when it can)
     for (main, slot_pid), worker_pid in answers.values():
         assert main and slot_pid != worker_pid
+
+
+def _received(_job):
+    from rotkit.grading import classmates
+
+    return len(classmates._SHARED)
+
+
+def _index_in_slot(name, dask_worker=None):
+    return dask_worker.plugins[name].run(_received, None)
+
+
+def test_the_slot_processes_receive_the_runs_classmates_index(course_src, cluster):
+    """The index the instructor built once (jobs.classmates_index) is installed in every slot
+    process before it judges: no worker draws the class."""
+    from rotkit.grading import classmates
+
+    _, client = cluster
+    name = dask_pool.PLUGIN_PREFIX + "index"
+    cfg = pipeline.Options(root=str(course_src[0])).config()
+    index = classmates.share([(["ex3_2a", "ex3_5"], "dask-index", ["000001", "000002"])])
+    plugin = dask_pool.GradingPlugin(name, cfg, True, {}, index=index)
+    client.register_plugin(plugin, name=name)
+    try:
+        answers = client.run(_index_in_slot, name)
+    finally:
+        client.unregister_worker_plugin(name)
+    assert answers and all(n == 2 for n in answers.values()), answers
