@@ -344,7 +344,7 @@ def _measure(sizes, sample_dir) -> dict:
         t = time.perf_counter()
         if sample_dir:
             root = base / "course"
-            names = sorted(p.name for p in (root / "solutions").iterdir())
+            names = sorted(p.name for p in (root / "solutions").iterdir() if p.is_dir())
             sample = {"root": root, "cfg": course.load_config(root), "right": RIGHT,
                       "blank": BLANK, "kept": base / "payloads", "assignments": names}  # fmt: skip
             canary = base / "canary.json"
