@@ -283,3 +283,37 @@ def test_the_slot_processes_receive_the_runs_classmates_index(course_src, cluste
     finally:
         client.unregister_worker_plugin(name)
     assert answers and all(n == 2 for n in answers.values()), answers
+
+
+def _frozen_in_worker(name, assignment, student, dask_worker=None):
+    from rotkit.grading import release_record
+
+    plugin = dask_worker.plugins[name]
+    return release_record.frozen_env(plugin.folder, assignment, student)
+
+
+def test_the_workers_grade_the_numbers_frozen_at_release(course_src, cluster, tmp_path):
+    """The instructor's releases/<assignment>.json reaches every worker's course folder, so a
+    Dask worker gives the kernels the release's numbers, as the local pool does, not today's
+    draw."""
+    import json as _json
+
+    from rotkit.grading import release_record
+
+    _, client = cluster
+    root = _copy(course_src, tmp_path, "course")
+    record = {"salt": "s", "students": {"100001": {"ex3_2a": release_record.encode({"a": 1.5})}}}
+    (root / "releases").mkdir()
+    (root / "releases" / f"{h.ASSIGNMENT}.json").write_text(_json.dumps(record))
+    cfg = pipeline.Options(root=str(root)).config()
+    sent = dask_pool.releases(cfg, [h.ASSIGNMENT, "not-released"])
+    assert list(sent) == [h.ASSIGNMENT]
+    want = release_record.frozen_env(root, h.ASSIGNMENT, "100001")
+    assert want  # the local pool's kernels get the record's numbers
+    name = dask_pool.PLUGIN_PREFIX + "releases"
+    client.register_plugin(dask_pool.GradingPlugin(name, cfg, True, {}, releases=sent), name=name)
+    try:
+        got = client.run(_frozen_in_worker, name, h.ASSIGNMENT, "100001")
+    finally:
+        client.unregister_worker_plugin(name)
+    assert got and all(env == want for env in got.values()), got

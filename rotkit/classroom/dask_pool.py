@@ -148,8 +148,10 @@ class GradingPlugin(WorkerPlugin):
     """One run's state on each Dask worker: the course's config, pointed at a skeleton course
     folder that holds only ``submitted/<id>/<assignment>/`` for each classmate (what
     :func:`~rotkit.classroom.preprocessors.recomputeverdicts.classmates` reads, so verdicts
-    know the other variants), and, made on the first job, one slot process per Dask thread
-    (:meth:`slots`).
+    know the other variants) and the instructor's ``releases/<assignment>.json`` (the numbers
+    frozen at release, which the kernels are given: without them a worker would grade today's
+    draw, the local pool the release's), and, made on the first job, one slot process per
+    Dask thread (:meth:`slots`).
 
     The jobs run in those processes, not in the Dask worker's threads, as in the local pool:
     in a process's main thread the verdict's time limit (SIGALRM,
@@ -159,9 +161,10 @@ class GradingPlugin(WorkerPlugin):
 
     def __init__(
         self, name: str, cfg, isolate: bool, classmates_of: dict[str, list[str]],
-        index: bytes | None = None,
+        index: bytes | None = None, releases: dict[str, bytes] | None = None,
     ):  # fmt: skip
         self.name = name
+        self.releases = dict(releases or {})  # assignment -> its releases/<a>.json bytes
         self.cfg = cfg
         self.isolate = isolate
         self.classmates_of = classmates_of
@@ -179,6 +182,9 @@ class GradingPlugin(WorkerPlugin):
         for a, ids in self.classmates_of.items():
             for s in ids:
                 Path(self.folder, "submitted", s, a).mkdir(parents=True, exist_ok=True)
+        for a, data in self.releases.items():
+            Path(self.folder, "releases").mkdir(exist_ok=True)
+            Path(self.folder, "releases", f"{a}.json").write_bytes(data)
         self.cfg = copy.deepcopy(self.cfg)
         self.cfg.CourseDirectory.root = self.folder
         self.cfg.CourseDirectory.submitted_directory = "submitted"
@@ -326,6 +332,16 @@ def _execute(plugin: GradingPlugin, remote: RemoteJob):
 # ------------------------------------------------------------------ in the grader
 
 
+def releases(cfg, assignments) -> dict[str, bytes]:
+    """The instructor's ``releases/<assignment>.json`` of the graded assignments that have one,
+    as bytes (sent to the workers once per run)."""
+    from rotkit.classroom.course import coursedir
+
+    root = Path(coursedir(cfg).root)
+    found = {a: Path(root, "releases", f"{a}.json") for a in assignments}
+    return {a: p.read_bytes() for a, p in found.items() if p.is_file()}
+
+
 class DaskPool:
     """The pool of :class:`~rotkit.classroom.pipeline._Run` on a Dask scheduler: ``submit``
     gives a :class:`concurrent.futures.Future`, resolved once the worker's answer is here
@@ -361,7 +377,9 @@ class DaskPool:
         sent = copy.deepcopy(cfg)
         sent.CourseDirectory.pop("db_url", None)  # never sent: the gradebook's URL
         mates = {a: classmates(cfg, a) for a in assignments}
-        plugin = GradingPlugin(self.name, sent, opts.isolate, mates, index=index)
+        plugin = GradingPlugin(
+            self.name, sent, opts.isolate, mates, index=index, releases=releases(cfg, assignments)
+        )
         self.client.register_plugin(plugin, name=self.name)
 
     @property
