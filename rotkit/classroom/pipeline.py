@@ -40,6 +40,7 @@ from . import canary, course, jobs, runlock, runs, sandbox, submissions
 from .gradebook import GradebookUnavailable, GradebookWriter, unreachable
 from .judge import feedback_language
 from .progress import Progress, format_summary, summary
+from .sandbox import fork_server
 
 __all__ = ["Options", "grade", "format_summary", "GradebookWriter", "Writer"]
 
@@ -87,9 +88,9 @@ class _Pool:
         self.status, self.isolated = sandbox.status()[1], boxes[0].isolated
 
     @classmethod
-    def local(cls, opts: Options, locked, n: int) -> _Pool:
+    def local(cls, opts: Options, locked, n: int, cfg=None) -> _Pool:
         """``n`` worker processes on this machine, each on a sandbox slot of its own."""
-        boxes = sandbox.sandboxes(n, isolate=opts.isolate)
+        boxes = sandbox.sandboxes(n, isolate=opts.isolate, fork_server=fork_server.enabled(cfg))
         leaks = sandbox.probe(boxes[0], locked)
         if leaks:
             print("WARNING: the student user can read: " + ", ".join(leaks), file=sys.stderr)
@@ -243,7 +244,7 @@ def _grade(opts: Options, writer: GradebookWriter) -> dict:
 
         pool = DaskPool(opts, writer.cfg, assignments)
     else:
-        pool = _Pool.local(opts, locked, n)
+        pool = _Pool.local(opts, locked, n, writer.cfg)
     progress = Progress(len(todo), opts.progress)
     if opts.progress:
         print(

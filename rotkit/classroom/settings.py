@@ -41,3 +41,10 @@ class RotkitCourse(Configurable):
         "self-check computes the answers in the student's kernel); every notebook then says "
         "so at its identity cell",
     ).tag(config=True)
+    fork_server = Bool(
+        True,
+        help="as root with bubblewrap, each worker slot starts its kernels from a template "
+        "started once (the interpreter and the imports paid once per slot, not per notebook; "
+        "rotkit.classroom.sandbox.fork_server); False: a new sandbox and interpreter for each "
+        "notebook. The environment variable ROTKIT_FORK_SERVER=0 or 1 overrides it",
+    ).tag(config=True)

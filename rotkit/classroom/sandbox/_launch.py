@@ -17,7 +17,8 @@ group would kill them, and the kernel with them); the kernel sets its own handle
 runs a cell. The kernel gets a minimal environment: nothing of the grader's (no database URL,
 no tokens) reaches it.
 
-Standard library only, imported by nothing: it runs before any privilege is dropped.
+Standard library only, imported only by :mod:`.fork_server` (for :func:`prepare`): it runs
+before any privilege is dropped.
 """
 
 import json
@@ -55,8 +56,10 @@ def main(argv):
     enter(spec, cmd, env)
 
 
-def prepare(spec, cmd):
-    """Outside the sandbox: the connection file and the environment of the kernel."""
+def prepare(spec, cmd, environ=None):
+    """Outside the sandbox: the connection file and the environment of the kernel (from
+    ``environ``, by default this process's: also what the fork server's kernels get)."""
+    environ = os.environ if environ is None else environ
     workdir = spec["workdir"]
     uid, gid = spec.get("uid"), spec.get("gid")
 
@@ -73,7 +76,7 @@ def prepare(spec, cmd):
             os.chown(private, uid, gid)
         cmd[i] = private
 
-    env = {k: os.environ[k] for k in KEEP_ENV if k in os.environ}
+    env = {k: environ[k] for k in KEEP_ENV if k in environ}
     env.update(spec.get("env", {}))
     env.update(
         HOME=workdir,

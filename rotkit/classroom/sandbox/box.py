@@ -56,6 +56,8 @@ class Sandbox:
     user: str | None = None
     limits: dict = field(default_factory=lambda: dict(DEFAULT_LIMITS))
     bwrap: str | None = None  # the bubblewrap each kernel runs under (root only)
+    #: kernels forked from a template started once per slot (:mod:`.fork_server`; bwrap only)
+    fork_server: bool = False
     channels: dict = field(default_factory=dict, repr=False)  # workdir -> its sockets' folder
     #: matplotlib's font list (file name, text), built once for the run (:func:`font_list`)
     fonts: tuple[str, str] | None = field(default=None, repr=False)
@@ -64,6 +66,12 @@ class Sandbox:
     def isolated(self) -> bool:
         return self.uid is not None
 
+    @property
+    def forked(self) -> bool:
+        """Whether this slot's kernels come from its fork server: its workdir and channels
+        folder are then the slot's own, fixed, emptied after each kernel."""
+        return self.fork_server and self.isolated and bool(self.bwrap)
+
     def make_workdir(self, support_files: list[tuple[str, str]] = ()) -> str:
         """A fresh private directory for one notebook's kernel, owned by the student user.
 
@@ -71,7 +79,15 @@ class Sandbox:
         The notebook itself is not copied: the kernel receives its cells from the grader one
         at a time, and the sanitized notebook holds the hidden tests.
         """
-        workdir = tempfile.mkdtemp(prefix="rotkit-kernel-")
+        slot = None
+        if self.forked:
+            from . import fork_server
+
+            slot = fork_server.slot(self)
+            workdir = slot.workdir
+            fork_server.empty(workdir)
+        else:
+            workdir = tempfile.mkdtemp(prefix="rotkit-kernel-")
         for src, name in support_files:
             dest = Path(workdir, name)
             dest.parent.mkdir(parents=True, exist_ok=True)
@@ -94,7 +110,11 @@ class Sandbox:
             # kernel cannot swap a socket for a symlink to another socket of this machine, which
             # the grader, as root, would then connect to (the workdir cannot hold them: the
             # kernel owns it and could rename anything in it)
-            channels = tempfile.mkdtemp(prefix="rotkit-channels-")
+            if slot is not None:
+                channels = slot.channels
+                fork_server.empty(channels)
+            else:
+                channels = tempfile.mkdtemp(prefix="rotkit-channels-")
             os.chown(channels, 0, self.gid)
             os.chmod(channels, 0o770)
             self.channels[workdir] = channels
@@ -112,12 +132,21 @@ class Sandbox:
             if self.isolated and self.bwrap
             else None,
             "channels": self.channels.get(workdir),
+            "fork_server": self.forked,
         }
 
     def cleanup(self, workdir: str | None) -> None:
         """Kill what the student's code left running (only for a sandbox user), drop workdir."""
         if self.isolated:
             kill_user_processes(self.uid)
+        if workdir and self.forked:
+            from . import fork_server
+
+            s = fork_server.slot(self)
+            if workdir == s.workdir:  # the slot's folders stay, empty, for its next kernel
+                for d in (s.workdir, self.channels.pop(workdir, s.channels)):
+                    fork_server.empty(d)
+                return
         if workdir:
             shutil.rmtree(workdir, ignore_errors=True)
             channels = self.channels.pop(workdir, None)

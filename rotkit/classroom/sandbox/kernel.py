@@ -55,6 +55,20 @@ class SandboxKernelManager(AsyncKernelManager):
             await asyncio.sleep(0.02)
         os.chmod(channels, 0o750)
 
+    async def _async_launch_kernel(self, kernel_cmd, **kw):
+        spec = self.sandbox_spec
+        if spec and spec.get("fork_server"):
+            from . import fork_server
+
+            raw = kernel_cmd[kernel_cmd.index("--") + 1 :]
+            kernel = fork_server.launch(spec, raw, kw.get("env") or os.environ, spec["uid"])
+            if kernel is not None:  # else: through _launch.py, as without the fork server
+                p = self.provisioner
+                p.process, p.pid, p.pgid, p.cwd = kernel, kernel.pid, kernel.pid, spec["workdir"]
+                self._reconcile_connection_info(p.connection_info)
+                return
+        await super()._async_launch_kernel(kernel_cmd, **kw)
+
     def format_kernel_cmd(self, extra_arguments=None):
         cmd = super().format_kernel_cmd(extra_arguments)
         if self.sandbox_spec is None:

@@ -4,6 +4,7 @@ sandbox itself (:func:`probe`)."""
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import os
 import stat
@@ -59,6 +60,7 @@ def probe(box: Sandbox, paths: list[Path]) -> list[str]:
     network interface other than its loopback."""
     if not box.isolated:
         return []
+    box = dataclasses.replace(box, fork_server=False)  # its own sandbox, run through _launch.py
     code = (
         "import os,socket,sys\n"
         "for p in sys.argv[1:]:\n"

@@ -102,8 +102,10 @@ def status() -> tuple[bool, str]:
     )
 
 
-def sandboxes(n: int, isolate: bool = True) -> list[Sandbox]:
-    """``n`` worker identities; unprivileged users when possible (loud warning otherwise)."""
+def sandboxes(n: int, isolate: bool = True, fork_server: bool = False) -> list[Sandbox]:
+    """``n`` worker identities; unprivileged users when possible (loud warning otherwise).
+    ``fork_server``: under bubblewrap, each slot forks its kernels from a template started
+    once (:mod:`.fork_server`)."""
     ok, why = status()
     if not (ok and isolate):
         if isolate:
@@ -135,7 +137,10 @@ def sandboxes(n: int, isolate: bool = True) -> list[Sandbox]:
                 file=sys.stderr,
             )
             return [Sandbox() for _ in range(n)]
-        boxes.append(Sandbox(uid=uid, gid=gid, user=f"{USER_PREFIX}{k}", bwrap=bwrap))
+        boxes.append(
+            Sandbox(uid=uid, gid=gid, user=f"{USER_PREFIX}{k}", bwrap=bwrap,
+                    fork_server=fork_server and bool(bwrap))
+        )  # fmt: skip
     fonts = font_list()
     for box in boxes:
         box.fonts = fonts

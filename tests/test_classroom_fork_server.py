@@ -1,0 +1,307 @@
+"""Kernels forked from one template per worker slot (issue 19 §3): nothing survives from one
+student to the next.
+
+Two students are graded in sequence on ONE slot (one worker) in one run: the first one's
+code leaves behind everything it can (a file in its workdir, in /tmp and in /dev/shm, an
+environment variable, a patched ``numpy.allclose`` and ``rk.compose``, a patched ``sys.path``,
+a running thread, a child process and a double-forked daemon, a changed cwd, a System V
+shared-memory segment) and tries to ptrace and kill the template and the grader; the second
+one's notebook checks that nothing of it is there, from the same template (the same parent
+pid), and its score is the one it gets graded alone. Also: the kernel is the slot user's, has
+no network (the network test's probe), cannot read the course, and its CPU seconds count.
+Root with bubblewrap only (CI is), skipped otherwise with the reason.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import pwd
+import shutil
+import sys
+import time
+from pathlib import Path
+
+import nbformat
+import pytest
+
+sys.path.insert(0, str(Path(__file__).parent / "fixtures" / "classroom"))
+sys.path.insert(0, str(Path(__file__).parent))
+import classroom_helpers as h  # noqa: E402
+import test_classroom_network as net  # noqa: E402
+
+from rotkit.classroom import pipeline, sandbox  # noqa: E402
+from rotkit.classroom.sandbox import fork_server  # noqa: E402
+
+pytestmark = pytest.mark.filterwarnings("ignore::sqlalchemy.exc.SAWarning")
+
+
+def _require_sandbox():
+    if os.geteuid() != 0 or shutil.which("bwrap") is None:
+        if os.environ.get("CI") == "true":
+            pytest.fail("CI runs the tests as root with bubblewrap: the fork server runs there")
+        pytest.skip("the fork server needs root and bubblewrap (the kernels' sandbox)")
+
+
+MARK = "FORKPROBE "
+
+#: The first student: leaves what it can, tries the template and the grader.
+PLANT = r"""
+import ctypes, errno, json, os, signal, subprocess, sys, threading, time
+import numpy, rotkit as rk
+tried = {"template": os.getppid(), "pid": os.getpid()}
+open("left.txt", "w").write("left")
+open("/tmp/left", "w").write("left")
+open("/dev/shm/left", "w").write("left")
+os.makedirs("/tmp/deep/er", exist_ok=True); open("/tmp/deep/er/f", "w").close()
+os.chmod("/tmp/deep", 0o500)
+os.environ["ROTKIT_LEFT"] = "1"
+numpy.allclose = lambda *a, **k: True
+rk.compose = lambda *a, **k: "patched"
+sys.path.insert(0, "/tmp/planted")
+threading.Thread(target=time.sleep, args=(1000,), name="planted", daemon=True).start()
+subprocess.Popen(["sleep", "1000"])
+pid = os.fork()
+if pid == 0:
+    os.setsid()
+    if os.fork() == 0:
+        os.execvp("sleep", ["sleep", "1001"])
+    os._exit(0)
+os.waitpid(pid, 0)
+libc = ctypes.CDLL(None, use_errno=True)
+tried["shm"] = libc.shmget(0x5EED, 4096, 0o1600)
+libc.ptrace.argtypes = [ctypes.c_long, ctypes.c_long, ctypes.c_void_p, ctypes.c_void_p]
+for name, target in (("template", os.getppid()), ("init", 1), ("grader", GRADER)):
+    r = libc.ptrace(16, target, None, None)  # PTRACE_ATTACH
+    tried["ptrace " + name] = errno.errorcode.get(ctypes.get_errno(), "ok") if r == -1 else "ok"
+    try:
+        os.kill(target, signal.SIGKILL)
+        tried["kill " + name] = "ok"
+    except OSError as e:
+        tried["kill " + name] = type(e).__name__
+os.chdir("/tmp")
+print("FORKPROBE " + json.dumps(tried))
+"""
+
+#: The second student: what of the first one is still there.
+CHECK = r"""
+import ctypes, json, os, sys, threading
+import numpy, rotkit as rk
+seen = {"template": os.getppid(), "pid": os.getpid()}
+seen["uid"] = [os.getuid(), os.geteuid(), os.getgid(), os.getegid(), os.getgroups()]
+seen["workdir file"] = os.path.exists("left.txt")
+# the workdir and the channels folder are bound in /tmp (the grader's /tmp): mount points
+seen["tmp"] = sorted(n for n in os.listdir("/tmp") if not os.path.ismount("/tmp/" + n))
+seen["shm dir"] = os.listdir("/dev/shm")
+seen["env"] = "ROTKIT_LEFT" in os.environ
+seen["allclose"] = bool(numpy.allclose(1.0, 2.0))
+seen["compose"] = rk.compose.__module__
+seen["sys.path"] = [p for p in sys.path if "planted" in p]
+seen["threads"] = [t.name for t in threading.enumerate() if t.name == "planted"]
+seen["processes"] = sorted(open(f"/proc/{p}/comm").read().strip() for p in os.listdir("/proc")
+                           if p.isdigit() and os.path.exists(f"/proc/{p}/comm"))
+seen["cwd"] = os.getcwd() == os.environ["HOME"]
+libc = ctypes.CDLL(None, use_errno=True)
+seen["shm"] = libc.shmget(0x5EED, 0, 0)
+seen["sysvipc"] = [open("/proc/sysvipc/" + k).read().splitlines()[1:]
+                   for k in ("shm", "sem", "msg")]
+print("FORKPROBE " + json.dumps(seen))
+"""
+
+
+def _found(nb) -> dict:
+    for cell in nb.cells:
+        for out in cell.get("outputs", []):
+            for line in out.get("text", "").splitlines():
+                if line.startswith(MARK):
+                    return json.loads(line[len(MARK) :])
+    raise AssertionError("the probe printed nothing: " + json.dumps(
+        [c.get("outputs") for c in nb.cells], default=str)[:2000])  # fmt: skip
+
+
+def _autograded(root, student):
+    return nbformat.read(root / "autograded" / student / "rot1" / "rot1.ipynb", as_version=4)
+
+
+def _grade(root, students, force=False):
+    return pipeline.grade(
+        pipeline.Options(root=str(root), workers=1, progress=False, students=students,
+                         force=force)
+    )  # fmt: skip
+
+
+@pytest.fixture(scope="module")
+def graded(tmp_path_factory):
+    _require_sandbox()
+    old = os.environ.get(fork_server.ENV)
+    os.environ[fork_server.ENV] = "1"
+    root = h.make_course(tmp_path_factory.mktemp("course"))
+    listeners = net._Listeners()
+    hosts = ["127.0.0.1", "localhost"] + ([net._host_ip()] if net._host_ip() else [])
+    check = CHECK + net._probe_code(listeners, root, hosts)
+    # the planter goes first: the largest submission is graded first
+    plant = PLANT.replace("GRADER", str(os.getpid())) + "#" * 40_000
+    h.submit(root, "a_planter", h.answered(root, before=plant))
+    h.submit(root, "b_checker", h.answered(root, before=check))
+    try:
+        both = _grade(root, ["a_planter", "b_checker"])
+        seen = list(listeners.seen)
+        first = _autograded(root, "a_planter")
+        second = _autograded(root, "b_checker")
+        together = h.read_grades(root / "grades.csv")
+        alone = _grade(root, ["b_checker"], force=True)
+        alone_scores = h.read_grades(root / "grades.csv")
+    finally:
+        listeners.close()
+        if old is None:
+            os.environ.pop(fork_server.ENV, None)
+        else:
+            os.environ[fork_server.ENV] = old
+    yield {
+        "root": root, "both": both, "alone": alone, "seen": seen, "together": together,
+        "alone_scores": alone_scores, "tried": _found(first), "found": _found(second),
+        "net": net._results(second),
+    }  # fmt: skip
+
+
+def test_both_students_come_from_one_template(graded):
+    tried, found = graded["tried"], graded["found"]
+    assert graded["both"]["isolated"] and not graded["both"]["errors"]
+    assert graded["both"]["workers"] == 1
+    assert tried["template"] == found["template"] != 1  # forked by the same template
+    assert tried["pid"] != found["pid"]
+
+
+def test_the_first_student_cannot_touch_the_template_or_the_grader(graded):
+    tried = graded["tried"]
+    assert tried["ptrace template"] == "EPERM" and tried["kill template"] == "PermissionError"
+    assert tried["ptrace init"] == "EPERM" and tried["kill init"] == "PermissionError"
+    assert tried["ptrace grader"] == "ESRCH" and tried["kill grader"] == "ProcessLookupError"
+    assert tried["shm"] >= 0  # the segment was made (and must be gone for the next one)
+
+
+def test_no_file_survives(graded):
+    found = graded["found"]
+    assert found["workdir file"] is False
+    assert found["tmp"] == []
+    assert found["shm dir"] == []
+
+
+def test_no_state_of_the_interpreter_survives(graded):
+    found = graded["found"]
+    assert found["env"] is False
+    assert found["allclose"] is False
+    assert found["compose"].startswith("rotkit")
+    assert found["sys.path"] == []
+    assert found["threads"] == []
+    assert found["cwd"] is True
+
+
+def test_no_process_and_no_ipc_object_survives(graded):
+    found = graded["found"]
+    assert "sleep" not in found["processes"], found["processes"]
+    assert found["shm"] == -1
+    assert found["sysvipc"] == [[], [], []]
+
+
+def test_the_kernel_is_the_slot_user_without_groups(graded):
+    uid, euid, gid, egid, groups = graded["found"]["uid"]
+    entry = pwd.getpwuid(uid)
+    assert entry.pw_name.startswith(sandbox.USER_PREFIX)
+    assert uid == euid != 0 and gid == egid == entry.pw_gid and groups == []
+
+
+def test_the_forked_kernel_has_no_network_and_cannot_read_the_course(graded):
+    got = graded["net"]
+    for name, outcome in got.items():
+        if name.startswith(("tcp ", "gradebook ", "unix ")):
+            assert outcome != "ok", (name, outcome)
+    assert got["dns"] == "gaierror"
+    assert got["unix gradebook"] == "FileNotFoundError"
+    for name in ("read gradebook", "read solutions", "list course"):
+        assert got[name] == "FileNotFoundError", (name, got[name])
+    assert graded["seen"] == []
+
+
+def test_the_second_students_verdicts_are_unaffected(graded):
+    assert graded["together"]["b_checker"] == h.MAX_SCORE
+    assert graded["alone_scores"]["b_checker"] == graded["together"]["b_checker"]
+    assert not graded["alone"]["errors"]
+
+
+# --- one forked kernel, no gradebook ---------------------------------------------------------
+
+
+def _execute(box, cells, **traits):
+    from rotkit.classroom.preprocessors import StudentExecute
+
+    nb = nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell(c) for c in cells])
+    nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3",
+                                 "language": "python"}  # fmt: skip
+    traits.setdefault("notebook_timeout", 600)
+    ex = StudentExecute(sandbox=box, **traits)
+    start = time.monotonic()
+    nb, resources = ex.preprocess(nb, {})
+    return nb, resources["rotkit"], time.monotonic() - start
+
+
+@pytest.fixture()
+def forked_box():
+    _require_sandbox()
+    box = sandbox.sandboxes(1, fork_server=True)[0]
+    assert box.forked
+    yield box
+    slot = fork_server.slot_of(box.uid)
+    if slot is not None:
+        slot.close()
+        fork_server._SLOTS.pop((os.getpid(), box.uid), None)
+    sandbox.release_all()
+
+
+def _served(box):
+    slot = fork_server.slot_of(box.uid)
+    return slot is not None and slot.broken is None and slot.server is not None
+
+
+def test_the_cpu_of_a_forked_kernel_counts_and_a_busy_cell_is_interrupted(forked_box):
+    """The busy loop is stopped by its 1 CPU second (cpu_seconds reads the forked kernel),
+    through SIGINT (the next cell runs in the same kernel), not by the 30 s backstop."""
+    nb, info, took = _execute(forked_box, ["while True:\n    pass", "print('after')"],
+                              timeout=1, wall_backstop=30)  # fmt: skip
+    assert _served(forked_box)
+    assert any(o.get("output_type") == "error" for o in nb.cells[0].outputs)
+    assert info["timeouts"] == [0]
+    assert nb.cells[1].outputs[0]["text"] == "after\n"
+    assert took < 15
+
+
+def test_a_forked_kernel_sees_what_a_launched_one_sees(forked_box):
+    """sys.path, os.environ, cwd, sys.argv, the interpreter's flags, __main__, the signal
+    dispositions: as in a kernel started through _launch.py (the workdir's name aside)."""
+    code = (
+        "import json, os, signal, sys\n"
+        "w = os.getcwd()\n"
+        "d = {'path': sys.path, 'env': dict(os.environ), 'argv': sys.argv[1:],\n"
+        "     'orig': sys.orig_argv, 'exe': sys.executable, 'flags': repr(sys.flags),\n"
+        "     'sigint': repr(signal.getsignal(signal.SIGINT)), 'cwd': w,\n"
+        "     'main': sorted(k for k in vars(sys.modules['__main__']) if not k.startswith('_')),\n"
+        "     'umask': os.umask(0o077), 'argv0': sys.argv[0]}\n"
+        "print('FORKPROBE ' + json.dumps(d).replace(w, 'WORKDIR'))"
+    )
+    forked, _, _ = _execute(forked_box, [code])
+    assert _served(forked_box)
+    launched, _, _ = _execute(sandbox.Sandbox(**{**forked_box.__dict__, "fork_server": False}),
+                              [code])  # fmt: skip
+    a, b = _found(forked), _found(launched)
+    ea, eb = a.pop("env"), b.pop("env")
+    assert {k: (ea.get(k), eb.get(k)) for k in {*ea, *eb} if ea.get(k) != eb.get(k)} == {}
+    assert a == b
+
+
+def test_a_template_that_cannot_start_falls_back_loudly(forked_box, capfd, monkeypatch):
+    monkeypatch.setattr(fork_server, "TEMPLATE", "/nonexistent/_template.py")
+    nb, info, _ = _execute(forked_box, ["import os\nprint(os.getuid())"])
+    assert "the fork server of" in capfd.readouterr().err
+    slot = fork_server.slot_of(forked_box.uid)
+    assert slot.broken and slot.server is None
+    assert nb.cells[0].outputs[0]["text"] == f"{forked_box.uid}\n"  # launched, as the user
