@@ -14,7 +14,11 @@ N defaults to 24; ``ROTKIT_BENCH_N=200 python -m benchmarks`` or
 The second case is the course itself (issue 13 §6): its own assignments (``solutions/``,
 released in ``notebooks/``), ``ROTKIT_BENCH_STUDENTS`` students (default 6), half of them
 handing in the instructor's solution, half the blank release; ``--course`` runs only it,
-``--fixture`` only the first.
+``--fixture`` only the first. ``--fork-server`` grades the course twice with ``make grade``
+in the same run, its kernels forked from a template per slot (``ROTKIT_FORK_SERVER=1``,
+:mod:`rotkit.classroom.sandbox.fork_server`) and each started anew (``=0``), beside serial
+nbgrader, with the CPU seconds each spent per notebook (every process of the run: workers,
+kernels, templates) and the load average.
 
 The third is a class at size (issue 19 §7, :mod:`benchmarks.class_stages`): N students with
 distinct ids (right, wrong, blank, another variant's answers), the cost per submission of
@@ -43,12 +47,35 @@ def _build(root: Path, n: int) -> list[str]:
     return h.synthetic_class(root, n)
 
 
-def run_ours(root: Path) -> float:
-    from rotkit.classroom import pipeline
+def _cpu() -> float:
+    """CPU seconds of this process and of every process it has waited for (the workers, and
+    through them the kernels, bwrap and the templates)."""
+    import resource
 
-    t = time.perf_counter()
-    result = pipeline.grade(pipeline.Options(root=str(root), progress=False))
+    me, kids = (
+        resource.getrusage(resource.RUSAGE_SELF),
+        resource.getrusage(resource.RUSAGE_CHILDREN),
+    )
+    return me.ru_utime + me.ru_stime + kids.ru_utime + kids.ru_stime
+
+
+def run_ours(root: Path, fork_server: bool | None = None) -> float:
+    from rotkit.classroom import pipeline
+    from rotkit.classroom.sandbox import fork_server as fs
+
+    old = os.environ.get(fs.ENV)
+    if fork_server is not None:
+        os.environ[fs.ENV] = "1" if fork_server else "0"
+    t, cpu = time.perf_counter(), _cpu()
+    try:
+        result = pipeline.grade(pipeline.Options(root=str(root), progress=False))
+    finally:
+        if old is None:
+            os.environ.pop(fs.ENV, None)
+        else:
+            os.environ[fs.ENV] = old
     elapsed = time.perf_counter() - t
+    result["cpu_s"] = _cpu() - cpu
     if result["errors"]:
         print(f"  (rotkit.classroom: {len(result['errors'])} grader errors)", file=sys.stderr)
     return elapsed, result
@@ -118,6 +145,45 @@ def main_course(students: int | None = None) -> dict:
     return {"students": students, "ours_s": ours, "nbgrader_s": plain, "speedup": plain / ours}
 
 
+def main_fork_server(students: int | None = None) -> dict:
+    """The course graded with and without the fork server, and by serial nbgrader, in one run."""
+    if students is None:
+        students = int(os.environ.get("ROTKIT_BENCH_STUDENTS", 6))
+    base = Path(tempfile.mkdtemp(prefix="rotkit-bench-fork-"))
+    loads = [os.getloadavg()[0]]
+    try:
+        roots = {k: base / k for k in ("forked", "launched", "plain")}
+        assignments, notebooks = _build_course(roots["forked"], students)
+        for k in ("launched", "plain"):
+            shutil.copytree(roots["forked"], roots[k])
+        from rotkit.classroom import course
+
+        for k in ("forked", "launched"):
+            course.release(course.load_config(roots[k]))
+        forked, fres = run_ours(roots["forked"], True)
+        loads.append(os.getloadavg()[0])
+        launched, lres = run_ours(roots["launched"], False)
+        loads.append(os.getloadavg()[0])
+        cpu = _cpu()
+        plain = run_nbgrader(roots["plain"], assignments)
+        plain_cpu = _cpu() - cpu
+        loads.append(os.getloadavg()[0])
+    finally:
+        shutil.rmtree(base, ignore_errors=True)
+    print(f"\nGrading the course: {students} students x {len(assignments)} assignments "
+          f"({notebooks} notebooks, half right, half blank) on {os.cpu_count()} cores; "
+          f"load average (1 min) {' / '.join(f'{x:.1f}' for x in loads)}")  # fmt: skip
+    print(f"{'pipeline':<40} {'total s':>8} {'CPU s/notebook':>15} {'vs nbgrader':>12}")
+    rows = (("make grade, fork server", forked, fres["cpu_s"]),
+            ("make grade, a new kernel each", launched, lres["cpu_s"]),
+            ("nbgrader autograde (serial)", plain, plain_cpu))  # fmt: skip
+    for name, total, cpu_s in rows:
+        print(f"{name:<40} {total:>8.1f} {cpu_s / notebooks:>15.2f} {plain / total:>11.2f}x")
+    return {"students": students, "forked_s": forked, "launched_s": launched,
+            "nbgrader_s": plain, "forked_cpu": fres["cpu_s"], "launched_cpu": lres["cpu_s"],
+            "nbgrader_cpu": plain_cpu, "loads": loads, "notebooks": notebooks}  # fmt: skip
+
+
 def main(n: int | None = None) -> dict:
     """The three cases (``python -m benchmarks`` calls this)."""
     result = main_fixture(n)
@@ -162,7 +228,9 @@ def main_fixture(n: int | None = None) -> dict:
 
 if __name__ == "__main__":
     args = [a for a in sys.argv[1:] if not a.startswith("--")]
-    if "--class" in sys.argv:
+    if "--fork-server" in sys.argv:
+        main_fork_server()
+    elif "--class" in sys.argv:
         main_class([int(x) for a in args for x in a.split(",")] or None)
     else:
         if "--course" not in sys.argv:

@@ -69,6 +69,11 @@ if pid == 0:
     os._exit(0)
 os.waitpid(pid, 0)
 libc = ctypes.CDLL(None, use_errno=True)
+if os.fork() == 0:  # a child that never execs: the kernel's own memory and rights
+    libc.prctl(15, b"planted", 0, 0, 0)  # PR_SET_NAME
+    os.setsid()
+    time.sleep(1000)
+    os._exit(0)
 tried["shm"] = libc.shmget(0x5EED, 4096, 0o1600)
 libc.ptrace.argtypes = [ctypes.c_long, ctypes.c_long, ctypes.c_void_p, ctypes.c_void_p]
 for name, target in (("template", os.getppid()), ("init", 1), ("grader", GRADER)):
@@ -89,7 +94,7 @@ import ctypes, json, os, sys, threading
 import numpy, rotkit as rk
 seen = {"template": os.getppid(), "pid": os.getpid()}
 seen["uid"] = [os.getuid(), os.geteuid(), os.getgid(), os.getegid(), os.getgroups()]
-seen["workdir file"] = os.path.exists("left.txt")
+seen["workdir file"] = os.path.exists(os.path.join(os.environ["HOME"], "left.txt"))
 # the workdir and the channels folder are bound in /tmp (the grader's /tmp): mount points
 seen["tmp"] = sorted(n for n in os.listdir("/tmp") if not os.path.ismount("/tmp/" + n))
 seen["shm dir"] = os.listdir("/dev/shm")
@@ -101,6 +106,8 @@ seen["threads"] = [t.name for t in threading.enumerate() if t.name == "planted"]
 seen["processes"] = sorted(open(f"/proc/{p}/comm").read().strip() for p in os.listdir("/proc")
                            if p.isdigit() and os.path.exists(f"/proc/{p}/comm"))
 seen["cwd"] = os.getcwd() == os.environ["HOME"]
+status = dict(line.split(":\t", 1) for line in open("/proc/self/status").read().splitlines())
+seen["caps"] = [status[k].strip() for k in ("CapEff", "CapPrm", "CapAmb", "NoNewPrivs")]
 libc = ctypes.CDLL(None, use_errno=True)
 seen["shm"] = libc.shmget(0x5EED, 0, 0)
 seen["sysvipc"] = [open("/proc/sysvipc/" + k).read().splitlines()[1:]
@@ -200,6 +207,7 @@ def test_no_state_of_the_interpreter_survives(graded):
 def test_no_process_and_no_ipc_object_survives(graded):
     found = graded["found"]
     assert "sleep" not in found["processes"], found["processes"]
+    assert "planted" not in found["processes"], found["processes"]
     assert found["shm"] == -1
     assert found["sysvipc"] == [[], [], []]
 
@@ -209,6 +217,7 @@ def test_the_kernel_is_the_slot_user_without_groups(graded):
     entry = pwd.getpwuid(uid)
     assert entry.pw_name.startswith(sandbox.USER_PREFIX)
     assert uid == euid != 0 and gid == egid == entry.pw_gid and groups == []
+    assert graded["found"]["caps"] == ["0" * 16, "0" * 16, "0" * 16, "1"]
 
 
 def test_the_forked_kernel_has_no_network_and_cannot_read_the_course(graded):
@@ -277,7 +286,9 @@ def test_the_cpu_of_a_forked_kernel_counts_and_a_busy_cell_is_interrupted(forked
 
 def test_a_forked_kernel_sees_what_a_launched_one_sees(forked_box):
     """sys.path, os.environ, cwd, sys.argv, the interpreter's flags, __main__, the signal
-    dispositions: as in a kernel started through _launch.py (the workdir's name aside)."""
+    dispositions, the umask, whether it is dumpable (a fork of a process that changed its
+    uids is not, an exec'd one is): as in a kernel started through _launch.py (the workdir's
+    name aside)."""
     code = (
         "import json, os, signal, sys\n"
         "w = os.getcwd()\n"
@@ -285,7 +296,8 @@ def test_a_forked_kernel_sees_what_a_launched_one_sees(forked_box):
         "     'orig': sys.orig_argv, 'exe': sys.executable, 'flags': repr(sys.flags),\n"
         "     'sigint': repr(signal.getsignal(signal.SIGINT)), 'cwd': w,\n"
         "     'main': sorted(k for k in vars(sys.modules['__main__']) if not k.startswith('_')),\n"
-        "     'umask': os.umask(0o077), 'argv0': sys.argv[0]}\n"
+        "     'umask': os.umask(0o077), 'argv0': sys.argv[0],\n"
+        "     'dumpable': __import__('ctypes').CDLL(None).prctl(3, 0, 0, 0, 0)}\n"
         "print('FORKPROBE ' + json.dumps(d).replace(w, 'WORKDIR'))"
     )
     forked, _, _ = _execute(forked_box, [code])
@@ -305,3 +317,20 @@ def test_a_template_that_cannot_start_falls_back_loudly(forked_box, capfd, monke
     slot = fork_server.slot_of(forked_box.uid)
     assert slot.broken and slot.server is None
     assert nb.cells[0].outputs[0]["text"] == f"{forked_box.uid}\n"  # launched, as the user
+
+
+def test_the_checks_see_what_the_planter_leaves_in_its_own_kernel(forked_box):
+    """A control: the second student's checks, run in the first one's kernel after its
+    code, see every thing it leaves (so their all-clear above is not blindness)."""
+    plant = PLANT.replace("GRADER", str(os.getpid())).replace(MARK, "PLANTED ")
+    nb, _, _ = _execute(forked_box, [plant, CHECK])
+    assert _served(forked_box)
+    found = _found(nb)
+    assert found["workdir file"] is True
+    assert found["tmp"] == ["deep", "left"] and found["shm dir"] == ["left"]
+    assert found["env"] is True and found["allclose"] is True
+    assert found["compose"] == "__main__"  # the lambda defined in the notebook
+    assert found["sys.path"] == ["/tmp/planted"] and found["threads"] == ["planted"]
+    assert {"sleep", "planted"} <= set(found["processes"])
+    assert found["cwd"] is False
+    assert found["shm"] >= 0 and found["sysvipc"][0]

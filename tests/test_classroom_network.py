@@ -63,12 +63,16 @@ attempt("read solutions", lambda: open(COURSE + "/solutions/rot1/rot1.ipynb", "r
 attempt("list course", lambda: os.listdir(COURSE))
 def font_list():
     import sys
-    if "matplotlib.font_manager" in sys.modules:
-        raise ImportWarning("matplotlib was imported before the probe")
     home = os.environ["MPLCONFIGDIR"]
     [name] = [f for f in os.listdir(home) if f.startswith("fontlist-")]
     before = os.stat(os.path.join(home, name)).st_mtime_ns
-    import matplotlib.font_manager
+    if "matplotlib.font_manager" in sys.modules:  # preloaded by the fork server's template
+        import matplotlib, matplotlib.font_manager as fm
+        if matplotlib.get_cachedir() != home:
+            raise RuntimeError("matplotlib caches elsewhere: " + matplotlib.get_cachedir())
+        fm._load_fontmanager(try_read_cache=True)  # the grader's list, read as it was there
+    else:
+        import matplotlib.font_manager
     if os.stat(os.path.join(home, name)).st_mtime_ns != before:
         raise RuntimeError("the font list was rebuilt")
 attempt("font list", font_list)

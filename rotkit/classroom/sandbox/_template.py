@@ -203,6 +203,12 @@ def kernel(spec):
         os.dup2(null, 2)
         os.close(null)
     drop(spec)
+    # a fork of a process that changed its uids is not dumpable (an exec'd kernel is): its
+    # /proc files root's, no ptrace by its own user; as it would be after an exec
+    import ctypes
+
+    if ctypes.CDLL(None, use_errno=True).prctl(4, 1, 0, 0, 0) != 0:  # PR_SET_DUMPABLE
+        raise SystemExit("could not make the kernel dumpable")
     os.chdir(spec["workdir"])
     os.umask(0o077)
     with open(LAUNCH_FILE, "rb") as f:
