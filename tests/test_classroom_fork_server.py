@@ -334,3 +334,28 @@ def test_the_checks_see_what_the_planter_leaves_in_its_own_kernel(forked_box):
     assert {"sleep", "planted"} <= set(found["processes"])
     assert found["cwd"] is False
     assert found["shm"] >= 0 and found["sysvipc"][0]
+
+
+# --- a crashed worker's kernel does not outlive it --------------------------------------------
+
+
+def test_a_replaced_pool_kills_what_its_slots_users_left_running(tmp_path):
+    """When a worker crashes the pool is replaced (``_Pool.renew``): what ran as its slots'
+    users (a kernel without bubblewrap outlives its worker) is killed then, not at the next
+    notebook's clean-up."""
+    import subprocess
+
+    _require_sandbox()
+    boxes = sandbox.sandboxes(1)
+    pool = None
+    try:
+        box = boxes[0]
+        left = subprocess.Popen(["sleep", "1000"], user=box.uid, group=box.gid,
+                                extra_groups=[], start_new_session=True)  # fmt: skip
+        pool = pipeline._Pool(pipeline.Options(root=str(tmp_path)), boxes, 1)
+        pool.renew()
+        assert left.wait(timeout=10) == -9
+    finally:
+        if pool is not None:
+            pool.shutdown()
+        sandbox.release_all()

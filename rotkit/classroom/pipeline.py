@@ -111,6 +111,11 @@ class _Pool:
 
     def renew(self):
         self.pool.shutdown(wait=False, cancel_futures=True)
+        # what the crashed workers' kernels left running as the slots' users (without
+        # bubblewrap a kernel outlives its worker): gone before a new worker takes the slot
+        for box in self.args[1]:
+            if box.isolated:
+                sandbox.kill_user_processes(box.uid)
         self.pool = self._new()
 
     def shutdown(self):
