@@ -4,12 +4,15 @@ student to the next.
 Two students are graded in sequence on ONE slot (one worker) in one run: the first one's
 code leaves behind everything it can (a file in its workdir, in /tmp and in /dev/shm, an
 environment variable, a patched ``numpy.allclose`` and ``rk.compose``, a patched ``sys.path``,
-a running thread, a child process and a double-forked daemon, a changed cwd, a System V
-shared-memory segment) and tries to ptrace and kill the template and the grader; the second
-one's notebook checks that nothing of it is there, from the same template (the same parent
-pid), and its score is the one it gets graded alone. Also: the kernel is the slot user's, has
-no network (the network test's probe), cannot read the course, and its CPU seconds count.
-Root with bubblewrap only (CI is), skipped otherwise with the reason.
+a running thread, a child process, a double-forked daemon and a forked child that never
+execs, a changed cwd, a System V shared-memory segment, a POSIX message queue, a key in the
+user's keyring) and tries to ptrace and kill the template and the grader; the second one's
+notebook checks that nothing of it is there, from the same template (the same parent pid),
+and its score is the one it gets graded alone. Also: the kernel is the slot user's, has no
+network (the network test's probe), cannot read the course, its CPU seconds count, a cell
+is interrupted as before, it sees what a launched kernel sees; a template that cannot start
+falls back loudly. Root with bubblewrap only (CI is), skipped otherwise with the reason;
+the System V and keyring calls are x86-64's.
 """
 
 from __future__ import annotations
@@ -75,6 +78,10 @@ if os.fork() == 0:  # a child that never execs: the kernel's own memory and righ
     time.sleep(1000)
     os._exit(0)
 tried["shm"] = libc.shmget(0x5EED, 4096, 0o1600)
+rt = ctypes.CDLL("librt.so.1", use_errno=True)
+tried["mqueue"] = rt.mq_open(b"/planted", os.O_CREAT | os.O_RDWR, 0o600, None)
+libc.syscall.restype = ctypes.c_long
+tried["key"] = libc.syscall(248, b"user", b"planted", b"left", 4, -4)  # add_key to @u
 libc.ptrace.argtypes = [ctypes.c_long, ctypes.c_long, ctypes.c_void_p, ctypes.c_void_p]
 for name, target in (("template", os.getppid()), ("init", 1), ("grader", GRADER)):
     r = libc.ptrace(16, target, None, None)  # PTRACE_ATTACH
@@ -110,6 +117,10 @@ status = dict(line.split(":\t", 1) for line in open("/proc/self/status").read().
 seen["caps"] = [status[k].strip() for k in ("CapEff", "CapPrm", "CapAmb", "NoNewPrivs")]
 libc = ctypes.CDLL(None, use_errno=True)
 seen["shm"] = libc.shmget(0x5EED, 0, 0)
+rt = ctypes.CDLL("librt.so.1", use_errno=True)
+seen["mqueue"] = rt.mq_open(b"/planted", os.O_RDWR)
+libc.syscall.restype = ctypes.c_long
+seen["key"] = libc.syscall(250, 10, -4, b"user", b"planted", 0)  # KEYCTL_SEARCH in @u
 seen["sysvipc"] = [open("/proc/sysvipc/" + k).read().splitlines()[1:]
                    for k in ("shm", "sem", "msg")]
 print("FORKPROBE " + json.dumps(seen))
@@ -184,7 +195,8 @@ def test_the_first_student_cannot_touch_the_template_or_the_grader(graded):
     assert tried["ptrace template"] == "EPERM" and tried["kill template"] == "PermissionError"
     assert tried["ptrace init"] == "EPERM" and tried["kill init"] == "PermissionError"
     assert tried["ptrace grader"] == "ESRCH" and tried["kill grader"] == "ProcessLookupError"
-    assert tried["shm"] >= 0  # the segment was made (and must be gone for the next one)
+    # made (and must be gone for the next one)
+    assert tried["shm"] >= 0 and tried["mqueue"] >= 0 and tried["key"] > 0
 
 
 def test_no_file_survives(graded):
@@ -210,6 +222,8 @@ def test_no_process_and_no_ipc_object_survives(graded):
     assert "planted" not in found["processes"], found["processes"]
     assert found["shm"] == -1
     assert found["sysvipc"] == [[], [], []]
+    assert found["mqueue"] == -1  # a POSIX message queue
+    assert found["key"] == -1  # a key in the slot user's keyring
 
 
 def test_the_kernel_is_the_slot_user_without_groups(graded):
@@ -334,6 +348,7 @@ def test_the_checks_see_what_the_planter_leaves_in_its_own_kernel(forked_box):
     assert {"sleep", "planted"} <= set(found["processes"])
     assert found["cwd"] is False
     assert found["shm"] >= 0 and found["sysvipc"][0]
+    assert found["mqueue"] >= 0 and found["key"] > 0
 
 
 # --- a crashed worker's kernel does not outlive it --------------------------------------------

@@ -32,7 +32,11 @@ One module per job:
   ``_launch.py`` (the privilege drop, inside the sandbox) and reads its CPU time;
 - :mod:`.processes` — the kernel's processes in ``/proc``: their CPU time
   (:class:`ProcessTree`), :func:`kill_user_processes`;
-- :mod:`.probe` — the course's private paths, the chmod fallback, :func:`probe`.
+- :mod:`.probe` — the course's private paths, the chmod fallback, :func:`probe`;
+- :mod:`.fork_server` — as root with bubblewrap, one sandbox per worker slot holding a
+  template (``_template.py``: root with CAP_SETUID/CAP_SETGID only, the kernels' imports
+  done once, never running a student's code) that forks each kernel, dropped to the slot
+  user; nothing of a kernel survives into the next (``c.RotkitCourse.fork_server``).
 """
 
 from .box import DEFAULT_LIMITS, KERNEL_ENV, Sandbox, font_list, grader_path_env

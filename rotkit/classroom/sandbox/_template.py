@@ -43,7 +43,14 @@ PRELOAD = (
 )  # fmt: skip
 
 LAUNCH_FILE = ".kernel-launch.json"
-SCRATCH = ("/tmp", "/dev/shm", "/var/tmp")
+#: What a kernel can write to in the sandbox besides its workdir, and what outlives its
+#: processes there: emptied before each kernel (/dev/mqueue, the IPC namespace's POSIX
+#: message queues, is mounted in the fork server's sandbox for that).
+SCRATCH = ("/tmp", "/dev/shm", "/var/tmp", "/dev/mqueue")
+
+#: keyctl(2)'s system call number: the slot user's keyrings (``@u``, ``@us``) outlive its
+#: processes, so they are cleared too.
+KEYCTL = {"x86_64": 250, "aarch64": 219}
 SIGNALS = [s for s in signal.valid_signals() if s not in (signal.SIGKILL, signal.SIGSTOP)]
 
 
@@ -127,6 +134,11 @@ def cleaner(spec):
         if os.path.isdir(path):
             _clean(path, spec)
     libc = ctypes.CDLL(None, use_errno=True)
+    keyctl = KEYCTL.get(os.uname().machine)
+    if keyctl is not None:
+        for ring in (-4, -5):  # KEY_SPEC_USER_KEYRING, KEY_SPEC_USER_SESSION_KEYRING
+            if libc.syscall(keyctl, 7, ring) != 0:  # KEYCTL_CLEAR
+                raise SystemExit(f"could not clear the keyring {ring}")
     for i in _ipc_ids("shm"):
         libc.shmctl(i, 0, None)  # IPC_RMID
     for i in _ipc_ids("sem"):
@@ -266,8 +278,8 @@ def serve(sock, spec):
                     pass
                 kernels.pop(pid)
             pid = run_child(cleaner, spec)
-            os.waitpid(pid, 0)
-            left = _left(spec)
+            status = os.waitstatus_to_exitcode(os.waitpid(pid, 0)[1])
+            left = _left(spec) + ([f"the cleaner's exit status {status}"] if status else [])
             if left:
                 reply = {"error": "the sandbox is not clean: " + ", ".join(left[:10])}
             else:

@@ -191,7 +191,10 @@ class ForkServer:
         template_spec = {"uid": slot.uid, "gid": slot.gid, "workdir": slot.workdir,
                          "limits": spec.get("limits", {}), "debug": spec.get("debug", False),
                          "keep": [slot.workdir, slot.channels]}  # fmt: skip
-        cmd = [*spec["bwrap"], "--", sys.executable, TEMPLATE, str(theirs.fileno()),
+        # the IPC namespace's POSIX message queues, outliving their processes: mounted, so
+        # that the template's cleaner can list and remove them
+        bwrap = [*spec["bwrap"], "--mqueue", "/dev/mqueue"]
+        cmd = [*bwrap, "--", sys.executable, TEMPLATE, str(theirs.fileno()),
                json.dumps(template_spec)]  # fmt: skip
         started = threading.Event()
         errors = []
