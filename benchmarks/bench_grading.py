@@ -17,8 +17,8 @@ handing in the instructor's solution, half the blank release; ``--course`` runs 
 ``--fixture`` only the first. ``--fork-server`` grades the course twice with ``make grade``
 in the same run, its kernels forked from a template per slot (``ROTKIT_FORK_SERVER=1``,
 :mod:`rotkit.classroom.sandbox.fork_server`) and each started anew (``=0``), beside serial
-nbgrader, with the CPU seconds each spent per notebook (every process of the run: workers,
-kernels, templates) and the load average.
+nbgrader, with the load average; then the CPU seconds of a kernel per notebook, forked and
+launched (:func:`kernel_cpu`; ``--kernel-cpu`` runs only that).
 
 The third is a class at size (issue 19 §7, :mod:`benchmarks.class_stages`): N students with
 distinct ids (right, wrong, blank, another variant's answers), the cost per submission of
@@ -48,8 +48,9 @@ def _build(root: Path, n: int) -> list[str]:
 
 
 def _cpu() -> float:
-    """CPU seconds of this process and of every process it has waited for (the workers, and
-    through them the kernels, bwrap and the templates)."""
+    """CPU seconds of this process and of every process it has waited for: nbgrader and its
+    kernels (not the sandboxed kernels of make grade, which bubblewrap's init reaps in their
+    PID namespace: :func:`kernel_cpu` reads those)."""
     import resource
 
     me, kids = (
@@ -66,7 +67,7 @@ def run_ours(root: Path, fork_server: bool | None = None) -> float:
     old = os.environ.get(fs.ENV)
     if fork_server is not None:
         os.environ[fs.ENV] = "1" if fork_server else "0"
-    t, cpu = time.perf_counter(), _cpu()
+    t = time.perf_counter()
     try:
         result = pipeline.grade(pipeline.Options(root=str(root), progress=False))
     finally:
@@ -75,7 +76,6 @@ def run_ours(root: Path, fork_server: bool | None = None) -> float:
         else:
             os.environ[fs.ENV] = old
     elapsed = time.perf_counter() - t
-    result["cpu_s"] = _cpu() - cpu
     if result["errors"]:
         print(f"  (rotkit.classroom: {len(result['errors'])} grader errors)", file=sys.stderr)
     return elapsed, result
@@ -160,9 +160,9 @@ def main_fork_server(students: int | None = None) -> dict:
 
         for k in ("forked", "launched"):
             course.release(course.load_config(roots[k]))
-        forked, fres = run_ours(roots["forked"], True)
+        forked, _ = run_ours(roots["forked"], True)
         loads.append(os.getloadavg()[0])
-        launched, lres = run_ours(roots["launched"], False)
+        launched, _ = run_ours(roots["launched"], False)
         loads.append(os.getloadavg()[0])
         cpu = _cpu()
         plain = run_nbgrader(roots["plain"], assignments)
@@ -173,15 +173,82 @@ def main_fork_server(students: int | None = None) -> dict:
     print(f"\nGrading the course: {students} students x {len(assignments)} assignments "
           f"({notebooks} notebooks, half right, half blank) on {os.cpu_count()} cores; "
           f"load average (1 min) {' / '.join(f'{x:.1f}' for x in loads)}")  # fmt: skip
-    print(f"{'pipeline':<40} {'total s':>8} {'CPU s/notebook':>15} {'vs nbgrader':>12}")
-    rows = (("make grade, fork server", forked, fres["cpu_s"]),
-            ("make grade, a new kernel each", launched, lres["cpu_s"]),
-            ("nbgrader autograde (serial)", plain, plain_cpu))  # fmt: skip
-    for name, total, cpu_s in rows:
-        print(f"{name:<40} {total:>8.1f} {cpu_s / notebooks:>15.2f} {plain / total:>11.2f}x")
+    print(f"{'pipeline':<40} {'total s':>8} {'vs nbgrader':>12}")
+    rows = (("make grade, fork server", forked), ("make grade, a new kernel each", launched),
+            ("nbgrader autograde (serial)", plain))  # fmt: skip
+    for name, total in rows:
+        print(f"{name:<40} {total:>8.1f} {plain / total:>11.2f}x")
+    print(
+        f"nbgrader's CPU seconds per notebook (its kernels included): {plain_cpu / notebooks:.2f}"
+    )
+    if os.geteuid() == 0:
+        kernels = {k: kernel_cpu(k) for k in (True, False)}
+        loads.append(os.getloadavg()[0])
+        for k, name in ((True, "forked"), (False, "launched")):
+            cpu = kernels[k]["kernels"]
+            extra = (f", its template {kernels[k]['template']:.2f} s once per slot"
+                     if kernels[k]["template"] is not None else "")  # fmt: skip
+            print(f"a kernel's CPU seconds per notebook, {name}: {sum(cpu) / len(cpu):.2f} "
+                  f"(min {min(cpu):.2f}, {len(cpu)} notebooks){extra}")  # fmt: skip
+        print(f"load average (1 min) after: {loads[-1]:.1f}")
     return {"students": students, "forked_s": forked, "launched_s": launched,
-            "nbgrader_s": plain, "forked_cpu": fres["cpu_s"], "launched_cpu": lres["cpu_s"],
-            "nbgrader_cpu": plain_cpu, "loads": loads, "notebooks": notebooks}  # fmt: skip
+            "nbgrader_s": plain, "nbgrader_cpu": plain_cpu, "loads": loads,
+            "notebooks": notebooks}  # fmt: skip
+
+
+def main_kernel_cpu() -> None:
+    for k, name in ((True, "forked"), (False, "launched")):
+        r = kernel_cpu(k)
+        cpu = r["kernels"]
+        print(f"{name}: {sum(cpu) / len(cpu):.2f} s CPU per notebook {[round(c, 2) for c in cpu]}"
+              f" template {r['template']}")  # fmt: skip
+
+
+def kernel_cpu(fork: bool) -> dict:
+    """The CPU seconds of each kernel (its process tree, read just before it is killed) of
+    the course's solution notebooks run as a student on one slot, in this process; with the
+    fork server, also its template's own CPU seconds (paid once per slot)."""
+    from nbgrader.coursedir import CourseDirectory
+
+    from rotkit.classroom import canary, course, jobs, sandbox
+    from rotkit.classroom.sandbox import fork_server as fs
+    from rotkit.classroom.sandbox.kernel import SandboxKernelManager as SKM
+
+    base = Path(tempfile.mkdtemp(prefix="rotkit-bench-kernel-"))
+    seen = []
+    orig = SKM.shutdown_kernel
+
+    async def shutdown(self, *a, **kw):
+        seen.append(self.cpu_seconds())
+        return await orig(self, *a, **kw)
+
+    SKM.shutdown_kernel = shutdown
+    box = sandbox.sandboxes(1, fork_server=fork)[0]
+    template = None
+    try:
+        root = base / "course"
+        assignments, _ = _build_course(root, 0)
+        cfg = course.load_config(root)
+        course.release(cfg)
+        cd = CourseDirectory(config=cfg)
+        worker = jobs.Worker(cfg, box)
+        for a in assignments:
+            worker.execute(canary.job(cfg, cd, a, canary.CANARY_ID))
+        slot = fs.slot_of(box.uid)
+        if fork and slot is not None and slot.server is not None:
+            with open(f"/proc/{slot.server.pid}/stat", "rb") as f:
+                fields = f.read().rsplit(b")", 1)[1].split()
+            template = (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+    finally:
+        SKM.shutdown_kernel = orig
+        slot = fs.slot_of(box.uid)
+        if slot is not None:
+            slot.close()
+            fs._SLOTS.pop((os.getpid(), box.uid), None)
+        sandbox.release_all()
+        shutil.rmtree(base, ignore_errors=True)
+    cpu = [c for c in seen if c is not None]
+    return {"kernels": cpu, "template": template}
 
 
 def main(n: int | None = None) -> dict:
@@ -228,7 +295,9 @@ def main_fixture(n: int | None = None) -> dict:
 
 if __name__ == "__main__":
     args = [a for a in sys.argv[1:] if not a.startswith("--")]
-    if "--fork-server" in sys.argv:
+    if "--kernel-cpu" in sys.argv:
+        main_kernel_cpu()
+    elif "--fork-server" in sys.argv:
         main_fork_server()
     elif "--class" in sys.argv:
         main_class([int(x) for a in args for x in a.split(",")] or None)

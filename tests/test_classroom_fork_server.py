@@ -100,7 +100,7 @@ CHECK = r"""
 import ctypes, json, os, sys, threading
 import numpy, rotkit as rk
 seen = {"template": os.getppid(), "pid": os.getpid()}
-seen["uid"] = [os.getuid(), os.geteuid(), os.getgid(), os.getegid(), os.getgroups()]
+seen["uid"] = [os.getresuid(), os.getresgid(), os.getgroups()]
 seen["workdir file"] = os.path.exists(os.path.join(os.environ["HOME"], "left.txt"))
 # the workdir and the channels folder are bound in /tmp (the grader's /tmp): mount points
 seen["tmp"] = sorted(n for n in os.listdir("/tmp") if not os.path.ismount("/tmp/" + n))
@@ -227,10 +227,10 @@ def test_no_process_and_no_ipc_object_survives(graded):
 
 
 def test_the_kernel_is_the_slot_user_without_groups(graded):
-    uid, euid, gid, egid, groups = graded["found"]["uid"]
-    entry = pwd.getpwuid(uid)
+    uids, gids, groups = graded["found"]["uid"]
+    entry = pwd.getpwuid(uids[0])
     assert entry.pw_name.startswith(sandbox.USER_PREFIX)
-    assert uid == euid != 0 and gid == egid == entry.pw_gid and groups == []
+    assert uids == [entry.pw_uid] * 3 and gids == [entry.pw_gid] * 3 and groups == []
     assert graded["found"]["caps"] == ["0" * 16, "0" * 16, "0" * 16, "1"]
 
 
