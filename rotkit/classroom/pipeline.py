@@ -90,7 +90,10 @@ class _Pool:
     @classmethod
     def local(cls, opts: Options, locked, n: int, cfg=None) -> _Pool:
         """``n`` worker processes on this machine, each on a sandbox slot of its own."""
-        boxes = sandbox.sandboxes(n, isolate=opts.isolate, fork_server=fork_server.enabled(cfg))
+        boxes = sandbox.sandboxes(n, isolate=opts.isolate)
+        forked = fork_server.enabled(cfg)
+        for box in boxes:  # kernels forked from a template per slot (bubblewrap only)
+            box.fork_server = forked and bool(box.bwrap)
         leaks = sandbox.probe(boxes[0], locked)
         if leaks:
             print("WARNING: the student user can read: " + ", ".join(leaks), file=sys.stderr)
