@@ -88,10 +88,10 @@ class _Pool:
         self.status, self.isolated = sandbox.status()[1], boxes[0].isolated
 
     @classmethod
-    def local(cls, opts: Options, locked, n: int, cfg=None) -> _Pool:
+    def local(cls, opts: Options, locked, n: int) -> _Pool:
         """``n`` worker processes on this machine, each on a sandbox slot of its own."""
         boxes = sandbox.sandboxes(n, isolate=opts.isolate)
-        forked = fork_server.enabled(cfg)
+        forked = fork_server.enabled(opts.config())
         for box in boxes:  # kernels forked from a template per slot (bubblewrap only)
             box.fork_server = forked and bool(box.bwrap)
         leaks = sandbox.probe(boxes[0], locked)
@@ -252,7 +252,7 @@ def _grade(opts: Options, writer: GradebookWriter) -> dict:
 
         pool = DaskPool(opts, writer.cfg, assignments)
     else:
-        pool = _Pool.local(opts, locked, n, writer.cfg)
+        pool = _Pool.local(opts, locked, n)
     progress = Progress(len(todo), opts.progress)
     if opts.progress:
         print(
