@@ -40,6 +40,7 @@ from . import canary, course, jobs, runlock, runs, sandbox, submissions
 from .gradebook import GradebookUnavailable, GradebookWriter, unreachable
 from .judge import feedback_language
 from .progress import Progress, format_summary, summary
+from .sandbox import fork_server
 
 __all__ = ["Options", "grade", "format_summary", "GradebookWriter", "Writer"]
 
@@ -91,6 +92,9 @@ class _Pool:
     def local(cls, opts: Options, locked, n: int, index: bytes | None = None) -> _Pool:
         """``n`` worker processes on this machine, each on a sandbox slot of its own."""
         boxes = sandbox.sandboxes(n, isolate=opts.isolate)
+        forked = fork_server.enabled(opts.config())
+        for box in boxes:  # kernels forked from a template per slot (bubblewrap only)
+            box.fork_server = forked and bool(box.bwrap)
         leaks = sandbox.probe(boxes[0], locked)
         if leaks:
             print("WARNING: the student user can read: " + ", ".join(leaks), file=sys.stderr)
@@ -111,6 +115,11 @@ class _Pool:
 
     def renew(self):
         self.pool.shutdown(wait=False, cancel_futures=True)
+        # what the crashed workers' kernels left running as the slots' users (without
+        # bubblewrap a kernel outlives its worker): gone before a new worker takes the slot
+        for box in self.args[1]:
+            if box.isolated:
+                sandbox.kill_user_processes(box.uid)
         self.pool = self._new()
 
     def shutdown(self):
