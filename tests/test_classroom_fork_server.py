@@ -374,3 +374,23 @@ def test_a_replaced_pool_kills_what_its_slots_users_left_running(tmp_path):
         if pool is not None:
             pool.shutdown()
         sandbox.release_all()
+
+
+def test_a_launched_kernel_finds_no_key_of_the_slots_last_student(forked_box):
+    """Without the fork server too (the fallback, the Dask pool): a key the previous student
+    of the slot put in the user's keyring, which outlives its processes, is gone when the
+    next kernel starts (``_launch.clear_keyrings``)."""
+    launched = sandbox.Sandbox(**{**forked_box.__dict__, "fork_server": False})
+    add = (
+        "import ctypes\nlibc = ctypes.CDLL(None, use_errno=True)\n"
+        "print(libc.syscall(248, b'user', b'planted', b'left', 4, -4))"  # add_key to @u
+    )
+    search = (
+        "import ctypes\nlibc = ctypes.CDLL(None, use_errno=True)\n"
+        "print(libc.syscall(250, 10, -4, b'user', b'planted', 0))"  # KEYCTL_SEARCH in @u
+    )
+    nb, _, _ = _execute(launched, [add, search])
+    assert int(nb.cells[1].outputs[0]["text"]) > 0  # the key is there in its own kernel
+    launched.cleanup(None)
+    nb, _, _ = _execute(launched, [search])
+    assert nb.cells[0].outputs[0]["text"] == "-1\n"

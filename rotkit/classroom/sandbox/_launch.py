@@ -15,7 +15,8 @@ CAP_SETUID and CAP_SETGID, to set the limits, drop to the student user and exec 
 there. SIGINT is ignored from then on in bwrap's own processes (an interrupt to the process
 group would kill them, and the kernel with them); the kernel sets its own handler while it
 runs a cell. The kernel gets a minimal environment: nothing of the grader's (no database URL,
-no tokens) reaches it.
+no tokens) reaches it, and the student user's keyrings, which outlive its processes, are
+emptied before the kernel starts.
 
 Standard library only, imported only by :mod:`.fork_server` (for :func:`prepare`): it runs
 before any privilege is dropped.
@@ -106,9 +107,28 @@ def enter(spec, cmd, env):
         os.setuid(uid)
         if os.getuid() != uid or os.geteuid() != uid or os.getgid() != gid or os.getgroups():
             raise SystemExit("could not drop privileges")
+    clear_keyrings()
     os.chdir(spec["workdir"])
     os.umask(0o077)
     os.execve(cmd[0], cmd, env)
+
+
+#: keyctl(2)'s system call number, by machine.
+KEYCTL = {"x86_64": 250, "aarch64": 219}
+
+
+def clear_keyrings():
+    """As the student user: empty the user's keyrings (``@u``, ``@us``), which outlive every
+    process of the user, so that a key the previous student of this slot added is gone."""
+    import ctypes
+
+    keyctl = KEYCTL.get(os.uname().machine)
+    if keyctl is None:
+        return
+    libc = ctypes.CDLL(None, use_errno=True)
+    for ring in (-4, -5):  # KEY_SPEC_USER_KEYRING, KEY_SPEC_USER_SESSION_KEYRING
+        if libc.syscall(keyctl, 7, ring) != 0:  # KEYCTL_CLEAR
+            raise SystemExit(f"could not clear the keyring {ring}")
 
 
 if __name__ == "__main__":
