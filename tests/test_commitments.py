@@ -28,10 +28,16 @@ SALT = "course-salt"
 
 
 def _committed():
-    """The course's committed exercises (not those other test files register: a subprocess
-    without them could not judge them)."""
+    """The course's committed exercises with an answer (not those other test files register:
+    a subprocess without them could not judge them); the function exercises apart."""
     course = [i for a in catalog.MODULES for i in catalog.assignment_ids(a)]
-    return [i for i in course if catalog.get(i).kind in C.KINDS_COMMITTED]
+    return [i for i in course if catalog.get(i).kind in C.KINDS_COMMITTED
+            and catalog.get(i).kind != "function"]  # fmt: skip
+
+
+def _functions():
+    course = [i for a in catalog.MODULES for i in catalog.assignment_ids(a)]
+    return [i for i in course if catalog.get(i).kind == "function"]
 
 
 @functools.cache
@@ -54,12 +60,13 @@ def _both(ex, student, data):
 
 
 def test_every_kind_with_numbers_is_committed():
-    """Every kind is committed but a choice (four letters cannot be hidden), a function (its
-    outputs per input category are not committed yet) and a frame turned by hand (judged by
-    the geodesic angle within ``Options.within``, not entry-wise: its ball is not built yet):
-    those three are checked at grading only, and the key-less self-check says so."""
+    """Every kind is committed, a function by its outputs on the fixed inputs, but a choice
+    (four letters cannot be hidden) and a frame turned by hand (its 3° ball is ~10⁻⁵ of
+    SO(3): the group is searched in seconds): those two are checked at grading only, and the
+    key-less self-check says so."""
     kinds = {catalog.get(i).kind for i in catalog.ids()}
-    assert kinds - set(C.KINDS_COMMITTED) == {"choice", "function", "frame"}
+    assert kinds - set(C.KINDS_COMMITTED) == {"choice", "frame"}
+    assert {catalog.get(i).key.function.reference for i in _functions()} <= set(C.OUTPUTS)
 
 
 @pytest.mark.parametrize("exercise_id", _committed())
@@ -288,7 +295,7 @@ def test_a_symbolic_answer_is_judged_by_its_values():
 @pytest.mark.parametrize(
     "exercise_id", [i for i in catalog.ids() if catalog.get(i).kind not in C.KINDS_COMMITTED]
 )
-def test_a_choice_a_function_or_a_frame_is_checked_at_grading(exercise_id):
+def test_a_choice_or_a_frame_is_checked_at_grading(exercise_id):
     ex = catalog.get(exercise_id)
     p = ex.params_for(IDS[0])
     cm = C.commit(ex, p, salt=SALT)
@@ -444,3 +451,197 @@ def test_a_malformed_answer_fails_without_a_crash(exercise_id):
     cm, p = _commitment(exercise_id, IDS[0])
     for data in MALFORMED:
         assert not C.judge(ex, data, p, cm, salt=SALT + IDS[0]).passed, data
+
+
+# --- a function exercise: its outputs on the fixed inputs ----------------------------------------
+
+
+@functools.cache
+def _solution_function(exercise_id: str):
+    """The function the solution notebook writes for the exercise (the cell that defines the
+    name its ``check("<id>", name)`` cell passes), defined afresh."""
+    import glob
+    import re
+
+    for path in sorted(glob.glob(os.path.join(ROOT, "solutions", "*", "*.ipynb"))):
+        with open(path) as f:
+            cells = ["".join(c["source"]) for c in json.load(f)["cells"] if c["cell_type"] == "code"]
+        for src in cells:
+            found = re.search(rf'check\("{exercise_id}", (\w+)\)', src)
+            if found is None:
+                continue
+            name = found.group(1)
+            (code,) = [c for c in cells if f"def {name}(" in c]
+            space = {"np": np, "rk": rk}
+            exec(code, space)
+            return space[name]
+    raise LookupError(exercise_id)
+
+
+def _fixed_spec(ex):
+    """The key-less kernel's spec: the fixed inputs only (the commitment's), the tripwires."""
+    import dataclasses
+
+    return dataclasses.replace(ex.key.function, fresh=None)
+
+
+@functools.cache
+def _function_commitment(exercise_id: str, salt: str) -> dict:
+    return json.loads(json.dumps(C.commit(catalog.get(exercise_id), {}, salt=salt)))
+
+
+def _function_both(ex, fn, salt=SALT):
+    """(trusted, mine): the trusted check of the fixed inputs, the key-less one."""
+    from rotkit.grading.function_answers import check_function_data, run_function
+
+    spec = _fixed_spec(ex)
+    data = json.loads(json.dumps(run_function(spec, fn)))
+    cm = _function_commitment(ex.id, salt)
+    return check_function_data(spec, data), C.judge(ex, data, ex.params, cm, salt=salt)
+
+
+def _later() -> str:
+    return C.FRESH_AT_GRADING.format(count=4)
+
+
+@pytest.mark.parametrize("exercise_id", _functions())
+def test_the_solutions_function_passes_key_less(exercise_id):
+    ex = catalog.get(exercise_id)
+    trusted, mine = _function_both(ex, _solution_function(exercise_id))
+    assert trusted.passed
+    assert mine.passed, mine
+    total = len(ex.key.function.cases())
+    assert mine.message == C.ALL_FIXED.format(total=total) + " " + _later()
+
+
+@pytest.mark.parametrize("exercise_id", _functions())
+def test_the_solutions_function_passes_for_many_roster_ids(exercise_id):
+    """0 false rejects: the commitment made under many students' salts."""
+    ex = catalog.get(exercise_id)
+    fn = _solution_function(exercise_id)
+    for k in range(8):
+        _trusted, mine = _function_both(ex, fn, salt=f"{SALT}r{k:06d}")
+        assert mine.passed, (k, mine)
+
+
+def _outputs_of(reference: str):
+    """Wrong functions built from the right one: (what, the function's output → wrong)."""
+    if reference == "rodrigues":
+        return [
+            ("transposed", lambda f: lambda n, t: np.asarray(f(n, t)).T),
+            ("degrees", lambda f: lambda n, t: f(n, np.degrees(t))),
+            ("half angle", lambda f: lambda n, t: f(n, t / 2)),
+            ("double angle", lambda f: lambda n, t: f(n, 2 * t)),
+            ("negated", lambda f: lambda n, t: -np.asarray(f(n, t))),
+            ("scaled", lambda f: lambda n, t: 1.001 * np.asarray(f(n, t))),
+        ]
+    if reference == "axis_angle":
+        return [
+            ("degrees", lambda f: lambda R: (f(R)[0], np.degrees(f(R)[1]))),
+            ("half angle", lambda f: lambda R: (f(R)[0], f(R)[1] / 2)),
+            ("double angle", lambda f: lambda R: (f(R)[0], 2 * f(R)[1])),
+            ("inverse", lambda f: lambda R: (-np.asarray(f(R)[0]), f(R)[1])),
+            ("transposed", lambda f: lambda R: f(np.asarray(R).T)),
+            ("not unit", lambda f: lambda R: (2 * np.asarray(f(R)[0]), f(R)[1])),
+        ]
+    if reference == "quat_multiply":
+        return [
+            ("other order", lambda f: lambda a, b: f(b, a)),
+            ("conjugate", lambda f: lambda a, b: f(a, b) * np.array([1, -1, -1, -1])),
+            ("negated", lambda f: lambda a, b: -np.asarray(f(a, b))),
+            ("scalar last", lambda f: lambda a, b: np.roll(f(a, b), -1)),
+            ("normalised", lambda f: lambda a, b: f(a, b) / np.linalg.norm(f(a, b))),
+        ]
+    if reference == "matrix_to_euler":
+        return [
+            ("degrees", lambda f: lambda R: np.degrees(f(R))),
+            ("other order", lambda f: lambda R: np.asarray(f(R))[::-1]),
+            ("transposed", lambda f: lambda R: f(np.asarray(R).T)),
+            ("pitch outside", lambda f: lambda R: np.array(
+                [f(R)[0] + np.pi, np.copysign(np.pi, f(R)[1]) - f(R)[1], f(R)[2] + np.pi])),
+            ("no lock case", lambda f: lambda R: np.array([np.arctan2(R[1, 0], R[0, 0]),
+                                                           np.arcsin(-R[2, 0]),
+                                                           np.arctan2(R[2, 1], R[2, 2])])),
+        ]
+    raise LookupError(reference)
+
+
+@pytest.mark.parametrize("exercise_id", _functions())
+def test_a_wrong_function_is_told_as_the_trusted_check_tells_it(exercise_id):
+    """Per category, as the lab: the same first mistake named, the same failing inputs, the
+    same partial credit; then the fresh inputs left to the grader."""
+    ex = catalog.get(exercise_id)
+    right = _solution_function(exercise_id)
+    named = 0
+    for what, make in _outputs_of(ex.key.function.reference):
+        trusted, mine = _function_both(ex, make(right))
+        assert not trusted.passed, what
+        assert not mine.passed, what
+        assert (mine.code, mine.fraction) == (trusted.code, trusted.fraction), (what, mine, trusted)
+        assert mine.message == f"{trusted.message} {_later()}", what
+        named += trusted.code not in ("wrong",)
+    assert named
+
+
+@pytest.mark.parametrize("exercise_id", _functions())
+def test_a_function_is_never_passed_where_the_trusted_check_refuses_near_the_tolerance(exercise_id):
+    """Per fixed input: the right output moved by 0.5, 0.9, 1.1, 2 × the tolerance, in the
+    numbers the comparison reads; the key-less lookup never says ✓ where it says ✗."""
+    from rotkit.grading.function_answers import run_function
+
+    ex = catalog.get(exercise_id)
+    spec = _fixed_spec(ex)
+    right = _solution_function(exercise_id)
+    cm = _function_commitment(ex.id, SALT)
+    output = C.OUTPUTS[spec.reference]
+    key = C._key(SALT, ex.id)
+    rng = np.random.default_rng(13)
+    seen = {f: [0, 0] for f in (0.5, 0.9, 1.1, 2.0)}
+    for factor in seen:
+        for trial in range(3):
+
+            def moved(*args, factor=factor):
+                out = right(*args)
+                if isinstance(out, tuple):  # (axis, angle): the angle moved
+                    return out[0], out[1] + factor * C.ATOL * rng.choice([-1, 1])
+                out = np.asarray(out, dtype=float)
+                step = rng.normal(size=out.shape)
+                return out + factor * C.ATOL * step / np.abs(step).max()
+
+            data = json.loads(json.dumps(run_function(spec, moved)))
+            for k, (record, case) in enumerate(zip(data["cases"], cm["cases"], strict=True)):
+                trusted = spec.compare(record["output"], record["args"])
+                mine = C._judge_case(output, case, cm["verdicts"], key, k, record["output"])
+                assert not (mine.passed and not trusted.passed), (factor, record)
+                seen[factor][0] += trusted.passed
+                seen[factor][1] += mine.passed
+    total = 3 * len(cm["cases"])
+    assert seen[0.5][1] > 0  # within half the tolerance: found (the grid guarantees atol/2)
+    assert seen[2.0][0] < total  # the test can fail: at 2 × the grader refuses some
+
+
+@pytest.mark.parametrize("exercise_id", _functions())
+def test_the_forbidden_call_is_caught_in_the_key_less_self_check(exercise_id):
+    from rotkit.grading.function_answers import run_function
+
+    ex = catalog.get(exercise_id)
+    spec = _fixed_spec(ex)
+    reference = getattr(rk, spec.reference)
+    data = json.loads(json.dumps(run_function(spec, lambda *a: reference(*a))))
+    assert data["forbidden_calls"]
+    mine = C.judge(ex, data, ex.params, _function_commitment(ex.id, SALT), salt=SALT)
+    assert not mine.passed and mine.code == "forbidden", mine
+
+
+def test_a_function_commitment_ships_its_inputs_and_no_verdict_without_cells():
+    ex = catalog.get(_functions()[0])
+    cm = _function_commitment(ex.id, SALT)
+    assert [c["args"] for c in cm["cases"]] == [json.loads(json.dumps(a))
+                                                for _label, a in ex.key.function.cases()]  # fmt: skip
+    assert all(c["cells"] and c["labels"][0] == c["labels"][0] for c in cm["cases"])
+    assert not C.judge(ex, {"cases": [], "forbidden_calls": []}, ex.params, cm, salt=SALT).passed
+    other = C.judge(ex, _function_both(ex, _solution_function(ex.id))[1] and
+                    json.loads(json.dumps(__import__("rotkit.grading.function_answers",
+                    fromlist=["run_function"]).run_function(_fixed_spec(ex),
+                    _solution_function(ex.id)))), ex.params, cm, salt="another salt")  # fmt: skip
+    assert not other.passed

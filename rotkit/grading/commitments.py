@@ -94,6 +94,7 @@ key; the student's side runs with the ``*_key`` modules absent (``tests/test_com
 from __future__ import annotations
 
 import hashlib
+import json
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -103,6 +104,7 @@ import numpy as np
 import rotkit as rk
 from rotkit._validate import UNIT_TOL
 from rotkit.grading import i18n
+from rotkit.grading.checks import ATOL
 from rotkit.grading.diagnose import (
     NEAR_TOL,
     factor_candidates,
@@ -115,6 +117,7 @@ from rotkit.grading.exercises import Exercise
 from rotkit.grading.feedback import Feedback, fail, ok
 from rotkit.grading.i18n import N_, _
 from rotkit.grading.plain_arrays import Invalid, as_array, as_parts, shape_of
+from rotkit.grading.student_objects import to_plain
 
 #: The format of a commitment (a reader refuses another).
 VERSION = 1
@@ -486,8 +489,9 @@ FEATURES: dict[str, _Feature] = {
     "symbolic": _Feature(_read_symbolic, mismatch="not_equivalent", tol=lambda ex: SYMBOLIC_TOL),
 }
 
-#: The kinds committed; the others (a choice, a function) are checked at grading only.
-KINDS_COMMITTED = tuple(FEATURES)
+#: The kinds committed (a function by its outputs on the fixed inputs, :data:`OUTPUTS`); the
+#: others (a choice, a frame) are checked at grading only.
+KINDS_COMMITTED = (*FEATURES, "function")
 
 
 def _symbols(ex: Exercise, expected) -> dict | None:
@@ -504,7 +508,10 @@ def _grid(ex: Exercise, d: int, stretched: bool, near: bool = False):
     """(h, r): the cell's side and the ball's radius of one block of ``d`` numbers."""
     # the coarse grid is on the quaternion: ‖ΔR‖ ≈ 2 ‖Δq‖ for nearby rotations
     tol = NEAR_TOL / 2 if near else FEATURES[ex.kind].tol(ex)
-    k = 2 if near else _k(d, stretched)
+    return _grid_of(tol, 2 if near else _k(d, stretched))
+
+
+def _grid_of(tol: float, k: int):
     r = tol * (1.0 - MARGIN)
     return r / k, r
 
@@ -513,13 +520,76 @@ def _grid(ex: Exercise, d: int, stretched: bool, near: bool = False):
 
 
 def _verdict(ex: Exercise, data, params, others) -> dict:
-    """The trusted verdict on ``data``, its message in every language."""
+    """The trusted verdict on ``data``, its message in every language. :meth:`Exercise.judge`
+    is :meth:`Exercise.check_data` unless the answer is right for one of the ``others`` (then
+    ``other_variant``), which does not depend on the language: judged once, in the first
+    language; the others only re-word ``check_data``'s verdict."""
     messages = {}
+    first: Feedback | None = None
     for lang in i18n.LANGUAGES:
         with i18n.using(lang):
-            feedback = ex.judge(data, params, others)
+            if first is None or first.code == "other_variant":
+                feedback = ex.judge(data, params, others)
+            else:
+                feedback = ex.check_data(data, params)
+        if first is None:
+            first = feedback
+        elif (feedback.passed, feedback.code) != (first.passed, first.code):
+            raise RuntimeError(f"{ex.id}: the verdict depends on the language")
         messages[lang] = feedback.message
-    return {"passed": bool(feedback.passed), "code": feedback.code, "messages": messages}
+    return {"passed": bool(first.passed), "code": first.code, "messages": messages}
+
+
+class _Memo:
+    """While a commitment is made, the trusted check's pure, costly helpers remember their
+    results: the rotations of the factors (:func:`~rotkit.grading.diagnose.compose_factors`)
+    and the generic wrong rotations of the expected one
+    (:func:`~rotkit.grading.diagnose.generic_candidates`, per language: it words messages),
+    which every candidate's verdict recomputes. Same values (a copy of each array), nothing
+    else changed; restored on exit."""
+
+    depth = 0
+
+    def __enter__(self):
+        from rotkit.grading import diagnose
+
+        _Memo.depth += 1
+        if _Memo.depth > 1:
+            return self
+        self.saved = diagnose.compose_factors, diagnose.generic_candidates
+        compose, generic = self.saved
+        composed: dict = {}
+        candidates: dict = {}
+
+        def compose_factors(factors, frame="fixed", *, raw=False):
+            k = (_factors_key(factors), frame, raw)
+            if k not in composed:
+                composed[k] = compose(factors, frame, raw=raw)
+            return composed[k].copy()
+
+        def generic_candidates(E, rep="matrix"):
+            E = _floats(E)
+            k = (E.tobytes(), E.shape, rep, i18n.current())
+            if k not in candidates:
+                candidates[k] = list(generic(E, rep))
+            return iter([(c, m, M.copy()) for c, m, M in candidates[k]])
+
+        diagnose.compose_factors = compose_factors
+        diagnose.generic_candidates = generic_candidates
+        return self
+
+    def __exit__(self, *exc):
+        from rotkit.grading import diagnose
+
+        _Memo.depth -= 1
+        if _Memo.depth == 0:
+            diagnose.compose_factors, diagnose.generic_candidates = self.saved
+        return False
+
+
+def _factors_key(factors) -> tuple:
+    return tuple((a if isinstance(a, str) else _floats(a).tobytes(), float(t))
+                 for a, t in factors)  # fmt: skip
 
 
 def _message(verdict: dict) -> Feedback:
@@ -578,8 +648,29 @@ def commit(ex: Exercise, params: dict, *, salt: str, others=(), near: bool = Tru
     (passed, code, messages by language), ``cells`` block → hash → label indices,
     ``derived`` the first label made from the expected answer. A choice or a function
     exercise is committed as ``{"checked": "grading"}`` (see the module docstring)."""
+    same = ex.draw is None  # everyone's numbers: one commitment per salt, made once
+    memo = (ex.id, repr(sorted(ex._resolve(params).items())), salt, repr(list(others)), near)
+    if same and memo in _SAME:
+        return json.loads(_SAME[memo])
+    with _Memo():
+        made = _commit(ex, params, salt=salt, others=others, near=near)
+    if same:
+        _SAME[memo] = json.dumps(made)
+        while len(_SAME) > 64:
+            del _SAME[next(iter(_SAME))]
+    return made
+
+
+#: The commitments of the exercises whose numbers are everyone's, by exercise, numbers,
+#: salt, others (JSON: each call gets its own copy).
+_SAME: dict = {}
+
+
+def _commit(ex: Exercise, params: dict, *, salt: str, others=(), near: bool = True) -> dict:
     p = ex._resolve(params)
     base = {"version": VERSION, "exercise": ex.id, "kind": ex.kind}
+    if ex.rule.runs_spec:
+        return _commit_function(ex, base, salt)
     feature = FEATURES.get(ex.kind)
     if feature is None:
         return {**base, "checked": "grading"}
@@ -654,14 +745,22 @@ def _lookup(ex: Exercise, blocks: dict, commitment: dict, key: bytes, whole=True
     both committed: the student's own sign suffices); ``whole=False``: only the answer's own
     cell (inside the ball too, since h ≤ r: as sound, one hash instead of thousands, and
     enough for an answer computed in floating point)."""
+    tol = FEATURES[ex.kind].tol(ex)
+    return _lookup_in(blocks, commitment["blocks"], commitment["cells"], key, tol, whole)
+
+
+def _lookup_in(blocks: dict, names, table: dict, key: bytes, tol: float, whole=True,
+               prefix: str = "") -> set[int]:  # fmt: skip
+    """:func:`_lookup` in ``table`` (block → hash → labels), the blocks hashed under
+    ``prefix + name`` at the tolerance ``tol``."""
     found = None
-    for name in commitment["blocks"]:
+    for name in names:
         x = blocks[name]
         stretched = x.size < 3
-        h, r = _grid(ex, x.size, stretched)
-        hasher = _Hasher(key, name, stretched)
+        h, r = _grid_of(tol, _k(x.size, stretched))
+        hasher = _Hasher(key, prefix + name, stretched)
         cells = _inside(x, h, r) if whole else [_cell(x, h)]
-        here = _matches(hasher, cells, commitment["cells"].get(name, {}))
+        here = _matches(hasher, cells, table.get(name, {}))
         found = here if found is None else found & here
         if not found:
             return set()
@@ -718,9 +817,13 @@ def judge(ex: Exercise, answer_data, params: dict, commitment: dict, *, salt: st
     if not ok_record or commitment.get("exercise") != ex.id:
         return _unchecked(_(MISSING))
     feature = FEATURES.get(ex.kind)
-    if commitment.get("checked") == "grading" or feature is None:
+    if commitment.get("checked") == "grading":
         return _unchecked(_(CHECKED_AT_GRADING))
     key = _key(salt, ex.id)
+    if ex.rule.runs_spec:
+        return _judge_function(ex, answer_data, commitment, key)
+    if feature is None:
+        return _unchecked(_(CHECKED_AT_GRADING))
     try:
         got, parts = feature.read(answer_data, commitment.get("shape"), commitment.get("symbols"))
     except Invalid as invalid:
@@ -753,4 +856,389 @@ def judge(ex: Exercise, answer_data, params: dict, commitment: dict, *, salt: st
     return local or fail(feature.mismatch, _(NO_MATCH))
 
 
-__all__ = ["FEATURES", "KINDS_COMMITTED", "Unchecked", "commit", "judge"]
+# --- a function exercise: its outputs on the fixed inputs, per case -----------------------------
+
+
+@dataclass(frozen=True)
+class _Output:
+    """How a function's output on one fixed input is committed and looked up: as an answer
+    read by a row of :data:`FEATURES` (``feature``: its blocks, its axis check, its local
+    diagnosis), or by ``read`` of its own (then no local diagnosis: the comparison's own
+    words when nothing matches are ``nothing``'s).
+
+    ``expected(args)``: the right output (the reference's); ``truth(args)``: the blocks the
+    comparison compares an output's blocks with, where they are not the right output's own
+    (the ZYX angles' matrix with the input R itself); ``factors(args)``: the factors of the
+    rotation whose mistakes the comparison names (:func:`factor_candidates`, the kind's
+    generic ones); ``wrong(args, E)``: more wrong outputs it names; ``forms``: ``(form,
+    written, back)`` in the comparison's order, ``written(args, E)`` the right output
+    written so (None: not this input), ``back(data)`` the student's output turned back, as
+    blocks looked up among the right output's cells; ``veto(parts)``: a form whose verdict
+    is told where the blocks match the right ones but a public side condition of the
+    comparison fails (a pitch outside [−90°, 90°]); ``nothing(args, E)``: an output that
+    matches none, whose verdict is told when nothing matched (the comparison's last word,
+    where it depends on the input only)."""
+
+    feature: str
+    expected: Callable
+    read: Callable | None = None
+    truth: Callable | None = None
+    factors: Callable | None = None
+    mistakes: bool = True
+    wrong: Callable = lambda args, E: ()  # noqa: E731
+    forms: tuple = ()
+    veto: Callable = lambda parts: None  # noqa: E731
+    nothing: Callable | None = None
+    atol: float = ATOL
+
+
+def _read_product(data, shape, symbols):
+    return {"q": as_array(data, (4,), _("the product"))}, None
+
+
+def _read_angles(data, shape, symbols):
+    a = as_array(data, (3,), _("the angles"))
+    return {"R": rk.euler_to_matrix(a, "ZYX").reshape(9)}, a
+
+
+def _angles_back(convention: str, turn: Callable):
+    def back(data):
+        a = turn(as_array(data, (3,), _("the angles")))
+        return {"R": rk.euler_to_matrix(a, convention).reshape(9)}
+
+    return back
+
+
+def _extrinsic(args, E):
+    """Angles a with R_x(a₃) R_y(a₂) R_z(a₁) = R (the angles of the fixed-axes reading): the
+    ZYX angles of Rᵀ, negated."""
+    return -_floats(rk.matrix_to_euler(_floats(args[0]).T))
+
+
+def _outside(args, E):
+    """The same rotation with the pitch outside [−90°, 90°]: (ψ + π, ±π − θ, φ + π)."""
+    psi, theta, phi = (float(x) for x in E)
+    return np.array([psi + math.pi, math.copysign(math.pi, theta) - theta, phi + math.pi])
+
+
+def _axis_angle_plain(parts) -> list:
+    n, theta = parts
+    return [_floats(n).tolist(), float(theta)]
+
+
+def _axis_angle_back(back):
+    def turned(data):
+        read = FEATURES["axis_angle"].read
+        return read(_axis_angle_plain(back(read(data, None, None)[1])), None, None)[0]
+
+    return turned
+
+
+def _axis_angle_forms() -> tuple:
+    """The forms of (axis, angle) in :func:`~rotkit.grading.checks.check_axis_angle_data`'s
+    order: degrees, the inverse (Rᵀ: the transposed blocks, looked up among the right
+    ones), the halved and the doubled angle. The check reads the angle as given, so these
+    are forms of the student's output, not wrong rotations committed (the rotation of 90 as
+    radians is not "degrees" to it)."""
+    written = FEATURES["axis_angle"].forms
+    forms = []
+    for name in ("degrees", "inverse", "halved", "doubled"):
+        if name == "inverse":
+            forms.append(("inverse", lambda args, E: (-_floats(E[0]), float(E[1])),
+                          _transposed(FEATURES["axis_angle"].read)))  # fmt: skip
+            continue
+        w, back = written[name]
+        forms.append((name, lambda args, E, w=w: _axis_angle_plain(w(E)), _axis_angle_back(back)))
+    return tuple(forms)
+
+
+def _transposed(read):
+    def turned(data):
+        R = read(data, None, None)[0]["R"]
+        return {"R": R.reshape(3, 3).T.reshape(9)}
+
+    return turned
+
+
+def _far_rotation(args, E):
+    """A rotation 2 rad from the right one (matches no mistake)."""
+    return rk.rodrigues([0.6, 0.0, 0.8], 2.0) @ _floats(E)
+
+
+def _far_angles(args, E):
+    """ZYX angles of a rotation 2 rad from the input's (matches no mistake)."""
+    return _floats(rk.matrix_to_euler(rk.rodrigues([0.6, 0.0, 0.8], 2.0) @ _floats(args[0])))
+
+
+def _pitch_outside(a) -> str | None:
+    return "outside" if abs(float(a[1])) > math.pi / 2 + ATOL else None
+
+
+#: The outputs of the catalog's function exercises, by the rotkit function the student
+#: re-implements (public: the record names it). A function whose reference is not here is
+#: checked at grading only.
+OUTPUTS: dict[str, _Output] = {
+    "rodrigues": _Output(
+        "matrix",
+        expected=lambda args: rk.rodrigues(*args),
+        factors=lambda args: [(args[0], args[1])],
+        nothing=_far_rotation,
+    ),
+    "axis_angle": _Output(
+        "axis_angle",
+        expected=lambda args: rk.axis_angle(_floats(args[0])),
+        mistakes=False,
+        forms=_axis_angle_forms(),
+        nothing=lambda args, E: rk.axis_angle(_far_rotation(args, _floats(args[0]))),
+    ),
+    "quat_multiply": _Output(
+        "vector",
+        read=_read_product,
+        expected=lambda args: rk.quat_multiply(*args),
+        wrong=lambda args, E: (rk.quat_multiply(args[1], args[0]), rk.quat_conjugate(E), -E),
+        nothing=lambda args, E: _floats(E) + 10.0,
+    ),
+    "matrix_to_euler": _Output(
+        "vector",
+        read=_read_angles,
+        expected=lambda args: rk.matrix_to_euler(_floats(args[0])),
+        truth=lambda args: {"R": _floats(args[0]).reshape(9)},
+        forms=(
+            ("outside", _outside, None),
+            ("degrees", lambda args, E: np.degrees(E), _angles_back("ZYX", np.radians)),
+            ("order", lambda args, E: _floats(E)[::-1], _angles_back("ZYX", lambda a: a[::-1])),
+            ("extrinsic", _extrinsic, _angles_back("zyx", lambda a: a)),
+        ),
+        veto=_pitch_outside,
+        nothing=_far_angles,
+    ),
+}
+
+#: The message added to a function's self-check: what only the grader checks.
+FRESH_AT_GRADING = N_("The {count} inputs drawn at random are checked at grading.")
+ALL_FIXED = N_("Correct on all {total} fixed inputs, edge cases included.")
+
+
+def _verdicts(make: Callable[[], Feedback]) -> dict:
+    """The trusted verdict ``make()`` gives, its message in every language."""
+    messages = {}
+    for lang in i18n.LANGUAGES:
+        with i18n.using(lang):
+            feedback = make()
+        messages[lang] = feedback.message
+    return {"passed": bool(feedback.passed), "code": feedback.code, "messages": messages}
+
+
+def _rotation_mistakes(feature: _Feature, expected, factors) -> list:
+    """The factors' and the kind's generic wrong rotations, as answers of ``feature``."""
+    rotations = []
+    if factors is not None:
+        rotations += [M for _c, _m, M in factor_candidates(normalize_factors(factors), "fixed",
+                                                           feature.rep)]  # fmt: skip
+    rotations += [M for _c, _m, M in generic_candidates(feature.rotation(expected))]
+    out = []
+    for M in rotations:
+        M = _floats(M)
+        if feature.answer_of is _same:
+            out.append(M)
+        elif _is_rotation(M):
+            out.append(feature.answer_of(M))
+    return out
+
+
+def _commit_case(spec, output: _Output, key: bytes, index: int, args, table: list) -> dict:
+    """One fixed input's commitment: cells of the right output and of each wrong one the
+    comparison names (verdicts as indices into ``table``, shared by the cases), its forms."""
+    feature = FEATURES[output.feature]
+    read = output.read or feature.read
+
+    def verdict(data) -> int:
+        found = _verdicts(lambda: spec.compare(data, args, diagnose=True))
+        if found not in table:
+            table.append(found)
+        return table.index(found)
+
+    E = output.expected(args)
+    candidates = [E]
+    if feature.rotation is not None and output.mistakes:
+        candidates += _rotation_mistakes(feature, E, output.factors and output.factors(args))
+    candidates += list(output.wrong(args, E))
+    labels: list[int] = []
+    cells: dict[str, dict[str, list[int]]] = {}
+    seen: list[dict] = []
+    for n, candidate in enumerate(candidates):
+        data = to_plain(candidate)
+        try:
+            blocks, _parts = read(data, None, None)
+        except (_Bad, Invalid, ValueError, TypeError):
+            continue
+        if n == 0 and output.truth is not None:
+            blocks = output.truth(args)
+        if any(b.keys() == blocks.keys() and all(
+            np.abs(b[k] - blocks[k]).max() == 0 for k in blocks) for b in seen):  # fmt: skip
+            continue
+        v = verdict(data)
+        if n == 0 and not table[v]["passed"]:
+            raise RuntimeError(f"{spec.reference}: the comparison refuses the reference's output")
+        if table[v]["passed"] and labels:
+            continue  # only the right output itself says ✓
+        seen.append(blocks)
+        label = len(labels)
+        labels.append(v)
+        for name, x in blocks.items():
+            stretched = x.size < 3
+            h, _r = _grid_of(output.atol, _k(x.size, stretched))
+            digest = _Hasher(key, f"{index}/{name}", stretched)(_cell(x, h))
+            listed = cells.setdefault(name, {}).setdefault(digest, [])
+            if label not in listed:
+                listed.append(label)
+    forms = {}
+    for form, written, _back in output.forms:
+        wrong = written(args, E)
+        if wrong is not None:
+            v = verdict(to_plain(wrong))
+            if not table[v]["passed"]:
+                forms[form] = v
+    case = {"labels": labels, "cells": cells, "blocks": sorted(seen[0]), "forms": forms}
+    q = _chart(seen[0]) if feature.near and output.read is None else None
+    if q is not None:
+        h, _r = _grid_of(NEAR_TOL / 2, 2)
+        hasher = _Hasher(key, f"{index}/near q", False)
+        case["near"] = sorted({hasher(_cell(s * q, h)) for s in (1.0, -1.0)})
+    if output.nothing is not None:
+        v = verdict(to_plain(output.nothing(args, E)))
+        if not table[v]["passed"]:
+            case["nothing"] = v
+    return case
+
+
+def _commit_function(ex: Exercise, base: dict, salt: str) -> dict:
+    """A function exercise's commitment: per fixed input (public, shipped here), the cells
+    of the outputs its comparison names, its category and its label as shown."""
+    from rotkit.grading.function_answers import FRESH_COUNT, _shown
+
+    spec = ex.key.function
+    output = OUTPUTS.get(spec.reference)
+    if output is None:
+        return {**base, "checked": "grading"}
+    key = _key(salt, ex.id)
+    table: list[dict] = []
+    cases = []
+    for index, (label, args) in enumerate(spec.cases()):
+        case = _commit_case(spec, output, key, index, args, table)
+        shown = {}
+        for lang in i18n.LANGUAGES:
+            with i18n.using(lang):
+                shown[lang] = _shown(spec, label)
+        case.update(label=label, args=args, shown=shown,
+                    category=spec.category(label, args) if spec.category else None)  # fmt: skip
+        cases.append(case)
+    return {
+        **base,
+        "reference": spec.reference,
+        "verdicts": table,
+        "cases": cases,
+        "weights": {k: list(v) for k, v in (spec.weights or {}).items()} or None,
+        "fresh": FRESH_COUNT if spec.fresh is not None else 0,
+    }
+
+
+def _judge_case(output: _Output, case: dict, table: list, key: bytes, index: int, data):
+    """The verdict on one output of the student's function, by the case's commitment (never
+    ✓ where the comparison says ✗: the module docstring's proof, per case)."""
+    feature = FEATURES[output.feature]
+    try:
+        blocks, parts = (output.read or feature.read)(data, None, None)
+    except Invalid as invalid:
+        return _invalid(invalid)
+    except _Bad as bad:
+        return bad.feedback or fail("wrong", _(NO_MATCH))
+    prefix = f"{index}/"
+
+    def lookup(b) -> set[int]:
+        names, cells = case["blocks"], case["cells"]
+        return _lookup_in(b, names, cells, key, output.atol, False, prefix) or _lookup_in(
+            b, names, cells, key, output.atol, True, prefix
+        )
+
+    labels = case["labels"]
+    if output.read is None and feature.axis is not None:
+        norm = float(np.linalg.norm(parts[0]))
+        if norm < 1e-12 or abs(norm - 1.0) > UNIT_TOL:
+            return feature.axis(norm, 0 in lookup(blocks))
+    found = lookup(blocks)
+    if 0 in found:
+        vetoed = output.veto(parts)
+        if vetoed is None:
+            return _message(table[labels[0]])
+        if vetoed in case["forms"]:
+            return _message(table[case["forms"][vetoed]])
+        return fail("wrong", _(NO_MATCH))
+    if found:
+        return _message(table[labels[min(found)]])
+    for form, _written, back in output.forms:
+        if form in case["forms"] and back is not None:
+            try:
+                turned = back(data)
+            except (_Bad, Invalid, ValueError, TypeError):
+                continue
+            if 0 in lookup(turned):
+                return _message(table[case["forms"][form]])
+    q = _chart(blocks) if case.get("near") else None
+    if q is not None:
+        h, r = _grid_of(NEAR_TOL / 2, 2)
+        hasher = _Hasher(key, f"{index}/near q", False)
+        if _matches(hasher, _inside(q, h, r), {d: (0,) for d in case["near"]}):
+            return near_miss()
+    local = feature.local(blocks, output.atol) if output.read is None else None
+    if local is not None:
+        return local
+    if "nothing" in case:
+        return _message(table[case["nothing"]])
+    return fail("wrong", _(NO_MATCH))
+
+
+def _judge_function(ex: Exercise, data, commitment: dict, key: bytes) -> Feedback:
+    """The self-check of a function exercise: the student's function, run on the fixed
+    inputs (:func:`~rotkit.grading.function_answers.run_function`, the tripwires set), each
+    output looked up in its case's cells; reported per category as the trusted check reports
+    (:func:`~rotkit.grading.function_answers.check_function_data`, the same code), the fresh
+    inputs left to the grader."""
+    from rotkit.grading.function_answers import FunctionSpec, check_function_data
+
+    output = OUTPUTS.get(commitment.get("reference"))
+    if output is None:
+        return _unchecked(_(CHECKED_AT_GRADING))
+    cases = commitment["cases"]
+    table = commitment["verdicts"]
+    where = {json.dumps(c["args"]): k for k, c in enumerate(cases)}
+    categories = {c["label"]: c["category"] for c in cases}
+    lang = i18n.current()
+    shown = {c["label"]: c["shown"].get(lang, c["shown"][i18n.SOURCE]) for c in cases}
+
+    def compare(out, args, diagnose=True):
+        k = where.get(json.dumps(args))
+        if k is None:
+            raise ValueError("not a fixed input")
+        return _judge_case(output, cases[k], table, key, k, out)
+
+    weights = commitment.get("weights")
+    spec = FunctionSpec(
+        reference=commitment["reference"],
+        cases=lambda: [(c["label"], c["args"]) for c in cases],
+        compare=compare,
+        category=(lambda label, args: categories[label]) if weights else None,
+        weights={k: tuple(v) for k, v in weights.items()} if weights else None,
+        shown=shown.get,
+    )
+    feedback = check_function_data(spec, data)
+    fresh = commitment.get("fresh", 0)
+    if not fresh or feedback.code in ("forbidden", "error", "not_numeric"):
+        return feedback
+    later = _(FRESH_AT_GRADING).format(count=fresh)
+    if feedback.passed:
+        return ok(_(ALL_FIXED).format(total=len(cases)) + " " + later)
+    return Feedback(False, feedback.code, f"{feedback.message} {later}", fraction=feedback.fraction)
+
+
+__all__ = ["FEATURES", "KINDS_COMMITTED", "OUTPUTS", "Unchecked", "commit", "judge"]
