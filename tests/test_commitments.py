@@ -292,17 +292,77 @@ def test_a_symbolic_answer_is_judged_by_its_values():
     assert not feedback.passed and feedback.code == "not_equivalent"
 
 
-@pytest.mark.parametrize(
-    "exercise_id", [i for i in catalog.ids() if catalog.get(i).kind not in C.KINDS_COMMITTED]
-)
+UNCOMMITTED = [i for i in catalog.ids() if catalog.get(i).kind not in C.KINDS_COMMITTED]
+
+
+def _wrong_choice(ex, p):
+    """Well-formed wrong choices: options the key refuses."""
+    options = sorted(ex.options.choices)
+    found = []
+    for k in range(len(options)):
+        for chosen in ([options[k]], options[: k + 1]):
+            data = ex.serialize(set(chosen))
+            if not ex.judge(data, p).passed and data not in found:
+                found.append(data)
+    return found
+
+
+@pytest.mark.parametrize("exercise_id", UNCOMMITTED)
 def test_a_choice_or_a_frame_is_checked_at_grading(exercise_id):
+    """Its answer is never judged key-less (neither ✓ nor ✗), the right one included: the
+    message says it is checked at grading."""
     ex = catalog.get(exercise_id)
     p = ex.params_for(IDS[0])
     cm = C.commit(ex, p, salt=SALT)
     assert cm["checked"] == "grading"
-    feedback = C.judge(ex, ["A"], p, cm, salt=SALT)
-    assert not feedback.passed and isinstance(feedback, C.Unchecked)
-    assert not str(feedback).startswith(("✓", "✗"))
+    expected = ex.expected_for(p)
+    right = ex.serialize(set(expected) if ex.kind == "choice" else expected)
+    assert ex.judge(right, p).passed
+    if ex.kind == "choice":
+        wrong = _wrong_choice(ex, p)
+    else:
+        E = np.asarray(expected, float)
+        wrong = [ex.serialize(E.T), ex.serialize(rk.rodrigues([0, 0, 1], 1.0) @ E)]
+    assert wrong
+    for data in [right, *wrong]:
+        feedback = C.judge(ex, data, p, cm, salt=SALT)
+        assert not feedback.passed and isinstance(feedback, C.Unchecked), (data, feedback)
+        assert not str(feedback).startswith(("✓", "✗"))
+        message = C.CHOICE_AT_GRADING if ex.kind == "choice" else C.FRAME_AT_GRADING
+        assert feedback.message == message
+
+
+@pytest.mark.parametrize("exercise_id", UNCOMMITTED)
+def test_a_malformed_choice_or_frame_is_refused_key_less(exercise_id):
+    """The form is checked without the key, as the trusted check words it: a choice of names
+    among the options, a frame a rotation matrix turned from the identity."""
+    ex = catalog.get(exercise_id)
+    p = ex.params_for(IDS[0])
+    cm = C.commit(ex, p, salt=SALT)
+    if ex.kind == "choice":
+        malformed = [3.0, [1, 2], "A", ["no such option"], [*ex.options.choices[:1], "nope"]]
+    else:
+        malformed = [3.0, [[1, 2], [3, 4]], [[2.0, 0, 0], [0, 1, 0], [0, 0, 1]],
+                     [[1.0, 0, 0], [0, 1, 0], [0, 0, -1]], np.eye(3).tolist()]  # fmt: skip
+    for data in malformed:
+        trusted = ex.judge(data, p)
+        mine = C.judge(ex, data, p, cm, salt=SALT)
+        assert not trusted.passed
+        assert not mine.passed and not isinstance(mine, C.Unchecked), (data, mine)
+        if not (ex.kind == "frame" and data == np.eye(3).tolist()):
+            assert (mine.code, mine.message) == (trusted.code, trusted.message), data
+
+
+def test_no_frame_asked_is_the_identity():
+    """A frame "not turned" (within 1e-9 of the identity) refuses no right answer: no draw
+    asks for a frame near it."""
+    for exercise_id in [i for i in UNCOMMITTED if catalog.get(i).kind == "frame"]:
+        ex = catalog.get(exercise_id)
+        rng = random.Random(3)
+        for _ in range(200):
+            p = ex.draw_params(rng) if ex.draw is not None else ex.params
+            E = np.asarray(ex.expected_for(p), float)
+            assert np.abs(E - np.eye(3)).max() > 1e-3, p
 
 
 def test_another_salt_or_no_record_never_passes():
@@ -465,7 +525,9 @@ def _solution_function(exercise_id: str):
 
     for path in sorted(glob.glob(os.path.join(ROOT, "solutions", "*", "*.ipynb"))):
         with open(path) as f:
-            cells = ["".join(c["source"]) for c in json.load(f)["cells"] if c["cell_type"] == "code"]
+            cells = [
+                "".join(c["source"]) for c in json.load(f)["cells"] if c["cell_type"] == "code"
+            ]
         for src in cells:
             found = re.search(rf'check\("{exercise_id}", (\w+)\)', src)
             if found is None:
@@ -557,11 +619,26 @@ def _outputs_of(reference: str):
             ("degrees", lambda f: lambda R: np.degrees(f(R))),
             ("other order", lambda f: lambda R: np.asarray(f(R))[::-1]),
             ("transposed", lambda f: lambda R: f(np.asarray(R).T)),
-            ("pitch outside", lambda f: lambda R: np.array(
-                [f(R)[0] + np.pi, np.copysign(np.pi, f(R)[1]) - f(R)[1], f(R)[2] + np.pi])),
-            ("no lock case", lambda f: lambda R: np.array([np.arctan2(R[1, 0], R[0, 0]),
-                                                           np.arcsin(-R[2, 0]),
-                                                           np.arctan2(R[2, 1], R[2, 2])])),
+            (
+                "pitch outside",
+                lambda f: (
+                    lambda R: np.array(
+                        [f(R)[0] + np.pi, np.copysign(np.pi, f(R)[1]) - f(R)[1], f(R)[2] + np.pi]
+                    )
+                ),
+            ),
+            (
+                "no lock case",
+                lambda f: (
+                    lambda R: np.array(
+                        [
+                            np.arctan2(R[1, 0], R[0, 0]),
+                            np.arcsin(-R[2, 0]),
+                            np.arctan2(R[2, 1], R[2, 2]),
+                        ]
+                    )
+                ),
+            ),
         ]
     raise LookupError(reference)
 
@@ -598,7 +675,7 @@ def test_a_function_is_never_passed_where_the_trusted_check_refuses_near_the_tol
     rng = np.random.default_rng(13)
     seen = {f: [0, 0] for f in (0.5, 0.9, 1.1, 2.0)}
     for factor in seen:
-        for trial in range(3):
+        for _trial in range(3):
 
             def moved(*args, factor=factor):
                 out = right(*args)
@@ -633,15 +710,14 @@ def test_the_forbidden_call_is_caught_in_the_key_less_self_check(exercise_id):
     assert not mine.passed and mine.code == "forbidden", mine
 
 
-def test_a_function_commitment_ships_its_inputs_and_no_verdict_without_cells():
+def test_a_function_commitment_ships_its_inputs_and_needs_its_salt():
+    from rotkit.grading.function_answers import run_function
+
     ex = catalog.get(_functions()[0])
     cm = _function_commitment(ex.id, SALT)
-    assert [c["args"] for c in cm["cases"]] == [json.loads(json.dumps(a))
-                                                for _label, a in ex.key.function.cases()]  # fmt: skip
-    assert all(c["cells"] and c["labels"][0] == c["labels"][0] for c in cm["cases"])
+    inputs = [json.loads(json.dumps(args)) for _label, args in ex.key.function.cases()]
+    assert [c["args"] for c in cm["cases"]] == inputs
     assert not C.judge(ex, {"cases": [], "forbidden_calls": []}, ex.params, cm, salt=SALT).passed
-    other = C.judge(ex, _function_both(ex, _solution_function(ex.id))[1] and
-                    json.loads(json.dumps(__import__("rotkit.grading.function_answers",
-                    fromlist=["run_function"]).run_function(_fixed_spec(ex),
-                    _solution_function(ex.id)))), ex.params, cm, salt="another salt")  # fmt: skip
-    assert not other.passed
+    data = json.loads(json.dumps(run_function(_fixed_spec(ex), _solution_function(ex.id))))
+    assert C.judge(ex, data, ex.params, cm, salt=SALT).passed
+    assert not C.judge(ex, data, ex.params, cm, salt="another salt").passed

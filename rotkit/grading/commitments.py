@@ -74,10 +74,64 @@ it for ``(2k − 1)^d`` ≤ 9 cells, an attacker for each candidate cell: a numb
 2.5·10⁻⁷ is 4·10⁷ cells ≈ 5 CPU-days (GPU: hours). Nothing hides an answer with few possible
 values whatever the hash: two operation counts below 200 are 4·10⁴ guesses (minutes), a
 16-entry table of small integers likewise falls to a guided search; they are the same for
-every student and in the lecture anyway. A choice among a few letters cannot be hidden at
-all, so a choice (and a function, whose outputs per input would need the reference's
-comparison) is not committed: its self-check says "checked at grading" (:class:`Unchecked`,
-neither ✓ nor ✗), and the trusted grader judges it.
+every student and in the lecture anyway.
+
+*A choice and a frame are never committed* (:data:`FORMS`): no commitment can hide them. A
+choice among a few names is enumerated by anyone: n ≤ 6 options are 2ⁿ ≤ 64 subsets, 2⁴ = 16
+for four letters, each one lookup of the self-check itself, whatever the hash. A frame is
+judged within 3° geodesic (``Options.within``): its ball holds (δ − sin δ)/π ≈ δ³/6π ≈
+7.6·10⁻⁶ of SO(3) (δ = 0.052 rad), so the whole rotation group is ~1.3·10⁵ such balls; a
+grid fine enough for a sound lookup inside one (side h = r/k, k = 2…8, on the rotation
+vector's ball of radius π, volume 4π⁴/3 ≈ 130) has 130/h³ ≈ 7·10⁶ … 5·10⁸ cells: 7 s to 8
+min of keyed BLAKE2b (1 µs a hash) to find the one that matches. The stretched hash (≈ 10
+ms) would make that a CPU-day for an attacker (k = 2), but 0.3 s for every self-check of the
+student (27 cells; 34 s at k = 8), and a GPU computes PBKDF2 some 10³ times faster, which
+takes the attacker back to minutes: an orientation within 3° is not a secret a lookup can
+keep. So their self-check checks the form only, without the key, as the trusted check
+words it (a choice: a list of names, each among the options; a frame: a 3×3 rotation matrix,
+turned from the identity that a fresh ``rp.turnable_frame()`` starts at), and says that the
+answer itself is checked at grading (:class:`Unchecked`, neither ✓ nor ✗): a malformed
+answer is ✗, a well-formed one, right or wrong, never ✓. The number of names asked is no
+public datum of the exercise (only its statement's words), so it is not checked.
+
+**A function exercise** (:data:`OUTPUTS`, by the rotkit function re-implemented) is
+committed by its outputs on the spec's fixed inputs, which are public and shipped in the
+commitment: per input, the cells of the reference's output and of each wrong output the
+spec's comparison names and a fixed wrong output gives (the factor's and the generic
+mistakes of a matrix: transposed, degrees, half and double angle; the product in the other
+order, its conjugate, its negative), each block under its own case (``"<k>/R"``), on the
+output's own kind of grid at the comparison's tolerance (a matrix as a block of 9, a
+product as 4 numbers, not ±: −q is a mistake there; an axis–angle as its Rodrigues matrix;
+ZYX angles as the matrix R_z(ψ) R_y(θ) R_x(φ) they make, compared with the input R itself,
+which is what the comparison compares, so any split of the angles at the lock matches). The
+mistakes the comparison names from the output as given (an angle in degrees, halved,
+doubled, the angles in reverse order or read about the fixed axes, the inverse of an
+axis–angle) are *forms*: the student's output turned back and looked up among the right
+output's cells, in the comparison's order; a pitch outside [−90°, 90°] is a public side
+condition checked on the student's side. Each case's verdicts are the comparison's own, in
+every language; the report is :func:`~rotkit.grading.function_answers.check_function_data`
+run on the lookups (which inputs fail, the first mistake named, partial credit per
+category, as the lab says it), and says that the :data:`FRESH_COUNT
+<rotkit.grading.function_answers.FRESH_COUNT>` inputs drawn at random are checked at
+grading. The proof above holds per case: a ✓ for an input means the output's blocks are
+within ``r < atol`` of the comparison's expected blocks, its first test. The forbidden-call
+tripwire runs in the student's kernel as in the lab (``run_function``). Not expressible as
+lookups, so told by the comparison's generic words (never ✓): the diagnoses that read the
+answer itself rather than a fixed wrong output — an axis–angle whose angle alone is right
+(one number), a rotation matrix "right angle, other axis". What the commitment hides: nothing
+a student could not compute, since the reference is rotkit's own public function run on
+public inputs — its guard is the tripwire and the fresh inputs at grading, not the hash; an
+output of fewer than three numbers would still be hashed stretched (none of the catalog's
+four is: 9, 4, 9, 9 numbers), which costs an attacker what a number costs above, and buys
+nothing here.
+
+**Cost of a commitment** (``benchmarks/bench_commitments.py``): the trusted check's
+verdict on every candidate, in every language, dominates; :func:`commit` makes the same
+verdicts cheaper — the factors' rotations and the generic wrong rotations memoized while it
+runs (:class:`_Memo`), the other variants judged once rather than per language (their test
+does not depend on it), the exercises whose numbers are everyone's (the function
+exercises) committed once per salt — and the commitments are byte for byte those of the
+plain path.
 
 **Cost of a lookup** (``benchmarks/bench_commitments.py``): one hash for an answer that
 matches in its own cell, at most :data:`BUDGET` keyed BLAKE2b per block otherwise, 81 more
@@ -116,8 +170,8 @@ from rotkit.grading.diagnose import (
 from rotkit.grading.exercises import Exercise
 from rotkit.grading.feedback import Feedback, fail, ok
 from rotkit.grading.i18n import N_, _
-from rotkit.grading.plain_arrays import Invalid, as_array, as_parts, shape_of
-from rotkit.grading.student_objects import to_plain
+from rotkit.grading.plain_arrays import Invalid, as_array, as_parts, raise_if_invalid, shape_of
+from rotkit.grading.student_objects import normalize_choice, to_plain
 
 #: The format of a commitment (a reader refuses another).
 VERSION = 1
@@ -136,6 +190,18 @@ SYMBOLIC_TOL = 1e-9
 
 CHECKED_AT_GRADING = N_(
     "This answer is checked at grading only: the self-check cannot tell it without the key."
+)
+CHOICE_AT_GRADING = N_(
+    "Your choice is well formed (names among the options); whether it is the right one is "
+    "checked at grading: a choice among a few names cannot be hidden from this self-check."
+)
+FRAME_AT_GRADING = N_(
+    "Your frame is a rotation, turned from where it started; whether it is the asked "
+    "orientation is checked at grading: a frame within 3° cannot be hidden from this "
+    "self-check."
+)
+FRAME_NOT_TURNED = N_(
+    "The frame is still as it started (the identity): turn it to the asked orientation."
 )
 NO_MATCH = N_("This is not the answer asked for.")
 MISSING = N_(
@@ -818,7 +884,8 @@ def judge(ex: Exercise, answer_data, params: dict, commitment: dict, *, salt: st
         return _unchecked(_(MISSING))
     feature = FEATURES.get(ex.kind)
     if commitment.get("checked") == "grading":
-        return _unchecked(_(CHECKED_AT_GRADING))
+        form = FORMS.get(ex.kind)
+        return form(ex, answer_data) if form is not None else _unchecked(_(CHECKED_AT_GRADING))
     key = _key(salt, ex.id)
     if ex.rule.runs_spec:
         return _judge_function(ex, answer_data, commitment, key)
@@ -854,6 +921,54 @@ def judge(ex: Exercise, answer_data, params: dict, commitment: dict, *, salt: st
     if feature.near and _near(ex, got, commitment, key):
         return near_miss()
     return local or fail(feature.mismatch, _(NO_MATCH))
+
+
+# --- never committed: a choice, a frame; their form is checked --------------------------------
+
+
+def _choice_form(ex: Exercise, data) -> Feedback:
+    """A choice key-less: a list of names, each among the exercise's options (public), told
+    as the trusted check tells a malformed one; the choice itself: :class:`Unchecked`."""
+    try:
+        raise_if_invalid(data)
+        if type(data) is not list or not all(type(x) is str for x in data):
+            raise Invalid("wrong_shape", _("give your choice as a set of names"))
+    except Invalid as invalid:
+        return _invalid(invalid)
+    if ex.options.choices is not None:
+        valid = {normalize_choice(x) for x in ex.options.choices}
+        unknown = sorted(set(data) - valid)
+        if unknown:
+            return fail(
+                "wrong",
+                _("Not among the options: {unknown}. The options are: {options}.").format(
+                    unknown=", ".join(unknown), options=", ".join(sorted(valid))
+                ),
+            )
+    return _unchecked(_(CHOICE_AT_GRADING))
+
+
+def _frame_form(ex: Exercise, data) -> Feedback:
+    """A frame key-less: a 3×3 rotation matrix (the trusted check's own diagnosis of one that
+    is not), turned from the identity a fresh ``rp.turnable_frame()`` starts at; the
+    orientation itself: :class:`Unchecked`."""
+    try:
+        A = as_array(data, (3, 3), _("the frame's matrix"))
+    except Invalid as invalid:
+        return _invalid(invalid)
+    bad = structure(A)
+    if bad is not None:
+        return bad
+    if np.abs(A - np.eye(3)).max() <= 1e-9:
+        return fail("wrong", _(FRAME_NOT_TURNED))
+    return _unchecked(_(FRAME_AT_GRADING))
+
+
+#: The kinds never committed (see the module docstring), by the check of their form.
+FORMS: dict[str, Callable[[Exercise, object], Feedback]] = {
+    "choice": _choice_form,
+    "frame": _frame_form,
+}
 
 
 # --- a function exercise: its outputs on the fixed inputs, per case -----------------------------
@@ -1100,11 +1215,16 @@ def _commit_case(spec, output: _Output, key: bytes, index: int, args, table: lis
             if not table[v]["passed"]:
                 forms[form] = v
     case = {"labels": labels, "cells": cells, "blocks": sorted(seen[0]), "forms": forms}
+    h, _r = _grid_of(NEAR_TOL / 2, 2)
     q = _chart(seen[0]) if feature.near and output.read is None else None
     if q is not None:
-        h, _r = _grid_of(NEAR_TOL / 2, 2)
         hasher = _Hasher(key, f"{index}/near q", False)
         case["near"] = sorted({hasher(_cell(s * q, h)) for s in (1.0, -1.0)})
+    # every label's coarse cell, where each is a rotation matrix: the lookup's pre-filter
+    if all(set(b) == {"R"} and _is_rotation(b["R"].reshape(3, 3)) for b in seen):
+        hasher = _Hasher(key, f"{index}/coarse q", False)
+        case["coarse"] = sorted({hasher(_cell(s * _chart(b), h))
+                                 for b in seen for s in (1.0, -1.0)})  # fmt: skip
     if output.nothing is not None:
         v = verdict(to_plain(output.nothing(args, E)))
         if not table[v]["passed"]:
@@ -1143,9 +1263,12 @@ def _commit_function(ex: Exercise, base: dict, salt: str) -> dict:
     }
 
 
-def _judge_case(output: _Output, case: dict, table: list, key: bytes, index: int, data):
+def _judge_case(output: _Output, case: dict, table: list, key: bytes, index: int, data,
+                diagnose: bool = True):  # fmt: skip
     """The verdict on one output of the student's function, by the case's commitment (never
-    ✓ where the comparison says ✗: the module docstring's proof, per case)."""
+    ✓ where the comparison says ✗: the module docstring's proof, per case); ``diagnose=False``
+    (a failure after the first, of which only ``passed`` counts): the right output's cells
+    only, no mistake named."""
     feature = FEATURES[output.feature]
     try:
         blocks, parts = (output.read or feature.read)(data, None, None)
@@ -1155,11 +1278,25 @@ def _judge_case(output: _Output, case: dict, table: list, key: bytes, index: int
         return bad.feedback or fail("wrong", _(NO_MATCH))
     prefix = f"{index}/"
 
+    def near(b, name="near") -> bool:
+        q = _chart(b)
+        if q is None:
+            return False
+        h, r = _grid_of(NEAR_TOL / 2, 2)
+        hasher = _Hasher(key, f"{index}/{name} q", False)
+        return bool(_matches(hasher, _inside(q, h, r), {d: (0,) for d in case[name]}))
+
     def lookup(b) -> set[int]:
         names, cells = case["blocks"], case["cells"]
-        return _lookup_in(b, names, cells, key, output.atol, False, prefix) or _lookup_in(
-            b, names, cells, key, output.atol, True, prefix
-        )
+        found = _lookup_in(b, names, cells, key, output.atol, False, prefix)
+        if found:
+            return found
+        # an output within atol (10⁻⁶) of a committed rotation has its quaternion chart within
+        # ~10⁻⁵ ≪ NEAR_TOL / 4 of that one's: where no coarse cell (81 hashes) is found, the
+        # whole ball (3⁹ hashes) would find nothing either
+        if "coarse" in case and not near(b, "coarse"):
+            return set()
+        return _lookup_in(b, names, cells, key, output.atol, True, prefix)
 
     labels = case["labels"]
     if output.read is None and feature.axis is not None:
@@ -1167,6 +1304,8 @@ def _judge_case(output: _Output, case: dict, table: list, key: bytes, index: int
         if norm < 1e-12 or abs(norm - 1.0) > UNIT_TOL:
             return feature.axis(norm, 0 in lookup(blocks))
     found = lookup(blocks)
+    if not diagnose and 0 not in found:
+        return fail("wrong", _(NO_MATCH))
     if 0 in found:
         vetoed = output.veto(parts)
         if vetoed is None:
@@ -1184,12 +1323,8 @@ def _judge_case(output: _Output, case: dict, table: list, key: bytes, index: int
                 continue
             if 0 in lookup(turned):
                 return _message(table[case["forms"][form]])
-    q = _chart(blocks) if case.get("near") else None
-    if q is not None:
-        h, r = _grid_of(NEAR_TOL / 2, 2)
-        hasher = _Hasher(key, f"{index}/near q", False)
-        if _matches(hasher, _inside(q, h, r), {d: (0,) for d in case["near"]}):
-            return near_miss()
+    if "near" in case and near(blocks):
+        return near_miss()
     local = feature.local(blocks, output.atol) if output.read is None else None
     if local is not None:
         return local
@@ -1220,7 +1355,7 @@ def _judge_function(ex: Exercise, data, commitment: dict, key: bytes) -> Feedbac
         k = where.get(json.dumps(args))
         if k is None:
             raise ValueError("not a fixed input")
-        return _judge_case(output, cases[k], table, key, k, out)
+        return _judge_case(output, cases[k], table, key, k, out, diagnose)
 
     weights = commitment.get("weights")
     spec = FunctionSpec(
