@@ -172,6 +172,11 @@ data = json.loads(Path(sys.argv[1]).read_text())
 
 
 def answer_of(a):
+    if isinstance(a, dict) and "function" in a:  # a function's source, and a wrapper of it
+        import numpy as np
+        space = {"np": np}
+        exec(a["function"], space)
+        return eval(a["wrap"], space)(space[a["name"]])
     return eval(a["sympy"], vars(sympy)) if isinstance(a, dict) and "sympy" in a else a
 
 notebook = sorted(Path(".").glob("*.ipynb"))[0]
@@ -179,7 +184,7 @@ cells = json.loads(notebook.read_text())["cells"]
 call = next("".join(c["source"]) for c in cells
             if c["cell_type"] == "code" and "me(STUDENT_ID" in "".join(c["source"]))
 line = next(l for l in call.splitlines() if l.startswith("me(STUDENT_ID"))
-out = {"verdicts": [], "off": None, "practice": []}
+out = {"verdicts": [], "off": None, "practice": [], "messages": []}
 for student, cases in data["students"].items():
     who = eval(line.replace("STUDENT_ID", repr(student)), {"me": g.me})
     assert who.student == student, who
@@ -187,6 +192,8 @@ for student, cases in data["students"].items():
         fb = g.check(c["exercise"], answer_of(c["answer"]))
         out["verdicts"].append([c["exercise"], c["what"], c["code"], fb.passed, fb.code,
                                 type(fb).__name__])
+        if isinstance(c["answer"], dict) and "function" in c["answer"]:
+            out["messages"].append([c["exercise"], c["what"], fb.message])
 who = eval(line.replace("STUDENT_ID", repr(data["off"])), {"me": g.me})
 fb = g.check(data["drawn"], [[1, 0, 0], [0, 1, 0], [0, 0, 1]])
 out["off"] = [who.student, who._repr_markdown_(), fb.passed, fb.message]
@@ -202,6 +209,8 @@ def _sent(answer):
 
     if isinstance(answer, sympy.Basic | sympy.MatrixBase):
         return {"sympy": sympy.srepr(answer)}
+    if isinstance(answer, list) and all(isinstance(x, str) for x in answer):
+        return answer  # a choice's names (to_plain reads numbers only)
     return to_plain(answer)
 
 
@@ -222,6 +231,63 @@ def _mistakes(ex, p, expected):
     return found
 
 
+#: Wrong functions made from the solution's (``f``): what the lab names, by the reference.
+FUNCTION_MISTAKES = {
+    "rodrigues": [
+        ("transposed", "lambda f: lambda n, t: np.asarray(f(n, t)).T"),
+        ("degrees", "lambda f: lambda n, t: f(n, np.degrees(t))"),
+        ("half angle", "lambda f: lambda n, t: f(n, t / 2)"),
+    ],
+    "axis_angle": [
+        ("degrees", "lambda f: lambda R: (f(R)[0], np.degrees(f(R)[1]))"),
+        ("half angle", "lambda f: lambda R: (f(R)[0], f(R)[1] / 2)"),
+        ("inverse", "lambda f: lambda R: (-np.asarray(f(R)[0]), f(R)[1])"),
+    ],
+    "quat_multiply": [
+        ("other order", "lambda f: lambda a, b: f(b, a)"),
+        ("conjugate", "lambda f: lambda a, b: f(a, b) * np.array([1, -1, -1, -1])"),
+        ("scalar last", "lambda f: lambda a, b: np.roll(f(a, b), -1)"),
+    ],
+    "matrix_to_euler": [
+        ("degrees", "lambda f: lambda R: np.degrees(f(R))"),
+        ("other order", "lambda f: lambda R: np.asarray(f(R))[::-1]"),
+    ],
+}
+
+
+def _solution_source(exercise_id: str) -> tuple[str, str]:
+    """(source, name): the solution notebook's function of a function exercise, the cell
+    that defines the name its ``check("<id>", name)`` passes."""
+    import re
+
+    for path in sorted((REPO / "solutions").glob("*/*.ipynb")):
+        cells = ["".join(c["source"]) for c in json.loads(path.read_text())["cells"]
+                 if c["cell_type"] == "code"]  # fmt: skip
+        for src in cells:
+            found = re.search(rf'check\("{exercise_id}", (\w+)\)', src)
+            if found:
+                name = found.group(1)
+                (code,) = [c for c in cells if f"def {name}(" in c]
+                return code, name
+    raise LookupError(exercise_id)
+
+
+def _function_cases(ex, p) -> list[dict]:
+    """The solution's function and the wrong ones made from it, with the keyed codes (the
+    keyed check runs the fixed inputs and fresh ones)."""
+    import numpy as np
+
+    source, name = _solution_source(ex.id)
+    space = {"np": np}
+    exec(source, space)
+    cases = []
+    for what, wrap in [("right", "lambda f: f"), *FUNCTION_MISTAKES[ex.key.function.reference]]:
+        fb = ex.judge(ex.serialize(eval(wrap, space)(space[name])), p)
+        answer = {"function": source, "name": name, "wrap": wrap}
+        cases.append({"exercise": ex.id, "what": what, "answer": answer, "code": fb.code})
+    return cases
+
+
 @pytest.mark.parametrize("assignment", catalog.MODULES)
 def test_the_key_less_self_check_agrees_with_the_key(dist, assignment):
     from rotkit.classroom import course
@@ -233,9 +299,10 @@ def test_the_key_less_self_check_agrees_with_the_key(dist, assignment):
         cases = students.setdefault(s, [])
         for i in catalog.assignment_ids(assignment):
             ex = catalog.get(i)
-            if ex.kind == "function":
-                continue
             p = ex.params_for(s, salt)
+            if ex.kind == "function":
+                cases += _function_cases(ex, p)
+                continue
             expected = ex.expected_for(p)
             answers = [(expected, "right")] + _mistakes(ex, p, expected)
             for answer, what in answers:
@@ -262,6 +329,12 @@ def test_the_key_less_self_check_agrees_with_the_key(dist, assignment):
     assert false_reject == [], false_reject
     assert named_otherwise == [], named_otherwise
     assert sum(v[3] for v in out["verdicts"]) > 0
+    functions = [v for v in out["verdicts"] if catalog.get(v[0]).kind == "function"]
+    assert [v for v in functions if v[1] == "right" and v[3]] or not functions
+    assert all(v[5] != "Unchecked" for v in functions), functions
+    for i, what, message in out["messages"]:
+        assert "checked at grading" in message, (i, what, message)
+    assert [v for v in functions if v[4] not in ("ok", "wrong")] or not functions
     student, shown, passed, message = out["off"]
     assert student is None and not passed
     assert "not on this course's list" in shown and "not on this course's list" in message

@@ -211,7 +211,7 @@ MISSING = N_(
 
 @dataclass(frozen=True)
 class Unchecked(Feedback):
-    """A verdict the self-check does not give (a choice, a function, no record): neither ✓
+    """A verdict the self-check does not give (a choice, a frame, no record): neither ✓
     nor ✗; ``passed`` is False, so nothing counts it as right."""
 
     @property
@@ -608,11 +608,12 @@ def _verdict(ex: Exercise, data, params, others) -> dict:
 
 class _Memo:
     """While a commitment is made, the trusted check's pure, costly helpers remember their
-    results: the rotations of the factors (:func:`~rotkit.grading.diagnose.compose_factors`)
-    and the generic wrong rotations of the expected one
-    (:func:`~rotkit.grading.diagnose.generic_candidates`, per language: it words messages),
-    which every candidate's verdict recomputes. Same values (a copy of each array), nothing
-    else changed; restored on exit."""
+    results: the rotations of the factors (:func:`~rotkit.grading.diagnose.compose_factors`),
+    the factors' wrong rotations (:func:`~rotkit.grading.diagnose.factor_candidates`) and
+    the generic ones of the expected rotation
+    (:func:`~rotkit.grading.diagnose.generic_candidates`; both per language: they word
+    messages), which every candidate's verdict recomputes. Same values (a copy of each
+    array), nothing else changed; restored on exit."""
 
     depth = 0
 
@@ -622,10 +623,18 @@ class _Memo:
         _Memo.depth += 1
         if _Memo.depth > 1:
             return self
-        self.saved = diagnose.compose_factors, diagnose.generic_candidates
-        compose, generic = self.saved
+        self.saved = (diagnose.compose_factors, diagnose.generic_candidates,
+                      diagnose.factor_candidates)  # fmt: skip
+        compose, generic, factored = self.saved
         composed: dict = {}
         candidates: dict = {}
+        wrong: dict = {}
+
+        def factor_candidates(factors, frame="fixed", rep="matrix"):
+            k = (_factors_key(factors), frame, rep, i18n.current())
+            if k not in wrong:
+                wrong[k] = list(factored(factors, frame, rep))
+            return iter([(c, m, M.copy()) for c, m, M in wrong[k]])
 
         def compose_factors(factors, frame="fixed", *, raw=False):
             k = (_factors_key(factors), frame, raw)
@@ -642,6 +651,7 @@ class _Memo:
 
         diagnose.compose_factors = compose_factors
         diagnose.generic_candidates = generic_candidates
+        diagnose.factor_candidates = factor_candidates
         return self
 
     def __exit__(self, *exc):
@@ -649,7 +659,8 @@ class _Memo:
 
         _Memo.depth -= 1
         if _Memo.depth == 0:
-            diagnose.compose_factors, diagnose.generic_candidates = self.saved
+            (diagnose.compose_factors, diagnose.generic_candidates,
+             diagnose.factor_candidates) = self.saved  # fmt: skip
         return False
 
 
@@ -712,8 +723,10 @@ def commit(ex: Exercise, params: dict, *, salt: str, others=(), near: bool = Tru
     ("close, but rounded"). Returns ``{"version", "exercise", "kind", "labels", "cells",
     "blocks", "derived", "shape", "symbols", "near", "forms"}``: ``labels`` the verdicts
     (passed, code, messages by language), ``cells`` block → hash → label indices,
-    ``derived`` the first label made from the expected answer. A choice or a function
-    exercise is committed as ``{"checked": "grading"}`` (see the module docstring)."""
+    ``derived`` the first label made from the expected answer. A function exercise is
+    committed per fixed input (``{"reference", "verdicts", "cases", "weights", "fresh"}``,
+    see :func:`_commit_function`), a choice or a frame as ``{"checked": "grading"}`` (see
+    the module docstring). Made once per salt where everyone has the same numbers."""
     same = ex.draw is None  # everyone's numbers: one commitment per salt, made once
     memo = (ex.id, repr(sorted(ex._resolve(params).items())), salt, repr(list(others)), near)
     if same and memo in _SAME:
@@ -878,7 +891,8 @@ def judge(ex: Exercise, answer_data, params: dict, commitment: dict, *, salt: st
     docstring's proof); a mistake the grader names is named with the grader's code and
     message, in the current language; an answer that matches nothing is ✗ with a generic
     message, or the local diagnosis of its form (not a rotation, not unit, wrong shape).
-    A choice, a function, or no commitment: :class:`Unchecked`."""
+    A function: per fixed input, reported as the lab reports it. A choice or a frame: its
+    form checked (✗ when malformed), else :class:`Unchecked`; no commitment: Unchecked."""
     ok_record = commitment and commitment.get("version") == VERSION
     if not ok_record or commitment.get("exercise") != ex.id:
         return _unchecked(_(MISSING))
