@@ -619,6 +619,7 @@ def _outputs_of(reference: str):
             ("degrees", lambda f: lambda R: np.degrees(f(R))),
             ("other order", lambda f: lambda R: np.asarray(f(R))[::-1]),
             ("transposed", lambda f: lambda R: f(np.asarray(R).T)),
+            ("fixed axes", lambda f: lambda R: -np.asarray(f(np.asarray(R).T))),
             (
                 "pitch outside",
                 lambda f: (

@@ -329,12 +329,19 @@ def test_the_key_less_self_check_agrees_with_the_key(dist, assignment):
     assert false_reject == [], false_reject
     assert named_otherwise == [], named_otherwise
     assert sum(v[3] for v in out["verdicts"]) > 0
+    # the function exercises: right for every student, mistakes named, never "unchecked"
     functions = [v for v in out["verdicts"] if catalog.get(v[0]).kind == "function"]
-    assert [v for v in functions if v[1] == "right" and v[3]] or not functions
+    ids = catalog.assignment_ids(assignment)
+    assert len(functions) == len(ROSTER) * sum(
+        1 + len(FUNCTION_MISTAKES[catalog.get(i).key.function.reference])
+        for i in ids if catalog.get(i).kind == "function"
+    )  # fmt: skip
+    assert all(v[3] for v in functions if v[1] == "right"), functions
     assert all(v[5] != "Unchecked" for v in functions), functions
+    assert len(out["messages"]) == len(functions)
     for i, what, message in out["messages"]:
         assert "checked at grading" in message, (i, what, message)
-    assert [v for v in functions if v[4] not in ("ok", "wrong")] or not functions
+    assert [v for v in functions if v[4] not in ("ok", "wrong")]
     student, shown, passed, message = out["off"]
     assert student is None and not passed
     assert "not on this course's list" in shown and "not on this course's list" in message
