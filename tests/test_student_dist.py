@@ -281,7 +281,10 @@ def _function_cases(ex, p) -> list[dict]:
     space = {"np": np}
     exec(source, space)
     cases = []
-    for what, wrap in [("right", "lambda f: f"), *FUNCTION_MISTAKES[ex.key.function.reference]]:
+    reference = ex.key.function.reference
+    calls = f"lambda f: lambda *a: getattr(__import__('rotkit'), {reference!r})(*a)"
+    for what, wrap in [("right", "lambda f: f"), ("forbidden", calls),
+                       *FUNCTION_MISTAKES[reference]]:  # fmt: skip
         fb = ex.judge(ex.serialize(eval(wrap, space)(space[name])), p)
         answer = {"function": source, "name": name, "wrap": wrap}
         cases.append({"exercise": ex.id, "what": what, "answer": answer, "code": fb.code})
@@ -333,14 +336,15 @@ def test_the_key_less_self_check_agrees_with_the_key(dist, assignment):
     functions = [v for v in out["verdicts"] if catalog.get(v[0]).kind == "function"]
     ids = catalog.assignment_ids(assignment)
     assert len(functions) == len(ROSTER) * sum(
-        1 + len(FUNCTION_MISTAKES[catalog.get(i).key.function.reference])
+        2 + len(FUNCTION_MISTAKES[catalog.get(i).key.function.reference])
         for i in ids if catalog.get(i).kind == "function"
     )  # fmt: skip
     assert all(v[3] for v in functions if v[1] == "right"), functions
     assert all(v[5] != "Unchecked" for v in functions), functions
     assert len(out["messages"]) == len(functions)
+    assert {v[4] for v in functions if v[1] == "forbidden"} == {"forbidden"}
     for i, what, message in out["messages"]:
-        assert "checked at grading" in message, (i, what, message)
+        assert what == "forbidden" or "checked at grading" in message, (i, what, message)
     assert [v for v in functions if v[4] not in ("ok", "wrong")]
     student, shown, passed, message = out["off"]
     assert student is None and not passed

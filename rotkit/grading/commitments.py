@@ -129,9 +129,9 @@ nothing here.
 verdict on every candidate, in every language, dominates; :func:`commit` makes the same
 verdicts cheaper — the factors' rotations and the generic wrong rotations memoized while it
 runs (:class:`_Memo`), the other variants judged once rather than per language (their test
-does not depend on it), the exercises whose numbers are everyone's (the function
-exercises) committed once per salt — and the commitments are byte for byte those of the
-plain path.
+does not depend on it) and skipped for a candidate :data:`FAR` from every other variant's
+right answer, the exercises whose numbers are everyone's (the function exercises) committed
+once per salt — and the commitments are byte for byte those of the plain path.
 
 **Cost of a lookup** (``benchmarks/bench_commitments.py``): one hash for an answer that
 matches in its own cell, at most :data:`BUDGET` keyed BLAKE2b per block otherwise, 81 more
@@ -745,6 +745,41 @@ def commit(ex: Exercise, params: dict, *, salt: str, others=(), near: bool = Tru
 _SAME: dict = {}
 
 
+#: A candidate this many tolerances (relative to the numbers' size) from every other
+#: variant's right answer, in every block, is right for none of them: its verdict skips the
+#: other-variant test (the trusted check never says ✓ a thousand tolerances away).
+FAR = 1000.0
+
+
+def _others_blocks(ex: Exercise, p: dict, others, shape, symbols) -> list | None:
+    """The blocks of the other variants' right answers (None: not known, judge them all)."""
+    if not ex.tells_other_variants() or FEATURES[ex.kind].read is _read_symbolic:
+        return None
+    found = []
+    for _label, other in others:
+        if other == p:
+            continue
+        try:
+            data = ex.rule.serialize(ex.expected_for(other), None)
+            found.append(FEATURES[ex.kind].read(data, shape, symbols)[0])
+        except (_Bad, Invalid, ValueError, TypeError):
+            return None
+    return found
+
+
+def _far(blocks: dict, theirs: dict, ex: Exercise, signs) -> bool:
+    """Some block of ``blocks`` is :data:`FAR` tolerances from ``theirs``, whatever the sign."""
+    tol = FEATURES[ex.kind].tol(ex)
+    for name, x in blocks.items():
+        y = theirs.get(name)
+        if y is None or y.shape != x.shape:
+            return False
+        bound = FAR * tol * (1.0 + float(np.abs(y).max(initial=0.0)))
+        if all(float(np.abs(s * x - y).max(initial=0.0)) > bound for s in signs):
+            return True
+    return False
+
+
 def _commit(ex: Exercise, params: dict, *, salt: str, others=(), near: bool = True) -> dict:
     p = ex._resolve(params)
     base = {"version": VERSION, "exercise": ex.id, "kind": ex.kind}
@@ -764,6 +799,7 @@ def _commit(ex: Exercise, params: dict, *, salt: str, others=(), near: bool = Tr
     seen: list[dict] = []
     derived = None
     signs = (1.0, -1.0) if ex.rule.sign_free else (1.0,)
+    theirs = _others_blocks(ex, p, others, shape, symbols)
     for candidate in _candidates(ex, p, expected, others):
         if candidate is _DERIVED:
             derived = len(labels)
@@ -778,7 +814,8 @@ def _commit(ex: Exercise, params: dict, *, salt: str, others=(), near: bool = Tr
             for n in blocks) for b in seen):  # fmt: skip
             continue
         seen.append(blocks)
-        verdict = _verdict(ex, data, p, others)
+        far = theirs is not None and all(_far(blocks, b, ex, signs) for b in theirs)
+        verdict = _verdict(ex, data, p, () if far else others)
         if verdict["passed"] and labels:
             continue  # only the expected answer itself says ✓ (see the module docstring)
         if not labels and not verdict["passed"]:
