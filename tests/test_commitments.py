@@ -722,3 +722,32 @@ def test_a_function_commitment_ships_its_inputs_and_needs_its_salt():
     data = json.loads(json.dumps(run_function(_fixed_spec(ex), _solution_function(ex.id))))
     assert C.judge(ex, data, ex.params, cm, salt=SALT).passed
     assert not C.judge(ex, data, ex.params, cm, salt="another salt").passed
+
+
+class _Plain:
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        return False
+
+
+def test_the_fast_commit_makes_the_plain_commitments(monkeypatch):
+    """The build's shortcuts (the memoized factor rotations, the other-variant test skipped
+    far from the others, one commitment of everyone's numbers per salt) change no byte."""
+    from rotkit.grading.release_record import _others
+
+    course = [i for a in catalog.MODULES for i in catalog.assignment_ids(a)]
+    fast = {}
+    for exercise_id in course:
+        ex = catalog.get(exercise_id)
+        p = ex.params_for("r123456", SALT)
+        fast[exercise_id] = json.dumps(C.commit(ex, p, salt=SALT, others=_others(ex)))
+    monkeypatch.setattr(C, "_Memo", _Plain)
+    monkeypatch.setattr(C, "FAR", float("inf"))
+    monkeypatch.setattr(C, "_SAME", {})
+    for exercise_id in course:
+        ex = catalog.get(exercise_id)
+        p = ex.params_for("r123456", SALT)
+        plain = json.dumps(C.commit(ex, p, salt=SALT, others=_others(ex)))
+        assert plain == fast[exercise_id], exercise_id
