@@ -630,23 +630,24 @@ class _Memo:
         candidates: dict = {}
         wrong: dict = {}
 
-        def factor_candidates(factors, frame="fixed", rep="matrix"):
-            k = (_factors_key(factors), frame, rep, i18n.current())
+        # keyed by every argument as given (the helpers' options may grow: a symbol…)
+        def factor_candidates(factors, *args, **kwargs):
+            k = (_factors_key(factors), args, tuple(sorted(kwargs.items())), i18n.current())
             if k not in wrong:
-                wrong[k] = list(factored(factors, frame, rep))
+                wrong[k] = list(factored(factors, *args, **kwargs))
             return iter([(c, m, M.copy()) for c, m, M in wrong[k]])
 
-        def compose_factors(factors, frame="fixed", *, raw=False):
-            k = (_factors_key(factors), frame, raw)
+        def compose_factors(factors, *args, **kwargs):
+            k = (_factors_key(factors), args, tuple(sorted(kwargs.items())))
             if k not in composed:
-                composed[k] = compose(factors, frame, raw=raw)
+                composed[k] = compose(factors, *args, **kwargs)
             return composed[k].copy()
 
-        def generic_candidates(E, rep="matrix"):
+        def generic_candidates(E, *args, **kwargs):
             E = _floats(E)
-            k = (E.tobytes(), E.shape, rep, i18n.current())
+            k = (E.tobytes(), E.shape, args, tuple(sorted(kwargs.items())), i18n.current())
             if k not in candidates:
-                candidates[k] = list(generic(E, rep))
+                candidates[k] = list(generic(E, *args, **kwargs))
             return iter([(c, m, M.copy()) for c, m, M in candidates[k]])
 
         diagnose.compose_factors = compose_factors
