@@ -74,10 +74,64 @@ it for ``(2k − 1)^d`` ≤ 9 cells, an attacker for each candidate cell: a numb
 2.5·10⁻⁷ is 4·10⁷ cells ≈ 5 CPU-days (GPU: hours). Nothing hides an answer with few possible
 values whatever the hash: two operation counts below 200 are 4·10⁴ guesses (minutes), a
 16-entry table of small integers likewise falls to a guided search; they are the same for
-every student and in the lecture anyway. A choice among a few letters cannot be hidden at
-all, so a choice (and a function, whose outputs per input would need the reference's
-comparison) is not committed: its self-check says "checked at grading" (:class:`Unchecked`,
-neither ✓ nor ✗), and the trusted grader judges it.
+every student and in the lecture anyway.
+
+*A choice and a frame are never committed* (:data:`FORMS`): no commitment can hide them. A
+choice among a few names is enumerated by anyone: n ≤ 6 options are 2ⁿ ≤ 64 subsets, 2⁴ = 16
+for four letters, each one lookup of the self-check itself, whatever the hash. A frame is
+judged within 3° geodesic (``Options.within``): its ball holds (δ − sin δ)/π ≈ δ³/6π ≈
+7.6·10⁻⁶ of SO(3) (δ = 0.052 rad), so the whole rotation group is ~1.3·10⁵ such balls; a
+grid fine enough for a sound lookup inside one (side h = r/k, k = 2…8, on the rotation
+vector's ball of radius π, volume 4π⁴/3 ≈ 130) has 130/h³ ≈ 7·10⁶ … 5·10⁸ cells: 7 s to 8
+min of keyed BLAKE2b (1 µs a hash) to find the one that matches. The stretched hash (≈ 10
+ms) would make that a CPU-day for an attacker (k = 2), but 0.3 s for every self-check of the
+student (27 cells; 34 s at k = 8), and a GPU computes PBKDF2 some 10³ times faster, which
+takes the attacker back to minutes: an orientation within 3° is not a secret a lookup can
+keep. So their self-check checks the form only, without the key, as the trusted check
+words it (a choice: a list of names, each among the options; a frame: a 3×3 rotation matrix,
+turned from the identity that a fresh ``rp.turnable_frame()`` starts at), and says that the
+answer itself is checked at grading (:class:`Unchecked`, neither ✓ nor ✗): a malformed
+answer is ✗, a well-formed one, right or wrong, never ✓. The number of names asked is no
+public datum of the exercise (only its statement's words), so it is not checked.
+
+**A function exercise** (:data:`OUTPUTS`, by the rotkit function re-implemented) is
+committed by its outputs on the spec's fixed inputs, which are public and shipped in the
+commitment: per input, the cells of the reference's output and of each wrong output the
+spec's comparison names and a fixed wrong output gives (the factor's and the generic
+mistakes of a matrix: transposed, degrees, half and double angle; the product in the other
+order, its conjugate, its negative), each block under its own case (``"<k>/R"``), on the
+output's own kind of grid at the comparison's tolerance (a matrix as a block of 9, a
+product as 4 numbers, not ±: −q is a mistake there; an axis–angle as its Rodrigues matrix;
+ZYX angles as the matrix R_z(ψ) R_y(θ) R_x(φ) they make, compared with the input R itself,
+which is what the comparison compares, so any split of the angles at the lock matches). The
+mistakes the comparison names from the output as given (an angle in degrees, halved,
+doubled, the angles in reverse order or read about the fixed axes, the inverse of an
+axis–angle) are *forms*: the student's output turned back and looked up among the right
+output's cells, in the comparison's order; a pitch outside [−90°, 90°] is a public side
+condition checked on the student's side. Each case's verdicts are the comparison's own, in
+every language; the report is :func:`~rotkit.grading.function_answers.check_function_data`
+run on the lookups (which inputs fail, the first mistake named, partial credit per
+category, as the lab says it), and says that the :data:`FRESH_COUNT
+<rotkit.grading.function_answers.FRESH_COUNT>` inputs drawn at random are checked at
+grading. The proof above holds per case: a ✓ for an input means the output's blocks are
+within ``r < atol`` of the comparison's expected blocks, its first test. The forbidden-call
+tripwire runs in the student's kernel as in the lab (``run_function``). Not expressible as
+lookups, so told by the comparison's generic words (never ✓): the diagnoses that read the
+answer itself rather than a fixed wrong output — an axis–angle whose angle alone is right
+(one number), a rotation matrix "right angle, other axis". What the commitment hides: nothing
+a student could not compute, since the reference is rotkit's own public function run on
+public inputs — its guard is the tripwire and the fresh inputs at grading, not the hash; an
+output of fewer than three numbers would still be hashed stretched (none of the catalog's
+four is: 9, 4, 9, 9 numbers), which costs an attacker what a number costs above, and buys
+nothing here.
+
+**Cost of a commitment** (``benchmarks/bench_commitments.py``): the trusted check's
+verdict on every candidate, in every language, dominates; :func:`commit` makes the same
+verdicts cheaper — the factors' rotations and the generic wrong rotations memoized while it
+runs (:class:`_Memo`), the other variants judged once rather than per language (their test
+does not depend on it) and skipped for a candidate :data:`FAR` from every other variant's
+right answer, the exercises whose numbers are everyone's (the function exercises) committed
+once per salt — and the commitments are byte for byte those of the plain path.
 
 **Cost of a lookup** (``benchmarks/bench_commitments.py``): one hash for an answer that
 matches in its own cell, at most :data:`BUDGET` keyed BLAKE2b per block otherwise, 81 more
@@ -94,6 +148,7 @@ key; the student's side runs with the ``*_key`` modules absent (``tests/test_com
 from __future__ import annotations
 
 import hashlib
+import json
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -103,6 +158,7 @@ import numpy as np
 import rotkit as rk
 from rotkit._validate import UNIT_TOL
 from rotkit.grading import i18n
+from rotkit.grading.checks import ATOL
 from rotkit.grading.diagnose import (
     NEAR_TOL,
     factor_candidates,
@@ -114,7 +170,8 @@ from rotkit.grading.diagnose import (
 from rotkit.grading.exercises import Exercise
 from rotkit.grading.feedback import Feedback, fail, ok
 from rotkit.grading.i18n import N_, _
-from rotkit.grading.plain_arrays import Invalid, as_array, as_parts, shape_of
+from rotkit.grading.plain_arrays import Invalid, as_array, as_parts, raise_if_invalid, shape_of
+from rotkit.grading.student_objects import normalize_choice, to_plain
 
 #: The format of a commitment (a reader refuses another).
 VERSION = 1
@@ -134,6 +191,18 @@ SYMBOLIC_TOL = 1e-9
 CHECKED_AT_GRADING = N_(
     "This answer is checked at grading only: the self-check cannot tell it without the key."
 )
+CHOICE_AT_GRADING = N_(
+    "Your choice is well formed (names among the options); whether it is the right one is "
+    "checked at grading: a choice among a few names cannot be hidden from this self-check."
+)
+FRAME_AT_GRADING = N_(
+    "Your frame is a rotation, turned from where it started; whether it is the asked "
+    "orientation is checked at grading: a frame within 3° cannot be hidden from this "
+    "self-check."
+)
+FRAME_NOT_TURNED = N_(
+    "The frame is still as it started (the identity): turn it to the asked orientation."
+)
 NO_MATCH = N_("This is not the answer asked for.")
 MISSING = N_(
     "The self-check has no record for this exercise and these numbers: it is checked at grading."
@@ -142,7 +211,7 @@ MISSING = N_(
 
 @dataclass(frozen=True)
 class Unchecked(Feedback):
-    """A verdict the self-check does not give (a choice, a function, no record): neither ✓
+    """A verdict the self-check does not give (a choice, a frame, no record): neither ✓
     nor ✗; ``passed`` is False, so nothing counts it as right."""
 
     @property
@@ -486,8 +555,9 @@ FEATURES: dict[str, _Feature] = {
     "symbolic": _Feature(_read_symbolic, mismatch="not_equivalent", tol=lambda ex: SYMBOLIC_TOL),
 }
 
-#: The kinds committed; the others (a choice, a function) are checked at grading only.
-KINDS_COMMITTED = tuple(FEATURES)
+#: The kinds committed (a function by its outputs on the fixed inputs, :data:`OUTPUTS`); the
+#: others (a choice, a frame) are checked at grading only.
+KINDS_COMMITTED = (*FEATURES, "function")
 
 
 def _symbols(ex: Exercise, expected) -> dict | None:
@@ -504,7 +574,10 @@ def _grid(ex: Exercise, d: int, stretched: bool, near: bool = False):
     """(h, r): the cell's side and the ball's radius of one block of ``d`` numbers."""
     # the coarse grid is on the quaternion: ‖ΔR‖ ≈ 2 ‖Δq‖ for nearby rotations
     tol = NEAR_TOL / 2 if near else FEATURES[ex.kind].tol(ex)
-    k = 2 if near else _k(d, stretched)
+    return _grid_of(tol, 2 if near else _k(d, stretched))
+
+
+def _grid_of(tol: float, k: int):
     r = tol * (1.0 - MARGIN)
     return r / k, r
 
@@ -513,13 +586,88 @@ def _grid(ex: Exercise, d: int, stretched: bool, near: bool = False):
 
 
 def _verdict(ex: Exercise, data, params, others) -> dict:
-    """The trusted verdict on ``data``, its message in every language."""
+    """The trusted verdict on ``data``, its message in every language. :meth:`Exercise.judge`
+    is :meth:`Exercise.check_data` unless the answer is right for one of the ``others`` (then
+    ``other_variant``), which does not depend on the language: judged once, in the first
+    language; the others only re-word ``check_data``'s verdict."""
     messages = {}
+    first: Feedback | None = None
     for lang in i18n.LANGUAGES:
         with i18n.using(lang):
-            feedback = ex.judge(data, params, others)
+            if first is None or first.code == "other_variant":
+                feedback = ex.judge(data, params, others)
+            else:
+                feedback = ex.check_data(data, params)
+        if first is None:
+            first = feedback
+        elif (feedback.passed, feedback.code) != (first.passed, first.code):
+            raise RuntimeError(f"{ex.id}: the verdict depends on the language")
         messages[lang] = feedback.message
-    return {"passed": bool(feedback.passed), "code": feedback.code, "messages": messages}
+    return {"passed": bool(first.passed), "code": first.code, "messages": messages}
+
+
+class _Memo:
+    """While a commitment is made, the trusted check's pure, costly helpers remember their
+    results: the rotations of the factors (:func:`~rotkit.grading.diagnose.compose_factors`),
+    the factors' wrong rotations (:func:`~rotkit.grading.diagnose.factor_candidates`) and
+    the generic ones of the expected rotation
+    (:func:`~rotkit.grading.diagnose.generic_candidates`; both per language: they word
+    messages), which every candidate's verdict recomputes. Same values (a copy of each
+    array), nothing else changed; restored on exit."""
+
+    depth = 0
+
+    def __enter__(self):
+        from rotkit.grading import diagnose
+
+        _Memo.depth += 1
+        if _Memo.depth > 1:
+            return self
+        self.saved = (diagnose.compose_factors, diagnose.generic_candidates,
+                      diagnose.factor_candidates)  # fmt: skip
+        compose, generic, factored = self.saved
+        composed: dict = {}
+        candidates: dict = {}
+        wrong: dict = {}
+
+        # keyed by every argument as given (the helpers' options may grow: a symbol…)
+        def factor_candidates(factors, *args, **kwargs):
+            k = (_factors_key(factors), args, tuple(sorted(kwargs.items())), i18n.current())
+            if k not in wrong:
+                wrong[k] = list(factored(factors, *args, **kwargs))
+            return iter([(c, m, M.copy()) for c, m, M in wrong[k]])
+
+        def compose_factors(factors, *args, **kwargs):
+            k = (_factors_key(factors), args, tuple(sorted(kwargs.items())))
+            if k not in composed:
+                composed[k] = compose(factors, *args, **kwargs)
+            return composed[k].copy()
+
+        def generic_candidates(E, *args, **kwargs):
+            E = _floats(E)
+            k = (E.tobytes(), E.shape, args, tuple(sorted(kwargs.items())), i18n.current())
+            if k not in candidates:
+                candidates[k] = list(generic(E, *args, **kwargs))
+            return iter([(c, m, M.copy()) for c, m, M in candidates[k]])
+
+        diagnose.compose_factors = compose_factors
+        diagnose.generic_candidates = generic_candidates
+        diagnose.factor_candidates = factor_candidates
+        return self
+
+    def __exit__(self, *exc):
+        from rotkit.grading import diagnose
+
+        _Memo.depth -= 1
+        if _Memo.depth == 0:
+            (diagnose.compose_factors, diagnose.generic_candidates,
+             diagnose.factor_candidates) = self.saved  # fmt: skip
+        return False
+
+
+def _factors_key(factors) -> tuple:
+    return tuple((a if isinstance(a, str) else _floats(a).tobytes(), float(t))
+                 for a, t in factors)  # fmt: skip
 
 
 def _message(verdict: dict) -> Feedback:
@@ -576,10 +724,68 @@ def commit(ex: Exercise, params: dict, *, salt: str, others=(), near: bool = Tru
     ("close, but rounded"). Returns ``{"version", "exercise", "kind", "labels", "cells",
     "blocks", "derived", "shape", "symbols", "near", "forms"}``: ``labels`` the verdicts
     (passed, code, messages by language), ``cells`` block → hash → label indices,
-    ``derived`` the first label made from the expected answer. A choice or a function
-    exercise is committed as ``{"checked": "grading"}`` (see the module docstring)."""
+    ``derived`` the first label made from the expected answer. A function exercise is
+    committed per fixed input (``{"reference", "verdicts", "cases", "weights", "fresh"}``,
+    see :func:`_commit_function`), a choice or a frame as ``{"checked": "grading"}`` (see
+    the module docstring). Made once per salt where everyone has the same numbers."""
+    same = ex.draw is None  # everyone's numbers: one commitment per salt, made once
+    memo = (ex.id, repr(sorted(ex._resolve(params).items())), salt, repr(list(others)), near)
+    if same and memo in _SAME:
+        return json.loads(_SAME[memo])
+    with _Memo():
+        made = _commit(ex, params, salt=salt, others=others, near=near)
+    if same:
+        _SAME[memo] = json.dumps(made)
+        while len(_SAME) > 64:
+            del _SAME[next(iter(_SAME))]
+    return made
+
+
+#: The commitments of the exercises whose numbers are everyone's, by exercise, numbers,
+#: salt, others (JSON: each call gets its own copy).
+_SAME: dict = {}
+
+
+#: A candidate this many tolerances (relative to the numbers' size) from every other
+#: variant's right answer, in every block, is right for none of them: its verdict skips the
+#: other-variant test (the trusted check never says ✓ a thousand tolerances away).
+FAR = 1000.0
+
+
+def _others_blocks(ex: Exercise, p: dict, others, shape, symbols) -> list | None:
+    """The blocks of the other variants' right answers (None: not known, judge them all)."""
+    if not ex.tells_other_variants() or FEATURES[ex.kind].read is _read_symbolic:
+        return None
+    found = []
+    for _label, other in others:
+        if other == p:
+            continue
+        try:
+            data = ex.rule.serialize(ex.expected_for(other), None)
+            found.append(FEATURES[ex.kind].read(data, shape, symbols)[0])
+        except (_Bad, Invalid, ValueError, TypeError):
+            return None
+    return found
+
+
+def _far(blocks: dict, theirs: dict, ex: Exercise, signs) -> bool:
+    """Some block of ``blocks`` is :data:`FAR` tolerances from ``theirs``, whatever the sign."""
+    tol = FEATURES[ex.kind].tol(ex)
+    for name, x in blocks.items():
+        y = theirs.get(name)
+        if y is None or y.shape != x.shape:
+            return False
+        bound = FAR * tol * (1.0 + float(np.abs(y).max(initial=0.0)))
+        if all(float(np.abs(s * x - y).max(initial=0.0)) > bound for s in signs):
+            return True
+    return False
+
+
+def _commit(ex: Exercise, params: dict, *, salt: str, others=(), near: bool = True) -> dict:
     p = ex._resolve(params)
     base = {"version": VERSION, "exercise": ex.id, "kind": ex.kind}
+    if ex.rule.runs_spec:
+        return _commit_function(ex, base, salt)
     feature = FEATURES.get(ex.kind)
     if feature is None:
         return {**base, "checked": "grading"}
@@ -594,6 +800,7 @@ def commit(ex: Exercise, params: dict, *, salt: str, others=(), near: bool = Tru
     seen: list[dict] = []
     derived = None
     signs = (1.0, -1.0) if ex.rule.sign_free else (1.0,)
+    theirs = _others_blocks(ex, p, others, shape, symbols)
     for candidate in _candidates(ex, p, expected, others):
         if candidate is _DERIVED:
             derived = len(labels)
@@ -608,7 +815,8 @@ def commit(ex: Exercise, params: dict, *, salt: str, others=(), near: bool = Tru
             for n in blocks) for b in seen):  # fmt: skip
             continue
         seen.append(blocks)
-        verdict = _verdict(ex, data, p, others)
+        far = theirs is not None and all(_far(blocks, b, ex, signs) for b in theirs)
+        verdict = _verdict(ex, data, p, () if far else others)
         if verdict["passed"] and labels:
             continue  # only the expected answer itself says ✓ (see the module docstring)
         if not labels and not verdict["passed"]:
@@ -654,14 +862,22 @@ def _lookup(ex: Exercise, blocks: dict, commitment: dict, key: bytes, whole=True
     both committed: the student's own sign suffices); ``whole=False``: only the answer's own
     cell (inside the ball too, since h ≤ r: as sound, one hash instead of thousands, and
     enough for an answer computed in floating point)."""
+    tol = FEATURES[ex.kind].tol(ex)
+    return _lookup_in(blocks, commitment["blocks"], commitment["cells"], key, tol, whole)
+
+
+def _lookup_in(blocks: dict, names, table: dict, key: bytes, tol: float, whole=True,
+               prefix: str = "") -> set[int]:  # fmt: skip
+    """:func:`_lookup` in ``table`` (block → hash → labels), the blocks hashed under
+    ``prefix + name`` at the tolerance ``tol``."""
     found = None
-    for name in commitment["blocks"]:
+    for name in names:
         x = blocks[name]
         stretched = x.size < 3
-        h, r = _grid(ex, x.size, stretched)
-        hasher = _Hasher(key, name, stretched)
+        h, r = _grid_of(tol, _k(x.size, stretched))
+        hasher = _Hasher(key, prefix + name, stretched)
         cells = _inside(x, h, r) if whole else [_cell(x, h)]
-        here = _matches(hasher, cells, commitment["cells"].get(name, {}))
+        here = _matches(hasher, cells, table.get(name, {}))
         found = here if found is None else found & here
         if not found:
             return set()
@@ -713,14 +929,20 @@ def judge(ex: Exercise, answer_data, params: dict, commitment: dict, *, salt: st
     docstring's proof); a mistake the grader names is named with the grader's code and
     message, in the current language; an answer that matches nothing is ✗ with a generic
     message, or the local diagnosis of its form (not a rotation, not unit, wrong shape).
-    A choice, a function, or no commitment: :class:`Unchecked`."""
+    A function: per fixed input, reported as the lab reports it. A choice or a frame: its
+    form checked (✗ when malformed), else :class:`Unchecked`; no commitment: Unchecked."""
     ok_record = commitment and commitment.get("version") == VERSION
     if not ok_record or commitment.get("exercise") != ex.id:
         return _unchecked(_(MISSING))
     feature = FEATURES.get(ex.kind)
-    if commitment.get("checked") == "grading" or feature is None:
-        return _unchecked(_(CHECKED_AT_GRADING))
+    if commitment.get("checked") == "grading":
+        form = FORMS.get(ex.kind)
+        return form(ex, answer_data) if form is not None else _unchecked(_(CHECKED_AT_GRADING))
     key = _key(salt, ex.id)
+    if ex.rule.runs_spec:
+        return _judge_function(ex, answer_data, commitment, key)
+    if feature is None:
+        return _unchecked(_(CHECKED_AT_GRADING))
     try:
         got, parts = feature.read(answer_data, commitment.get("shape"), commitment.get("symbols"))
     except Invalid as invalid:
@@ -753,4 +975,457 @@ def judge(ex: Exercise, answer_data, params: dict, commitment: dict, *, salt: st
     return local or fail(feature.mismatch, _(NO_MATCH))
 
 
-__all__ = ["FEATURES", "KINDS_COMMITTED", "Unchecked", "commit", "judge"]
+# --- never committed: a choice, a frame; their form is checked --------------------------------
+
+
+def _choice_form(ex: Exercise, data) -> Feedback:
+    """A choice key-less: a list of names, each among the exercise's options (public), told
+    as the trusted check tells a malformed one; the choice itself: :class:`Unchecked`."""
+    try:
+        raise_if_invalid(data)
+        if type(data) is not list or not all(type(x) is str for x in data):
+            raise Invalid("wrong_shape", _("give your choice as a set of names"))
+    except Invalid as invalid:
+        return _invalid(invalid)
+    if ex.options.choices is not None:
+        valid = {normalize_choice(x) for x in ex.options.choices}
+        unknown = sorted(set(data) - valid)
+        if unknown:
+            return fail(
+                "wrong",
+                _("Not among the options: {unknown}. The options are: {options}.").format(
+                    unknown=", ".join(unknown), options=", ".join(sorted(valid))
+                ),
+            )
+    return _unchecked(_(CHOICE_AT_GRADING))
+
+
+def _frame_form(ex: Exercise, data) -> Feedback:
+    """A frame key-less: a 3×3 rotation matrix (the trusted check's own diagnosis of one that
+    is not), turned from the identity a fresh ``rp.turnable_frame()`` starts at; the
+    orientation itself: :class:`Unchecked`."""
+    try:
+        A = as_array(data, (3, 3), _("the frame's matrix"))
+    except Invalid as invalid:
+        return _invalid(invalid)
+    bad = structure(A)
+    if bad is not None:
+        return bad
+    if np.abs(A - np.eye(3)).max() <= 1e-9:
+        return fail("wrong", _(FRAME_NOT_TURNED))
+    return _unchecked(_(FRAME_AT_GRADING))
+
+
+#: The kinds never committed (see the module docstring), by the check of their form.
+FORMS: dict[str, Callable[[Exercise, object], Feedback]] = {
+    "choice": _choice_form,
+    "frame": _frame_form,
+}
+
+
+# --- a function exercise: its outputs on the fixed inputs, per case -----------------------------
+
+
+@dataclass(frozen=True)
+class _Output:
+    """How a function's output on one fixed input is committed and looked up: as an answer
+    read by a row of :data:`FEATURES` (``feature``: its blocks, its axis check, its local
+    diagnosis), or by ``read`` of its own (then no local diagnosis: the comparison's own
+    words when nothing matches are ``nothing``'s).
+
+    ``expected(args)``: the right output (the reference's); ``truth(args)``: the blocks the
+    comparison compares an output's blocks with, where they are not the right output's own
+    (the ZYX angles' matrix with the input R itself); ``factors(args)``: the factors of the
+    rotation whose mistakes the comparison names (:func:`factor_candidates`, the kind's
+    generic ones); ``wrong(args, E)``: more wrong outputs it names; ``forms``: ``(form,
+    written, back)`` in the comparison's order, ``written(args, E)`` the right output
+    written so (None: not this input), ``back(data)`` the student's output turned back, as
+    blocks looked up among the right output's cells; ``veto(parts)``: a form whose verdict
+    is told where the blocks match the right ones but a public side condition of the
+    comparison fails (a pitch outside [−90°, 90°]); ``nothing(args, E)``: an output that
+    matches none, whose verdict is told when nothing matched (the comparison's last word,
+    where it depends on the input only)."""
+
+    feature: str
+    expected: Callable
+    read: Callable | None = None
+    truth: Callable | None = None
+    factors: Callable | None = None
+    mistakes: bool = True
+    wrong: Callable = lambda args, E: ()  # noqa: E731
+    forms: tuple = ()
+    veto: Callable = lambda parts: None  # noqa: E731
+    nothing: Callable | None = None
+    atol: float = ATOL
+
+
+def _read_product(data, shape, symbols):
+    return {"q": as_array(data, (4,), _("the product"))}, None
+
+
+def _read_angles(data, shape, symbols):
+    a = as_array(data, (3,), _("the angles"))
+    return {"R": rk.euler_to_matrix(a, "ZYX").reshape(9)}, a
+
+
+def _angles_back(convention: str, turn: Callable):
+    def back(data):
+        a = turn(as_array(data, (3,), _("the angles")))
+        return {"R": rk.euler_to_matrix(a, convention).reshape(9)}
+
+    return back
+
+
+def _extrinsic(args, E):
+    """Angles a with R_x(a₃) R_y(a₂) R_z(a₁) = R (the angles of the fixed-axes reading): the
+    ZYX angles of Rᵀ, negated."""
+    return -_floats(rk.matrix_to_euler(_floats(args[0]).T))
+
+
+def _outside(args, E):
+    """The same rotation with the pitch outside [−90°, 90°]: (ψ + π, ±π − θ, φ + π)."""
+    psi, theta, phi = (float(x) for x in E)
+    return np.array([psi + math.pi, math.copysign(math.pi, theta) - theta, phi + math.pi])
+
+
+def _axis_angle_plain(parts) -> list:
+    n, theta = parts
+    return [_floats(n).tolist(), float(theta)]
+
+
+def _axis_angle_back(back):
+    def turned(data):
+        read = FEATURES["axis_angle"].read
+        return read(_axis_angle_plain(back(read(data, None, None)[1])), None, None)[0]
+
+    return turned
+
+
+def _axis_angle_forms() -> tuple:
+    """The forms of (axis, angle) in :func:`~rotkit.grading.checks.check_axis_angle_data`'s
+    order: degrees, the inverse (Rᵀ: the transposed blocks, looked up among the right
+    ones), the halved and the doubled angle. The check reads the angle as given, so these
+    are forms of the student's output, not wrong rotations committed (the rotation of 90 as
+    radians is not "degrees" to it)."""
+    written = FEATURES["axis_angle"].forms
+    forms = []
+    for name in ("degrees", "inverse", "halved", "doubled"):
+        if name == "inverse":
+            forms.append(("inverse", lambda args, E: (-_floats(E[0]), float(E[1])),
+                          _transposed(FEATURES["axis_angle"].read)))  # fmt: skip
+            continue
+        w, back = written[name]
+        forms.append((name, lambda args, E, w=w: _axis_angle_plain(w(E)), _axis_angle_back(back)))
+    return tuple(forms)
+
+
+def _transposed(read):
+    def turned(data):
+        R = read(data, None, None)[0]["R"]
+        return {"R": R.reshape(3, 3).T.reshape(9)}
+
+    return turned
+
+
+def _far_rotation(args, E):
+    """A rotation 2 rad from the right one (matches no mistake)."""
+    return rk.rodrigues([0.6, 0.0, 0.8], 2.0) @ _floats(E)
+
+
+def _far_angles(args, E):
+    """ZYX angles of a rotation 2 rad from the input's (matches no mistake)."""
+    return _floats(rk.matrix_to_euler(rk.rodrigues([0.6, 0.0, 0.8], 2.0) @ _floats(args[0])))
+
+
+def _pitch_outside(a) -> str | None:
+    return "outside" if abs(float(a[1])) > math.pi / 2 + ATOL else None
+
+
+#: The outputs of the catalog's function exercises, by the rotkit function the student
+#: re-implements (public: the record names it). A function whose reference is not here is
+#: checked at grading only.
+OUTPUTS: dict[str, _Output] = {
+    "rodrigues": _Output(
+        "matrix",
+        expected=lambda args: rk.rodrigues(*args),
+        factors=lambda args: [(args[0], args[1])],
+        nothing=_far_rotation,
+    ),
+    "axis_angle": _Output(
+        "axis_angle",
+        expected=lambda args: rk.axis_angle(_floats(args[0])),
+        mistakes=False,
+        forms=_axis_angle_forms(),
+        nothing=lambda args, E: rk.axis_angle(_far_rotation(args, _floats(args[0]))),
+    ),
+    "quat_multiply": _Output(
+        "vector",
+        read=_read_product,
+        expected=lambda args: rk.quat_multiply(*args),
+        wrong=lambda args, E: (rk.quat_multiply(args[1], args[0]), rk.quat_conjugate(E), -E),
+        nothing=lambda args, E: _floats(E) + 10.0,
+    ),
+    "matrix_to_euler": _Output(
+        "vector",
+        read=_read_angles,
+        expected=lambda args: rk.matrix_to_euler(_floats(args[0])),
+        truth=lambda args: {"R": _floats(args[0]).reshape(9)},
+        forms=(
+            ("outside", _outside, None),
+            ("degrees", lambda args, E: np.degrees(E), _angles_back("ZYX", np.radians)),
+            ("order", lambda args, E: _floats(E)[::-1], _angles_back("ZYX", lambda a: a[::-1])),
+            ("extrinsic", _extrinsic, _angles_back("zyx", lambda a: a)),
+        ),
+        veto=_pitch_outside,
+        nothing=_far_angles,
+    ),
+}
+
+#: The message added to a function's self-check: what only the grader checks.
+FRESH_AT_GRADING = N_("The {count} inputs drawn at random are checked at grading.")
+ALL_FIXED = N_("Correct on all {total} fixed inputs, edge cases included.")
+
+
+def _verdicts(make: Callable[[], Feedback]) -> dict:
+    """The trusted verdict ``make()`` gives, its message in every language."""
+    messages = {}
+    for lang in i18n.LANGUAGES:
+        with i18n.using(lang):
+            feedback = make()
+        messages[lang] = feedback.message
+    return {"passed": bool(feedback.passed), "code": feedback.code, "messages": messages}
+
+
+def _rotation_mistakes(feature: _Feature, expected, factors) -> list:
+    """The factors' and the kind's generic wrong rotations, as answers of ``feature``."""
+    rotations = []
+    if factors is not None:
+        rotations += [M for _c, _m, M in factor_candidates(normalize_factors(factors), "fixed",
+                                                           feature.rep)]  # fmt: skip
+    rotations += [M for _c, _m, M in generic_candidates(feature.rotation(expected))]
+    out = []
+    for M in rotations:
+        M = _floats(M)
+        if feature.answer_of is _same:
+            out.append(M)
+        elif _is_rotation(M):
+            out.append(feature.answer_of(M))
+    return out
+
+
+def _commit_case(spec, output: _Output, key: bytes, index: int, args, table: list) -> dict:
+    """One fixed input's commitment: cells of the right output and of each wrong one the
+    comparison names (verdicts as indices into ``table``, shared by the cases), its forms."""
+    feature = FEATURES[output.feature]
+    read = output.read or feature.read
+
+    def verdict(data) -> int:
+        found = _verdicts(lambda: spec.compare(data, args, diagnose=True))
+        if found not in table:
+            table.append(found)
+        return table.index(found)
+
+    E = output.expected(args)
+    candidates = [E]
+    if feature.rotation is not None and output.mistakes:
+        candidates += _rotation_mistakes(feature, E, output.factors and output.factors(args))
+    candidates += list(output.wrong(args, E))
+    labels: list[int] = []
+    cells: dict[str, dict[str, list[int]]] = {}
+    seen: list[dict] = []
+    for n, candidate in enumerate(candidates):
+        data = to_plain(candidate)
+        try:
+            blocks, _parts = read(data, None, None)
+        except (_Bad, Invalid, ValueError, TypeError):
+            continue
+        if n == 0 and output.truth is not None:
+            blocks = output.truth(args)
+        if any(b.keys() == blocks.keys() and all(
+            np.abs(b[k] - blocks[k]).max() == 0 for k in blocks) for b in seen):  # fmt: skip
+            continue
+        v = verdict(data)
+        if n == 0 and not table[v]["passed"]:
+            raise RuntimeError(f"{spec.reference}: the comparison refuses the reference's output")
+        if table[v]["passed"] and labels:
+            continue  # only the right output itself says ✓
+        seen.append(blocks)
+        label = len(labels)
+        labels.append(v)
+        for name, x in blocks.items():
+            stretched = x.size < 3
+            h, _r = _grid_of(output.atol, _k(x.size, stretched))
+            digest = _Hasher(key, f"{index}/{name}", stretched)(_cell(x, h))
+            listed = cells.setdefault(name, {}).setdefault(digest, [])
+            if label not in listed:
+                listed.append(label)
+    forms = {}
+    for form, written, _back in output.forms:
+        wrong = written(args, E)
+        if wrong is not None:
+            v = verdict(to_plain(wrong))
+            if not table[v]["passed"]:
+                forms[form] = v
+    case = {"labels": labels, "cells": cells, "blocks": sorted(seen[0]), "forms": forms}
+    h, _r = _grid_of(NEAR_TOL / 2, 2)
+    q = _chart(seen[0]) if feature.near and output.read is None else None
+    if q is not None:
+        hasher = _Hasher(key, f"{index}/near q", False)
+        case["near"] = sorted({hasher(_cell(s * q, h)) for s in (1.0, -1.0)})
+    # every label's coarse cell, where each is a rotation matrix: the lookup's pre-filter
+    if all(set(b) == {"R"} and _is_rotation(b["R"].reshape(3, 3)) for b in seen):
+        hasher = _Hasher(key, f"{index}/coarse q", False)
+        case["coarse"] = sorted({hasher(_cell(s * _chart(b), h))
+                                 for b in seen for s in (1.0, -1.0)})  # fmt: skip
+    if output.nothing is not None:
+        v = verdict(to_plain(output.nothing(args, E)))
+        if not table[v]["passed"]:
+            case["nothing"] = v
+    return case
+
+
+def _commit_function(ex: Exercise, base: dict, salt: str) -> dict:
+    """A function exercise's commitment: per fixed input (public, shipped here), the cells
+    of the outputs its comparison names, its category and its label as shown."""
+    from rotkit.grading.function_answers import FRESH_COUNT, _shown
+
+    spec = ex.key.function
+    output = OUTPUTS.get(spec.reference)
+    if output is None:
+        return {**base, "checked": "grading"}
+    key = _key(salt, ex.id)
+    table: list[dict] = []
+    cases = []
+    for index, (label, args) in enumerate(spec.cases()):
+        case = _commit_case(spec, output, key, index, args, table)
+        shown = {}
+        for lang in i18n.LANGUAGES:
+            with i18n.using(lang):
+                shown[lang] = _shown(spec, label)
+        case.update(label=label, args=args, shown=shown,
+                    category=spec.category(label, args) if spec.category else None)  # fmt: skip
+        cases.append(case)
+    return {
+        **base,
+        "reference": spec.reference,
+        "verdicts": table,
+        "cases": cases,
+        "weights": {k: list(v) for k, v in (spec.weights or {}).items()} or None,
+        "fresh": FRESH_COUNT if spec.fresh is not None else 0,
+    }
+
+
+def _judge_case(output: _Output, case: dict, table: list, key: bytes, index: int, data,
+                diagnose: bool = True):  # fmt: skip
+    """The verdict on one output of the student's function, by the case's commitment (never
+    ✓ where the comparison says ✗: the module docstring's proof, per case); ``diagnose=False``
+    (a failure after the first, of which only ``passed`` counts): the right output's cells
+    only, no mistake named."""
+    feature = FEATURES[output.feature]
+    try:
+        blocks, parts = (output.read or feature.read)(data, None, None)
+    except Invalid as invalid:
+        return _invalid(invalid)
+    except _Bad as bad:
+        return bad.feedback or fail("wrong", _(NO_MATCH))
+    prefix = f"{index}/"
+
+    def near(b, name="near") -> bool:
+        q = _chart(b)
+        if q is None:
+            return False
+        h, r = _grid_of(NEAR_TOL / 2, 2)
+        hasher = _Hasher(key, f"{index}/{name} q", False)
+        return bool(_matches(hasher, _inside(q, h, r), {d: (0,) for d in case[name]}))
+
+    def lookup(b) -> set[int]:
+        names, cells = case["blocks"], case["cells"]
+        found = _lookup_in(b, names, cells, key, output.atol, False, prefix)
+        if found:
+            return found
+        # an output within atol (10⁻⁶) of a committed rotation has its quaternion chart within
+        # ~10⁻⁵ ≪ NEAR_TOL / 4 of that one's: where no coarse cell (81 hashes) is found, the
+        # whole ball (3⁹ hashes) would find nothing either
+        if "coarse" in case and not near(b, "coarse"):
+            return set()
+        return _lookup_in(b, names, cells, key, output.atol, True, prefix)
+
+    labels = case["labels"]
+    if output.read is None and feature.axis is not None:
+        norm = float(np.linalg.norm(parts[0]))
+        if norm < 1e-12 or abs(norm - 1.0) > UNIT_TOL:
+            return feature.axis(norm, 0 in lookup(blocks))
+    found = lookup(blocks)
+    if not diagnose and 0 not in found:
+        return fail("wrong", _(NO_MATCH))
+    if 0 in found:
+        vetoed = output.veto(parts)
+        if vetoed is None:
+            return _message(table[labels[0]])
+        if vetoed in case["forms"]:
+            return _message(table[case["forms"][vetoed]])
+        return fail("wrong", _(NO_MATCH))
+    if found:
+        return _message(table[labels[min(found)]])
+    for form, _written, back in output.forms:
+        if form in case["forms"] and back is not None:
+            try:
+                turned = back(data)
+            except (_Bad, Invalid, ValueError, TypeError):
+                continue
+            if 0 in lookup(turned):
+                return _message(table[case["forms"][form]])
+    if "near" in case and near(blocks):
+        return near_miss()
+    local = feature.local(blocks, output.atol) if output.read is None else None
+    if local is not None:
+        return local
+    if "nothing" in case:
+        return _message(table[case["nothing"]])
+    return fail("wrong", _(NO_MATCH))
+
+
+def _judge_function(ex: Exercise, data, commitment: dict, key: bytes) -> Feedback:
+    """The self-check of a function exercise: the student's function, run on the fixed
+    inputs (:func:`~rotkit.grading.function_answers.run_function`, the tripwires set), each
+    output looked up in its case's cells; reported per category as the trusted check reports
+    (:func:`~rotkit.grading.function_answers.check_function_data`, the same code), the fresh
+    inputs left to the grader."""
+    from rotkit.grading.function_answers import FunctionSpec, check_function_data
+
+    output = OUTPUTS.get(commitment.get("reference"))
+    if output is None:
+        return _unchecked(_(CHECKED_AT_GRADING))
+    cases = commitment["cases"]
+    table = commitment["verdicts"]
+    where = {json.dumps(c["args"]): k for k, c in enumerate(cases)}
+    categories = {c["label"]: c["category"] for c in cases}
+    lang = i18n.current()
+    shown = {c["label"]: c["shown"].get(lang, c["shown"][i18n.SOURCE]) for c in cases}
+
+    def compare(out, args, diagnose=True):
+        k = where.get(json.dumps(args))
+        if k is None:
+            raise ValueError("not a fixed input")
+        return _judge_case(output, cases[k], table, key, k, out, diagnose)
+
+    weights = commitment.get("weights")
+    spec = FunctionSpec(
+        reference=commitment["reference"],
+        cases=lambda: [(c["label"], c["args"]) for c in cases],
+        compare=compare,
+        category=(lambda label, args: categories[label]) if weights else None,
+        weights={k: tuple(v) for k, v in weights.items()} if weights else None,
+        shown=shown.get,
+    )
+    feedback = check_function_data(spec, data)
+    fresh = commitment.get("fresh", 0)
+    if not fresh or feedback.code in ("forbidden", "error", "not_numeric"):
+        return feedback
+    later = _(FRESH_AT_GRADING).format(count=fresh)
+    if feedback.passed:
+        return ok(_(ALL_FIXED).format(total=len(cases)) + " " + later)
+    return Feedback(False, feedback.code, f"{feedback.message} {later}", fraction=feedback.fraction)
+
+
+__all__ = ["FEATURES", "KINDS_COMMITTED", "OUTPUTS", "Unchecked", "commit", "judge"]
