@@ -39,9 +39,10 @@ One module per job:
   user; nothing of a kernel survives into the next (``c.RotkitCourse.fork_server``).
 """
 
-from .box import DEFAULT_LIMITS, KERNEL_ENV, Sandbox, font_list, grader_path_env
+from .box import DEFAULT_LIMITS, Sandbox, font_list, grader_path_env
 from .cmdline import (
     ETC_FILES,
+    KERNEL_ENV,
     TMPFS_SIZE,
     WITHOUT_BWRAP,
     SandboxUnavailable,

@@ -12,7 +12,7 @@ import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from .cmdline import bwrap_args
+from .cmdline import KERNEL_ENV, bwrap_args
 from .processes import kill_user_processes
 
 #: Resource limits of a student's kernel (see ``man setrlimit``); generous for the course,
@@ -22,16 +22,6 @@ DEFAULT_LIMITS = {
     "RLIMIT_FSIZE": 256 * 2**20,
     "RLIMIT_NPROC": 512,
     "RLIMIT_CORE": 0,
-}
-
-#: The kernel's environment beyond PATH/LANG: one thread per BLAS (many kernels run side by
-#: side), a headless matplotlib.
-KERNEL_ENV = {
-    "MPLBACKEND": "Agg",
-    "OMP_NUM_THREADS": "1",
-    "OPENBLAS_NUM_THREADS": "1",
-    "MKL_NUM_THREADS": "1",
-    "PYDEVD_DISABLE_FILE_VALIDATION": "1",
 }
 
 

@@ -8,6 +8,17 @@ import shutil
 import sys
 from pathlib import Path
 
+#: The kernel's environment beyond PATH/LANG: one thread per BLAS (many kernels run side by
+#: side), a headless matplotlib.
+KERNEL_ENV = {
+    "MPLBACKEND": "Agg",
+    "OMP_NUM_THREADS": "1",
+    "OPENBLAS_NUM_THREADS": "1",
+    "MKL_NUM_THREADS": "1",
+    "PYDEVD_DISABLE_FILE_VALIDATION": "1",
+}
+
+
 #: Set to 1 to grade as root without bubblewrap (users only, network open, course chmod-ed).
 WITHOUT_BWRAP = "ROTKIT_WITHOUT_BWRAP"
 

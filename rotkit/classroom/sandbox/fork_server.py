@@ -36,7 +36,7 @@ import time
 from pathlib import Path
 
 from . import _launch
-from .box import KERNEL_ENV
+from .cmdline import KERNEL_ENV
 from .processes import kill_user_processes
 
 TEMPLATE = str(Path(__file__).with_name("_template.py"))
