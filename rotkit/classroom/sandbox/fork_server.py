@@ -36,7 +36,7 @@ import time
 from pathlib import Path
 
 from . import _launch
-from .cmdline import KERNEL_ENV
+from .cmdline import KERNEL_ENV, visible_paths
 from .processes import kill_user_processes
 
 TEMPLATE = str(Path(__file__).with_name("_template.py"))
@@ -190,7 +190,9 @@ class ForkServer:
         self.sock = ours
         template_spec = {"uid": slot.uid, "gid": slot.gid, "workdir": slot.workdir,
                          "limits": spec.get("limits", {}), "debug": spec.get("debug", False),
-                         "keep": [slot.workdir, slot.channels]}  # fmt: skip
+                         # what bwrap binds in: the slot's folders, and the Python and
+                         # rotkit, which may live in /tmp too (a clone there: read-only)
+                         "keep": [slot.workdir, slot.channels, *visible_paths()]}  # fmt: skip
         # the IPC namespace's POSIX message queues, outliving their processes: mounted, so
         # that the template's cleaner can list and remove them
         bwrap = [*spec["bwrap"], "--mqueue", "/dev/mqueue"]
