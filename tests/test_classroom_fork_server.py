@@ -102,8 +102,11 @@ import numpy, rotkit as rk
 seen = {"template": os.getppid(), "pid": os.getpid()}
 seen["uid"] = [os.getresuid(), os.getresgid(), os.getgroups()]
 seen["workdir file"] = os.path.exists(os.path.join(os.environ["HOME"], "left.txt"))
-# the workdir and the channels folder are bound in /tmp (the grader's /tmp): mount points
-seen["tmp"] = sorted(n for n in os.listdir("/tmp") if not os.path.ismount("/tmp/" + n))
+# what bwrap binds in /tmp (the workdir, the channels folder; the Python and rotkit of a
+# clone in /tmp): mount points, or root's folders above them
+mounts = [line.split()[4] for line in open("/proc/self/mountinfo")]
+bound = lambda p: any(m == p or m.startswith(p + "/") for m in mounts)
+seen["tmp"] = sorted(n for n in os.listdir("/tmp") if not bound("/tmp/" + n))
 seen["shm dir"] = os.listdir("/dev/shm")
 seen["env"] = "ROTKIT_LEFT" in os.environ
 seen["allclose"] = bool(numpy.allclose(1.0, 2.0))
