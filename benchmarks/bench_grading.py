@@ -14,9 +14,10 @@ N defaults to 24; ``ROTKIT_BENCH_N=200 python -m benchmarks`` or
 The second case is the course itself (issue 13 §6): its own assignments (``solutions/``,
 released in ``notebooks/``), ``ROTKIT_BENCH_STUDENTS`` students (default 6), half of them
 handing in the instructor's solution, half the blank release; ``--course`` runs only it,
-``--fixture`` only the first. ``--fork-server`` grades the course twice with ``make grade``
-in the same run, its kernels forked from a template per slot (``ROTKIT_FORK_SERVER=1``,
-:mod:`rotkit.classroom.sandbox.fork_server`) and each started anew (``=0``), beside serial
+``--fixture`` only the first. ``--fork-server`` grades the course with ``make grade`` three
+times in the same run: its kernels forked from a template per slot (``ROTKIT_FORK_SERVER=1``,
+:mod:`rotkit.classroom.sandbox.fork_server`), the same without the canary (a fixed cost per
+run, :mod:`rotkit.classroom.canary`), and each kernel started anew (``=0``), beside serial
 nbgrader, with the load average; then the CPU seconds of a kernel per notebook, forked and
 launched (:func:`kernel_cpu`; ``--kernel-cpu`` runs only that).
 
@@ -60,7 +61,7 @@ def _cpu() -> float:
     return me.ru_utime + me.ru_stime + kids.ru_utime + kids.ru_stime
 
 
-def run_ours(root: Path, fork_server: bool | None = None) -> float:
+def run_ours(root: Path, fork_server: bool | None = None, canary: bool = True) -> float:
     from rotkit.classroom import pipeline
     from rotkit.classroom.sandbox import fork_server as fs
 
@@ -69,7 +70,7 @@ def run_ours(root: Path, fork_server: bool | None = None) -> float:
         os.environ[fs.ENV] = "1" if fork_server else "0"
     t = time.perf_counter()
     try:
-        result = pipeline.grade(pipeline.Options(root=str(root), progress=False))
+        result = pipeline.grade(pipeline.Options(root=str(root), progress=False, canary=canary))
     finally:
         if old is None:
             os.environ.pop(fs.ENV, None)
@@ -152,15 +153,17 @@ def main_fork_server(students: int | None = None) -> dict:
     base = Path(tempfile.mkdtemp(prefix="rotkit-bench-fork-"))
     loads = [os.getloadavg()[0]]
     try:
-        roots = {k: base / k for k in ("forked", "launched", "plain")}
+        roots = {k: base / k for k in ("forked", "bare", "launched", "plain")}
         assignments, notebooks = _build_course(roots["forked"], students)
-        for k in ("launched", "plain"):
+        for k in ("bare", "launched", "plain"):
             shutil.copytree(roots["forked"], roots[k])
         from rotkit.classroom import course
 
-        for k in ("forked", "launched"):
+        for k in ("forked", "bare", "launched"):
             course.release(course.load_config(roots[k]))
         forked, _ = run_ours(roots["forked"], True)
+        loads.append(os.getloadavg()[0])
+        bare, _ = run_ours(roots["bare"], True, canary=False)
         loads.append(os.getloadavg()[0])
         launched, _ = run_ours(roots["launched"], False)
         loads.append(os.getloadavg()[0])
@@ -174,7 +177,8 @@ def main_fork_server(students: int | None = None) -> dict:
           f"({notebooks} notebooks, half right, half blank) on {os.cpu_count()} cores; "
           f"load average (1 min) {' / '.join(f'{x:.1f}' for x in loads)}")  # fmt: skip
     print(f"{'pipeline':<40} {'total s':>8} {'vs nbgrader':>12}")
-    rows = (("make grade, fork server", forked), ("make grade, a new kernel each", launched),
+    rows = (("make grade, fork server", forked), ("the same without the canary", bare),
+            ("make grade, a new kernel each", launched),
             ("nbgrader autograde (serial)", plain))  # fmt: skip
     for name, total in rows:
         print(f"{name:<40} {total:>8.1f} {plain / total:>11.2f}x")
@@ -191,7 +195,7 @@ def main_fork_server(students: int | None = None) -> dict:
             print(f"a kernel's CPU seconds per notebook, {name}: {sum(cpu) / len(cpu):.2f} "
                   f"(min {min(cpu):.2f}, {len(cpu)} notebooks){extra}")  # fmt: skip
         print(f"load average (1 min) after: {loads[-1]:.1f}")
-    return {"students": students, "forked_s": forked, "launched_s": launched,
+    return {"students": students, "forked_s": forked, "no_canary_s": bare, "launched_s": launched,
             "nbgrader_s": plain, "nbgrader_cpu": plain_cpu, "loads": loads,
             "notebooks": notebooks}  # fmt: skip
 

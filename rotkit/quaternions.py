@@ -246,18 +246,24 @@ def quat_exp(rotvec) -> np.ndarray:
 
 
 def _exp_rows(v: np.ndarray, out: np.ndarray) -> None:
-    x, y, z = columns(v)
-    theta = np.sqrt(x * x + y * y + z * z)
+    # (the fastest of the forms measured, December 2026: this kernel is SciPy's speed only
+    # just) θ² as a matrix-vector product, the outputs written column by column: a broadcast
+    # multiply into the strided out[:, 1:] took twice as long
+    theta = np.sqrt(np.square(v) @ _ONES3)
     half = 0.5 * theta
     np.cos(half, out=out[:, 0])
     # sin(θ/2)/θ, from its series ½ (1 − θ²/24 + θ⁴/1920 − …) below SERIES_ANGLE
-    half_sinc = np.sin(half)
+    half_sinc = np.sin(half, out=half)
     half_sinc /= np.maximum(theta, SERIES_ANGLE)
-    small = theta < SERIES_ANGLE
-    if small.any():
+    if theta.min(initial=np.inf) < SERIES_ANGLE:
+        small = theta < SERIES_ANGLE
         t2 = theta[small] ** 2
         half_sinc[small] = 0.5 - t2 / 48.0 + t2 * t2 / 3840.0
-    np.multiply(half_sinc[:, None], v, out=out[:, 1:])
+    for k in range(3):
+        np.multiply(v[:, k], half_sinc, out=out[:, k + 1])
+
+
+_ONES3 = np.ones(3)
 
 
 def quat_log(q) -> np.ndarray:

@@ -32,6 +32,30 @@ def lecture_numbers():
     identity.forget()
 
 
+@pytest.fixture
+def recomputations(monkeypatch):
+    """Counts of the draws (``Scenario.draw_params``) and expected answers
+    (``Exercise._compute_expected``) computed while the test runs, in a dict the test may
+    reset: what a repeated self-check must not do again."""
+    from rotkit.grading.exercises import Exercise
+    from rotkit.grading.scenario import Scenario
+
+    counts = {"draws": 0, "expected": 0}
+    draw, compute = Scenario.draw_params, Exercise._compute_expected
+
+    def counting_draw(self, rng):
+        counts["draws"] += 1
+        return draw(self, rng)
+
+    def counting_compute(self, p):
+        counts["expected"] += 1
+        return compute(self, p)
+
+    monkeypatch.setattr(Scenario, "draw_params", counting_draw)
+    monkeypatch.setattr(Exercise, "_compute_expected", counting_compute)
+    return counts
+
+
 def pytest_addoption(parser):
     parser.addoption(
         "--assignment",

@@ -433,30 +433,17 @@ def test_axis_angle_that_calls_rotkit_is_refused(name):
     assert (passed, code) == (False, "forbidden")
 
 
-def test_a_repeated_self_check_recomputes_nothing(monkeypatch, lecture_numbers):
+def test_a_repeated_self_check_recomputes_nothing(recomputations, lecture_numbers):
     """What keeps a self-check fast (its time: benchmarks/bench_latency.py): the second check
     of an exercise draws nothing and computes no expected answer again (the exercise's cache),
     and a function answer is run once on each input, no more."""
-    from rotkit.grading.exercises import Exercise
-    from rotkit.grading.scenario import Scenario
-
-    counts = {"draws": 0, "expected": 0, "runs": 0}
-    draw, compute = Scenario.draw_params, Exercise._compute_expected
-
-    def counting_draw(self, rng):
-        counts["draws"] += 1
-        return draw(self, rng)
-
-    def counting_compute(self, p):
-        counts["expected"] += 1
-        return compute(self, p)
+    counts = recomputations
+    counts["runs"] = 0
 
     def counted_rodrigues(axis, angle):
         counts["runs"] += 1
         return good_rodrigues(axis, angle)
 
-    monkeypatch.setattr(Scenario, "draw_params", counting_draw)
-    monkeypatch.setattr(Exercise, "_compute_expected", counting_compute)
     for exercise_id, answer in [
         ("ex3_2a", R_32A),
         ("ex_rodrigues", counted_rodrigues),

@@ -144,3 +144,38 @@ def test_a_french_course_gets_the_pages_words_in_french(monkeypatch):
     assert [w for w in english if w in page] == []
     assert "Cellule de test" in page and "(Haut)" in page, page[:400]
     assert "Test cell" in _render(feedback_exporter(Config(), []), nb)
+
+
+class _Breaks:
+    """A preprocessor whose notebook is no longer one (a cell without its source)."""
+
+    def __call__(self, nb, resources):
+        del nb.cells[0]["source"]
+        return nb, resources
+
+
+class _Keeps:
+    def __call__(self, nb, resources):
+        return nb, resources
+
+
+def test_the_notebook_is_validated_once_per_page_and_a_broken_one_still_stops(monkeypatch):
+    """Validated after the last preprocessor, not after each (optimistic_validation): the
+    same page; a preprocessor that breaks the notebook still gets no page."""
+    import nbconvert.exporters.exporter as exporter_module
+
+    calls = []
+    validate = exporter_module.nbformat.validate
+
+    def counted(*args, **kwargs):
+        calls.append(1)
+        return validate(*args, **kwargs)
+
+    monkeypatch.setattr(exporter_module.nbformat, "validate", counted)
+    ours, nb = feedback_exporter({}, [_Keeps(), _Keeps(), _Keeps()]), _notebook()
+    assert _render(ours, nb) == _render(feedback_exporter({}, []), nb)
+    calls.clear()
+    _render(ours, nb)
+    assert len(calls) == 1
+    with pytest.raises(nbformat.ValidationError):
+        _render(feedback_exporter({}, [_Keeps(), _Breaks(), _Keeps()]), _notebook())

@@ -62,4 +62,53 @@ def test_steps_are_configurable_traits():
     (pp,) = GradingSteps(config=cfg).build("sanitize", add_missing_cells=True)
     assert isinstance(pp, ClearOutput)
     names = [type(p).__name__ for p in GradingSteps(config=Config()).build("save")]
-    assert names == ["SaveAutoGrades", "AssignLatePenalties", "CheckCellMetadata"]
+    assert names == ["SaveAutoGrades", "AssignLatePenalties", "CheckMetadata"]
+
+
+def _cell_with(**meta):
+    from nbformat.v4 import new_code_cell
+
+    base = {"grade": True, "solution": False, "locked": True, "grade_id": "t1", "points": 1,
+            "schema_version": 3}  # fmt: skip
+    base.update(meta)
+    cell = new_code_cell("assert True")
+    cell.metadata["nbgrader"] = {k: v for k, v in base.items() if v is not None}
+    return cell
+
+
+@pytest.mark.parametrize(
+    "meta",
+    [{}, {"points": None}, {"points": "one"}, {"grade_id": ""}, {"grade_id": None},
+     {"schema_version": 2}, {"schema_version": 4}, {"locked": "yes"}, {"extra": 1},
+     {"task": True}],
+)  # fmt: skip
+def test_check_metadata_says_what_nbgraders_check_says(meta):
+    """CheckMetadata (the schema compiled once) accepts and refuses what nbgrader's
+    CheckCellMetadata does, with the same exception and message; repeated, as it is used."""
+    from nbformat.v4 import new_notebook
+    from nbgrader.nbgraderformat import MetadataValidator as Theirs
+    from nbgrader.preprocessors import CheckCellMetadata
+
+    from rotkit.classroom.preprocessors import CheckMetadata
+    from rotkit.classroom.preprocessors.checkmetadata import MetadataValidator as Ours
+
+    def outcome(validator, cell):
+        try:
+            validator().validate_cell(cell)
+        except Exception as exc:  # noqa: BLE001 - compared
+            return type(exc).__name__, str(exc)
+        return None
+
+    cell = _cell_with(**meta)
+    for _ in range(2):
+        assert outcome(Ours, cell) == outcome(Theirs, cell)
+    nb = new_notebook(cells=[cell, _cell_with(grade_id="t2")])
+
+    def preprocessed(pp):
+        try:
+            pp.preprocess(nb, {})
+        except Exception as exc:  # noqa: BLE001 - compared
+            return type(exc).__name__, str(exc)
+        return None
+
+    assert preprocessed(CheckMetadata()) == preprocessed(CheckCellMetadata())

@@ -4,6 +4,7 @@ student's side runs with the key modules absent."""
 
 from __future__ import annotations
 
+import contextlib
 import functools
 import json
 import os
@@ -724,14 +725,6 @@ def test_a_function_commitment_ships_its_inputs_and_needs_its_salt():
     assert not C.judge(ex, data, ex.params, cm, salt="another salt").passed
 
 
-class _Plain:
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        return False
-
-
 def test_the_fast_commit_makes_the_plain_commitments(monkeypatch):
     """The build's shortcuts (the memoized factor rotations, the other-variant test skipped
     far from the others, one commitment of everyone's numbers per salt) change no byte."""
@@ -743,7 +736,7 @@ def test_the_fast_commit_makes_the_plain_commitments(monkeypatch):
         ex = catalog.get(exercise_id)
         p = ex.params_for("r123456", SALT)
         fast[exercise_id] = json.dumps(C.commit(ex, p, salt=SALT, others=_others(ex)))
-    monkeypatch.setattr(C, "_Memo", _Plain)
+    monkeypatch.setattr(C.diagnose, "remembering", contextlib.nullcontext)
     monkeypatch.setattr(C, "FAR", float("inf"))
     monkeypatch.setattr(C, "_SAME", {})
     for exercise_id in course:

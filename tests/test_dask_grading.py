@@ -317,3 +317,34 @@ def test_the_workers_grade_the_numbers_frozen_at_release(course_src, cluster, tm
     finally:
         client.unregister_worker_plugin(name)
     assert got and all(env == want for env in got.values()), got
+
+
+def _forks(_job):
+    box = jobs.Worker.current.box
+    return box.fork_server, bool(box.bwrap)
+
+
+def _forks_in_slot(name, dask_worker=None):
+    return dask_worker.plugins[name].run(_forks, None)
+
+
+def test_the_slot_processes_fork_their_kernels_as_the_local_pool_does(course_src, cluster):
+    """A Dask worker's slots fork their kernels from a template (the fork server) whenever
+    the local pool's would: as root with bubblewrap, the course's setting unless the worker's
+    ROTKIT_FORK_SERVER says otherwise."""
+    from rotkit.classroom.sandbox import fork_server
+
+    _, client = cluster
+    name = dask_pool.PLUGIN_PREFIX + "forks"
+    cfg = pipeline.Options(root=str(course_src[0])).config()
+    want = fork_server.enabled(cfg)
+    client.register_plugin(dask_pool.GradingPlugin(name, cfg, True, {}), name=name)
+    try:
+        answers = client.run(_forks_in_slot, name)
+    finally:
+        client.unregister_worker_plugin(name)
+    assert answers
+    for forked, bwrap in answers.values():
+        assert forked == (want and bwrap)
+    if os.geteuid() == 0 and shutil.which("bwrap") and os.environ.get("CI") == "true":
+        assert all(forked for forked, _ in answers.values())  # CI: root with bubblewrap

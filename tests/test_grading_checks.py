@@ -342,3 +342,49 @@ def test_a_rotation_a_little_off_so3_is_diagnosed_not_an_error(off):
     assert diagnose_matrix(same_angle + bump, expected).code == "wrong_axis"
     assert diagnose_matrix(other_angle + bump, expected).code == "wrong"
     assert "axis of rotation is right" in diagnose_matrix(other_angle + bump, expected).message
+
+
+def test_remembering_gives_the_same_values_in_this_thread_only():
+    """diagnose.remembering (what commitments.commit judges its candidates under): the same
+    candidates and rotations as computed afresh, each call its own copy, per language; another
+    thread computes afresh, and nothing is remembered once it ends."""
+    import threading
+
+    from rotkit.grading import diagnose, i18n
+
+    factors = [("z", 0.7), ("x", -1.2)]
+    plain = list(diagnose.factor_candidates(factors, "fixed"))
+    calls = []
+    real = diagnose.rk.rotation_from_factors
+
+    def counted(*args, **kwargs):
+        calls.append(threading.get_ident())
+        return real(*args, **kwargs)
+
+    diagnose.rk.rotation_from_factors = counted
+    try:
+        with diagnose.remembering():
+            first = list(diagnose.factor_candidates(factors, "fixed"))
+            n = len(calls)
+            again = list(diagnose.factor_candidates(factors, "fixed"))
+            assert len(calls) == n  # nothing recomputed
+            again[0][2][:] = 0  # a copy: the next call is not changed by it
+            third = list(diagnose.factor_candidates(factors, "fixed"))
+            with i18n.using("fr"):
+                french = list(diagnose.factor_candidates(factors, "fixed"))
+            other = threading.Thread(target=lambda: diagnose.compose_factors(factors))
+            other.start()
+            other.join()
+            assert calls[-1] != threading.get_ident()  # the other thread computed afresh
+        assert diagnose._REMEMBERED.get() is None
+        n = len(calls)
+        diagnose.compose_factors(factors)
+        assert len(calls) == n + 1
+    finally:
+        diagnose.rk.rotation_from_factors = real
+    for got in (first, third):
+        assert [(c, m) for c, m, _ in got] == [(c, m) for c, m, _ in plain]
+        for (_, _, M), (_, _, P) in zip(got, plain, strict=True):
+            np.testing.assert_array_equal(M, P)
+    assert [c for c, _, _ in french] == [c for c, _, _ in plain]
+    assert [m for _, m, _ in french] != [m for _, m, _ in plain]

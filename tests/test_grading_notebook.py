@@ -324,29 +324,15 @@ ANSWERS = {
 
 
 @pytest.mark.parametrize("exercise_id", sorted(ANSWERS))
-def test_a_self_check_again_recomputes_nothing(exercise_id, monkeypatch):
+def test_a_self_check_again_recomputes_nothing(exercise_id, recomputations):
     """What keeps a self-check within its 0.1 s (measured in benchmarks/bench_latency.py):
     checked again, right or wrong, an exercise draws nothing and computes no expected answer
     again (its own numbers' nor the other variants' it compares a wrong answer with)."""
-    from rotkit.grading.exercises import Exercise
-    from rotkit.grading.scenario import Scenario
-
     answer = ANSWERS[exercise_id]()
     first = check(exercise_id, answer)  # the first call may import and cache
     assert check(exercise_id, get(exercise_id).expected_for()).passed
-    counts = {"draws": 0, "expected": 0}
-    draw, compute = Scenario.draw_params, Exercise._compute_expected
-
-    def counting_draw(self, rng):
-        counts["draws"] += 1
-        return draw(self, rng)
-
-    def counting_compute(self, p):
-        counts["expected"] += 1
-        return compute(self, p)
-
-    monkeypatch.setattr(Scenario, "draw_params", counting_draw)
-    monkeypatch.setattr(Exercise, "_compute_expected", counting_compute)
+    counts = recomputations
+    counts.update(draws=0, expected=0)
     for _again in range(3):
         assert check(exercise_id, answer).code == first.code
     assert counts == {"draws": 0, "expected": 0}

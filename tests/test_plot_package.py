@@ -90,6 +90,35 @@ def test_figure_function_returns_a_figure_that_show_figure_releases(name):
     assert plt.get_fignums() == []
 
 
+#: The figure functions that leave the layout as matplotlib makes it (one axes each).
+NOT_LAID_OUT = {
+    "angular_velocity_figure", "argand_figure", "gimbal_figure", "quaternion_rotation_figure",
+    "rotation_about_point_figure", "rotation_frame_figure", "screw_figure", "sgn_error_figure",
+    "slerp_frame_figure", "vector_part_figure",
+}  # fmt: skip
+
+
+@pytest.mark.parametrize("name", sorted(CALLS))
+def test_a_figure_is_laid_out_at_its_first_draw_as_tight_layout_would(name):
+    """rp.lay_out: a figure nobody draws (the grader's Agg) is never laid out; its first
+    draw lays it out as an eager fig.tight_layout() did, once (a redraw keeps the layout)."""
+    from matplotlib.layout_engine import TightLayoutEngine
+
+    built, eager = CALLS[name](), CALLS[name]()
+    deferred = isinstance(built.get_layout_engine(), TightLayoutEngine)
+    assert deferred == (name not in NOT_LAID_OUT), name  # built, not laid out yet
+    if deferred:
+        eager.tight_layout()  # what the figure functions did before lay_out
+    built.canvas.draw()
+    assert not isinstance(built.get_layout_engine(), TightLayoutEngine), name
+    laid = [ax.get_position().bounds for ax in built.axes]
+    want = [ax.get_position().bounds for ax in eager.axes]
+    np.testing.assert_allclose(laid, want, atol=1e-9, err_msg=name)
+    built.axes[0].set_title("a much, much longer title than before " * 3)
+    built.canvas.draw()
+    assert [ax.get_position().bounds for ax in built.axes] == laid, name  # laid out once
+
+
 def notebook_names():
     names = set()
     for folder in ("solutions", "notebooks"):

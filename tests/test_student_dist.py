@@ -380,3 +380,21 @@ def test_a_self_study_release_says_so_and_an_id_off_the_roster_is_told(tmp_path,
     plain = identity.me("100001", salt="s", pattern=r"\d{6}", id_source="typed")
     assert plain.student == "100001" and plain.notes == ()
     identity.forget()
+
+
+def test_the_record_holds_everyones_commitments_once(dist):
+    """The exercises whose numbers are everyone's (the function exercises) are committed once
+    per record, not once per roster student; each student's entry still finds them."""
+    from rotkit.grading import catalog, release_record
+
+    for folder in sorted((dist["course"] / "dist" / "student" / "notebooks").iterdir()):
+        record = json.loads((folder / release_record.RECORD_NAME).read_text())
+        ids = catalog.assignment_ids(record["assignment"])
+        shared = {i for i in ids if catalog.get(i).draw is None}
+        assert set(record["everyone"]) == shared, folder.name
+        assert len(record["roster"]) == len(ROSTER)
+        for own in record["roster"].values():
+            assert set(own) == set(ids) - shared
+        entry = release_record.roster_entry(record, ROSTER[0])
+        assert set(entry) == set(ids)
+        assert release_record.roster_entry(record, OFF_ROSTER) is None

@@ -22,6 +22,7 @@ from __future__ import annotations
 import re
 import time
 from concurrent.futures import wait
+from dataclasses import replace
 from pathlib import Path
 
 import nbformat
@@ -159,17 +160,27 @@ def run(pool, cfg, cd, assignments, student: str, progress: bool = True) -> dict
                 )
     if refused:
         raise CanaryFailed(_refusal(student, refused))
-    jobs = {a: job(cfg, cd, a, student) for a in assignments}
-    futures = {pool.submit(j): a for a, j in jobs.items()}
+    # one job per notebook, so that the canary's notebooks share the workers evenly (one
+    # job per assignment left the longest assignment's notebooks to one worker, in a row)
+    futures = {}
+    for a in assignments:
+        whole = job(cfg, cd, a, student)
+        for item in whole.notebooks:
+            futures[pool.submit(replace(whole, notebooks=[item]))] = a
     wait(list(futures))
     scores = {}
+    results = {a: [] for a in assignments}
+    failed = set()
     for fut, a in futures.items():
         try:
-            results = fut.result()
+            results[a] += fut.result()
         except Exception as exc:  # noqa: BLE001 - a crashed worker is a failed canary
             refused.append(f"{a}: the grader failed ({type(exc).__name__}: {exc})")
+            failed.add(a)
+    for a in assignments:
+        if a in failed:
             continue
-        score, total, found = problems(results)
+        score, total, found = problems(results[a])
         scores[a] = (score, total)
         if found or score < total:
             refused.append(f"{a}: {score:g}/{total:g}")

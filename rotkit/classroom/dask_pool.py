@@ -43,6 +43,7 @@ from distributed.diagnostics.plugin import WorkerPlugin
 
 from . import jobs, sandbox
 from .preprocessors.recomputeverdicts import classmates
+from .sandbox import fork_server
 
 __all__ = [
     "DaskPool",
@@ -204,6 +205,9 @@ class GradingPlugin(WorkerPlugin):
             if self.pool is None:
                 boxes = _boxes(self.n, self.isolate)
                 self.isolated = boxes[0].isolated
+                forked = fork_server.enabled(self.cfg)  # this worker's ROTKIT_FORK_SERVER wins
+                for box in boxes:  # as the local pool's (pipeline._Pool.local)
+                    box.fork_server = forked and bool(box.bwrap)
                 ctx = multiprocessing.get_context("spawn")
                 free = ctx.Queue()
                 for k in range(self.n):

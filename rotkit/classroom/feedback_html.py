@@ -7,7 +7,7 @@ lists them for gettext.
 
 :func:`feedback_exporter` makes the exporter once per worker (loading and compiling the
 templates costs more than rendering one notebook). :class:`FeedbackExporter` is nbconvert's
-``HTMLExporter`` with two savings that leave the page as ``HTMLExporter`` makes it (a test
+``HTMLExporter`` with savings that leave the page as ``HTMLExporter`` makes it (a test
 compares the two):
 
 - each code cell is highlighted once per text: every submission of an assignment repeats the
@@ -17,7 +17,9 @@ compares the two):
   template focusable; the feedback template extends nbconvert's ``classic`` one, which has no
   such cells, so a page without images comes out of that pass unchanged but for the
   serializer's spelling, after half of the page's rendering time. A page with images goes
-  through ``HTMLExporter`` whole.
+  through ``HTMLExporter`` whole;
+- the notebook is validated once, after the last of the feedback's preprocessors, rather
+  than after each one (nbconvert's ``optimistic_validation``).
 """
 
 from __future__ import annotations
@@ -112,6 +114,10 @@ def feedback_exporter(cfg, preprocessors) -> FeedbackExporter:
     c.HTMLExporter.extra_template_basedirs = [str(TEMPLATES)]
     static = nbgrader_dir / "server_extensions" / "formgrader" / "static"
     c.HTMLExporter.extra_template_paths = [str(static / "node_modules/bootstrap/dist/css")]
+    # the notebook validated once, after the last preprocessor, not after each of them (a
+    # dozen: nbformat's validation was a quarter of a page's rendering); a preprocessor
+    # that breaks the notebook still stops the page
+    c.HTMLExporter.optimistic_validation = True
     exporter = FeedbackExporter(config=c)
     exporter.language = feedback_language(cfg)
     exporter.environment.globals["_"] = _

@@ -14,7 +14,6 @@ from __future__ import annotations
 from nbconvert.preprocessors import CSSHTMLHeaderPreprocessor
 from nbgrader.preprocessors import (
     AssignLatePenalties,
-    CheckCellMetadata,
     ClearOutput,
     DeduplicateIds,
     IgnorePattern,
@@ -27,6 +26,7 @@ from traitlets.config import Configurable
 from traitlets.utils.importstring import import_item
 
 from .preprocessors import (
+    CheckMetadata,
     FeedbackSanitizer,
     RecomputeVerdicts,
     RestoreCells,
@@ -40,7 +40,7 @@ class GradingSteps(Configurable):
 
     sanitize_preprocessors = List(
         [ClearOutput, ScrubMetadata, DeduplicateIds, OverwriteKernelspec, RestoreCells,
-         CheckCellMetadata],
+         CheckMetadata],
         help="prepare (the gradebook writer): the submitted notebook before it runs",
     ).tag(config=True)  # fmt: skip
     autograde_preprocessors = List(
@@ -52,7 +52,7 @@ class GradingSteps(Configurable):
         help="execute (a worker), after autograde: always run, also when grading failed",
     ).tag(config=True)
     save_preprocessors = List(
-        [SaveAutoGrades, AssignLatePenalties, CheckCellMetadata],
+        [SaveAutoGrades, AssignLatePenalties, CheckMetadata],
         help="save (the gradebook writer): the scores into the gradebook",
     ).tag(config=True)
     feedback_preprocessors = List(

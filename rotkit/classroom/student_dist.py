@@ -12,7 +12,8 @@ Writes, under the course folder:
   it: no solutions, no hidden tests) and beside it the student record
   (:data:`rotkit.grading.release_record.RECORD_NAME`): salt, language, rotkit's version and,
   per roster student keyed by a salted hash of the id, the released numbers and the
-  commitments of the answers, plus a pool of practice draws;
+  commitments of the answers (those of the exercises whose numbers are everyone's once for
+  all), plus a pool of practice draws;
 - ``releases/<assignment>.json``: the instructor's record of every roster student's numbers
   (ids in clear; never handed out), which the grader uses from then on.
 

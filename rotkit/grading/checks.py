@@ -540,12 +540,19 @@ def check_frame(answer, expected, *, within: float = FRAME_WITHIN):
     return check_frame_data(frame_plain(answer), expected, within=within)
 
 
-def check_frame_data(data, expected, *, within=FRAME_WITHIN) -> Feedback:
+def read_frame(data) -> tuple[np.ndarray | None, Feedback | None]:
+    """A turned frame's answer as ``(A, None)``, ``A`` its 3×3 matrix, or ``(None, verdict)``
+    when it is none: malformed, or not a rotation (:func:`~rotkit.grading.diagnose.structure`
+    names what it is)."""
     try:
         A = as_array(data, (3, 3), _("the frame's matrix"))
     except Invalid as invalid:
-        return _invalid(invalid)
-    bad = structure(A)
+        return None, _invalid(invalid)
+    return A, structure(A)
+
+
+def check_frame_data(data, expected, *, within=FRAME_WITHIN) -> Feedback:
+    A, bad = read_frame(data)
     if bad is not None:
         return bad
     E = plain(expected, (3, 3), "expected")

@@ -127,11 +127,12 @@ nothing here.
 
 **Cost of a commitment** (``benchmarks/bench_commitments.py``): the trusted check's
 verdict on every candidate, in every language, dominates; :func:`commit` makes the same
-verdicts cheaper — the factors' rotations and the generic wrong rotations memoized while it
-runs (:class:`_Memo`), the other variants judged once rather than per language (their test
-does not depend on it) and skipped for a candidate :data:`FAR` from every other variant's
-right answer, the exercises whose numbers are everyone's (the function exercises) committed
-once per salt — and the commitments are byte for byte those of the plain path.
+verdicts cheaper — the factors' rotations and the generic wrong rotations remembered while
+it runs (:func:`rotkit.grading.diagnose.remembering`), the other variants judged once
+rather than per language (their test does not depend on it) and skipped for a candidate
+:data:`FAR` from every other variant's right answer, the exercises whose numbers are
+everyone's (the function exercises) committed once per salt — and the commitments are
+byte for byte those of the plain path.
 
 **Cost of a lookup** (``benchmarks/bench_commitments.py``): one hash for an answer that
 matches in its own cell, at most :data:`BUDGET` keyed BLAKE2b per block otherwise, 81 more
@@ -157,8 +158,8 @@ import numpy as np
 
 import rotkit as rk
 from rotkit._validate import UNIT_TOL
-from rotkit.grading import i18n
-from rotkit.grading.checks import ATOL
+from rotkit.grading import diagnose, i18n
+from rotkit.grading.checks import ATOL, read_frame
 from rotkit.grading.diagnose import (
     NEAR_TOL,
     factor_candidates,
@@ -606,70 +607,6 @@ def _verdict(ex: Exercise, data, params, others) -> dict:
     return {"passed": bool(first.passed), "code": first.code, "messages": messages}
 
 
-class _Memo:
-    """While a commitment is made, the trusted check's pure, costly helpers remember their
-    results: the rotations of the factors (:func:`~rotkit.grading.diagnose.compose_factors`),
-    the factors' wrong rotations (:func:`~rotkit.grading.diagnose.factor_candidates`) and
-    the generic ones of the expected rotation
-    (:func:`~rotkit.grading.diagnose.generic_candidates`; both per language: they word
-    messages), which every candidate's verdict recomputes. Same values (a copy of each
-    array), nothing else changed; restored on exit."""
-
-    depth = 0
-
-    def __enter__(self):
-        from rotkit.grading import diagnose
-
-        _Memo.depth += 1
-        if _Memo.depth > 1:
-            return self
-        self.saved = (diagnose.compose_factors, diagnose.generic_candidates,
-                      diagnose.factor_candidates)  # fmt: skip
-        compose, generic, factored = self.saved
-        composed: dict = {}
-        candidates: dict = {}
-        wrong: dict = {}
-
-        # keyed by every argument as given (the helpers' options may grow: a symbol…)
-        def factor_candidates(factors, *args, **kwargs):
-            k = (_factors_key(factors), args, tuple(sorted(kwargs.items())), i18n.current())
-            if k not in wrong:
-                wrong[k] = list(factored(factors, *args, **kwargs))
-            return iter([(c, m, M.copy()) for c, m, M in wrong[k]])
-
-        def compose_factors(factors, *args, **kwargs):
-            k = (_factors_key(factors), args, tuple(sorted(kwargs.items())))
-            if k not in composed:
-                composed[k] = compose(factors, *args, **kwargs)
-            return composed[k].copy()
-
-        def generic_candidates(E, *args, **kwargs):
-            E = _floats(E)
-            k = (E.tobytes(), E.shape, args, tuple(sorted(kwargs.items())), i18n.current())
-            if k not in candidates:
-                candidates[k] = list(generic(E, *args, **kwargs))
-            return iter([(c, m, M.copy()) for c, m, M in candidates[k]])
-
-        diagnose.compose_factors = compose_factors
-        diagnose.generic_candidates = generic_candidates
-        diagnose.factor_candidates = factor_candidates
-        return self
-
-    def __exit__(self, *exc):
-        from rotkit.grading import diagnose
-
-        _Memo.depth -= 1
-        if _Memo.depth == 0:
-            (diagnose.compose_factors, diagnose.generic_candidates,
-             diagnose.factor_candidates) = self.saved  # fmt: skip
-        return False
-
-
-def _factors_key(factors) -> tuple:
-    return tuple((a if isinstance(a, str) else _floats(a).tobytes(), float(t))
-                 for a, t in factors)  # fmt: skip
-
-
 def _message(verdict: dict) -> Feedback:
     lang = i18n.current()
     message = verdict["messages"].get(lang, verdict["messages"][i18n.SOURCE])
@@ -732,7 +669,7 @@ def commit(ex: Exercise, params: dict, *, salt: str, others=(), near: bool = Tru
     memo = (ex.id, repr(sorted(ex._resolve(params).items())), salt, repr(list(others)), near)
     if same and memo in _SAME:
         return json.loads(_SAME[memo])
-    with _Memo():
+    with diagnose.remembering():
         made = _commit(ex, params, salt=salt, others=others, near=near)
     if same:
         _SAME[memo] = json.dumps(made)
@@ -1004,11 +941,7 @@ def _frame_form(ex: Exercise, data) -> Feedback:
     """A frame key-less: a 3×3 rotation matrix (the trusted check's own diagnosis of one that
     is not), turned from the identity a fresh ``rp.turnable_frame()`` starts at; the
     orientation itself: :class:`Unchecked`."""
-    try:
-        A = as_array(data, (3, 3), _("the frame's matrix"))
-    except Invalid as invalid:
-        return _invalid(invalid)
-    bad = structure(A)
+    A, bad = read_frame(data)
     if bad is not None:
         return bad
     if np.abs(A - np.eye(3)).max() <= 1e-9:

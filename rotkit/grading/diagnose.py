@@ -23,7 +23,10 @@ the mistake, never the expected answer.
 
 from __future__ import annotations
 
+import contextlib
+import contextvars
 import functools
+import inspect
 from collections.abc import Iterator, Sequence
 
 import numpy as np
@@ -32,7 +35,7 @@ import rotkit as rk
 from rotkit._validate import TOL
 from rotkit.elementary import AXIS_NAMES, axis_index
 from rotkit.grading.feedback import Feedback, fail, ok
-from rotkit.grading.i18n import _
+from rotkit.grading.i18n import _, current
 
 #: Entry-wise tolerance for "A is this matrix / quaternion".
 ATOL = TOL
@@ -42,6 +45,64 @@ ORTHO_TOL = 1e-5
 NEAR_TOL = 2e-3
 
 _UNIT = np.eye(3)
+
+#: What the helpers marked :func:`_remembered` computed, while :func:`remembering` holds, in
+#: this thread (or task) only: None outside.
+_REMEMBERED: contextvars.ContextVar[dict | None] = contextvars.ContextVar(
+    "rotkit_diagnose_remembered", default=None
+)
+
+
+@contextlib.contextmanager
+def remembering():
+    """Within it, :func:`compose_factors`, :func:`factor_candidates` and
+    :func:`generic_candidates` remember their results, for a caller that judges many answers
+    to one draw (:func:`rotkit.grading.commitments.commit`: hundreds of candidates, each
+    verdict rebuilding the same wrong rotations). The same values, each call its own copy of
+    every array; keyed by every argument as given and by the language (the candidates word
+    messages). A context variable: other threads never see it; a nested use shares the outer
+    memory, which is dropped when the outer one ends."""
+    if _REMEMBERED.get() is not None:
+        yield
+        return
+    token = _REMEMBERED.set({})
+    try:
+        yield
+    finally:
+        _REMEMBERED.reset(token)
+
+
+def _key(x):
+    """A hashable stand-in for an argument: arrays by their bytes, sequences item by item."""
+    if isinstance(x, np.ndarray):
+        return ("array", x.dtype.str, x.shape, x.tobytes())
+    if isinstance(x, (list, tuple)):
+        return tuple(_key(v) for v in x)
+    hash(x)  # anything else must be hashable as it is (TypeError: not remembered)
+    return x
+
+
+def _remembered(fn):
+    """``fn`` (pure; an array, or a generator of ``(code, message, matrix)``) remembered
+    while :func:`remembering` holds."""
+    lazy = inspect.isgeneratorfunction(fn)
+
+    @functools.wraps(fn)
+    def remembered(*args, **kwargs):
+        memory = _REMEMBERED.get()
+        if memory is None:
+            return fn(*args, **kwargs)
+        try:
+            key = (fn.__name__, _key(args), _key(tuple(sorted(kwargs.items()))), current())
+        except TypeError:  # an argument that cannot be a key: computed afresh
+            return fn(*args, **kwargs)
+        if key not in memory:
+            memory[key] = list(fn(*args, **kwargs)) if lazy else fn(*args, **kwargs)
+        if lazy:
+            return iter([(code, message, M.copy()) for code, message, M in memory[key]])
+        return memory[key].copy()
+
+    return remembered
 
 
 def _nth_rotation(k: int) -> str:
@@ -96,6 +157,7 @@ def _raw_turn(axis, angle: float) -> np.ndarray:
     return (1 - np.cos(angle)) * np.outer(w, w) + np.cos(angle) * _UNIT + np.sin(angle) * rk.skew(w)
 
 
+@_remembered
 def compose_factors(factors, frame: str = "fixed", *, raw: bool = False) -> np.ndarray:
     """R of the factors performed in order (:func:`rotkit.rotation_from_factors`);
     ``raw``: with each vector axis left unnormalised."""
@@ -160,6 +222,7 @@ def _half_message(rep: str, doubled: bool, which: str, symbol: str = "θ") -> st
     ).format(which=which)
 
 
+@_remembered
 def factor_candidates(
     factors, frame: str = "fixed", rep: str = "matrix", *, symbol: str = "θ"
 ) -> Iterator[tuple[str, str, np.ndarray]]:
@@ -307,6 +370,7 @@ def structure(A: np.ndarray) -> Feedback | None:
     return None
 
 
+@_remembered
 def generic_candidates(
     E: np.ndarray, rep: str = "matrix", *, symbol: str = "θ"
 ) -> Iterator[tuple[str, str, np.ndarray]]:

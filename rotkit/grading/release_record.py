@@ -12,10 +12,12 @@ Two records, both JSON, neither secret:
 - **The student's** :data:`RECORD_NAME` beside the notebooks of each assignment folder of
   ``dist/student/notebooks/`` (:func:`student_record`): the salt, the language, rotkit's
   version, whether the release ships the key (a self-study release), and per roster student,
-  keyed by :func:`id_hash` (never the id in clear), per exercise the released parameters and
-  ``commitments.commit(...)`` of the answer; plus a pool of practice draws per exercise with
-  their commitments (without the key no draw can be checked well posed, so ``practice()``
-  picks from the pool).
+  keyed by :func:`id_hash` (never the id in clear), per exercise drawn for each student the
+  released parameters and ``commitments.commit(...)`` of the answer; the same once, under
+  ``"everyone"``, for the exercises whose numbers are everyone's (the function exercises:
+  their commitment is the same for the whole roster); plus a pool of practice draws per
+  exercise with their commitments (without the key no draw can be checked well posed, so
+  ``practice()`` picks from the pool).
 
 Parameters travel as JSON with tuples tagged (:func:`encode`, :func:`decode`), so a decoded
 parameter is the very value the draw made (floats round-trip exactly through ``repr``).
@@ -168,6 +170,7 @@ def _roster_entry(job) -> tuple[str, dict]:
     entries = {
         i: _entry(get(i), get(i).params_for(student, salt), salt)
         for i in assignment_ids(assignment)
+        if get(i).draw is not None  # everyone's numbers: in the record's "everyone", once
     }
     return id_hash(student, nonce), entries
 
@@ -198,6 +201,8 @@ def student_record(
             roster = dict(pool.map(_roster_entry, jobs, chunksize=4))
     else:
         roster = dict(map(_roster_entry, jobs))
+    everyone = {i: _entry(get(i), get(i).params_for(None, salt), salt)
+                for i in ids if get(i).draw is None}  # fmt: skip
     rng = random.Random(seed if seed is not None else secrets.randbits(64))
     pool = {}
     for i in ids:
@@ -215,6 +220,7 @@ def student_record(
         "self_study": bool(self_study),
         "nonce": nonce,
         "roster": roster,
+        "everyone": everyone,
         "pool": pool,
         "functions": functions,
     }
@@ -313,9 +319,13 @@ def load_record(path) -> dict:
 
 
 def roster_entry(record: dict, student: str) -> dict | None:
-    """``student``'s entry of the record (``{exercise_id: {"params", "commitment"}}``), or None
-    when the id is not on the roster."""
-    return record["roster"].get(id_hash(student, record["nonce"]))
+    """``student``'s entry of the record (``{exercise_id: {"params", "commitment"}}``: the
+    exercises drawn per student from the roster, those whose numbers are everyone's from
+    ``"everyone"``), or None when the id is not on the roster."""
+    own = record["roster"].get(id_hash(student, record["nonce"]))
+    if own is None:
+        return None
+    return {**record.get("everyone", {}), **own}
 
 
 #: The record and the roster entry of the student the kernel was told (``me``), or None.

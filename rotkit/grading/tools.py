@@ -356,6 +356,7 @@ class _Cell:
     statements: tuple[ast.stmt, ...]
     bound: tuple[frozenset[str], ...]
     aliases: tuple[ast.AST, ...]
+    dynamic: bool = False  # runs code or binds names the reader cannot follow (_runs_unreadable)
 
 
 #: Cells longer than this (pasted data, say) are read again at each use rather than kept.
@@ -376,7 +377,10 @@ def _parse_cell(source: str) -> _Cell:
     except SyntaxError:
         return _Cell((), (), ())
     return _Cell(
-        tuple(tree.body), tuple(frozenset(_bound(stmt)) for stmt in tree.body), _alias_nodes(tree)
+        tuple(tree.body),
+        tuple(frozenset(_bound(stmt)) for stmt in tree.body),
+        _alias_nodes(tree),
+        _runs_unreadable(tree.body),
     )
 
 
@@ -490,14 +494,13 @@ def unreadable_in_answer(cells: list[str], current: int, exercise_id: str) -> li
     import builtins
 
     read = [_read_cell(source) for source in cells[:current]]
-    before = [stmt for cell in read for stmt in cell.statements]
     bound = set().union(set(), *(b for cell in read for b in cell.bound))
     aliases: dict[str, str] = {}
     for cell in read:
         _add_aliases(aliases, cell.aliases)
     known = bound | set(aliases) | set(dir(builtins)) | {"In", "Out", "get_ipython", "display"}
     found = []
-    dynamic = _runs_unreadable(before)
+    dynamic = any(cell.dynamic for cell in read)
     for name in sorted(answer_names(cells[current]).get(exercise_id, set())):
         if name not in bound and dynamic:
             found.append(f"<{name} made at run time>")

@@ -17,7 +17,7 @@ import numpy as np
 
 from rotkit._validate import as_rotation_matrix, as_vectors
 from rotkit.euler import euler_rates_matrix, euler_to_matrix
-from rotkit.plot.primitives import AXIS_COLOURS, TURN_COLOUR, axes3d, draw_frame
+from rotkit.plot.primitives import AXIS_COLOURS, TURN_COLOUR, axes3d, draw_frame, lay_out
 
 #: The colours of the three turn axes (first, second, third), apart from the frame's x, y, z.
 TURN_AXIS_COLOURS = ("tab:orange", "tab:olive", "tab:purple")
@@ -103,7 +103,7 @@ def jacobian_conditioning_figure(middle_deg, singular_values, convention: str = 
     ax.set_title(f"{convention}: the rate Jacobian loses rank at gimbal lock")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend()
-    fig.tight_layout()
+    lay_out(fig)
     return fig
 
 
@@ -124,7 +124,7 @@ def euler_extraction_figure(distances, errors: dict):
     ax.set_title("Matrix → ZYX angles near gimbal lock")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend()
-    fig.tight_layout()
+    lay_out(fig)
     return fig
 
 
@@ -171,7 +171,7 @@ def drift_figure(steps, series: dict):
         ax.grid(True, which="both", alpha=0.3)
         ax.legend(fontsize="small")
     fig.suptitle("Integrating a constant ω: explicit Euler leaves SO(3)")
-    fig.tight_layout()
+    lay_out(fig)
     return fig
 
 
@@ -215,5 +215,5 @@ def gyro_lab_figure(times, series: dict, convergence: dict):
         ax.grid(True, which="both", alpha=0.3)
         ax.legend(fontsize="small")
     fig.suptitle("A varying ω: normalising restores the constraint, not the accuracy")
-    fig.tight_layout()
+    lay_out(fig)
     return fig

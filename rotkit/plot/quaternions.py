@@ -25,6 +25,7 @@ from rotkit.plot.primitives import (
     draw_frame,
     draw_screw,
     frames_figure,
+    lay_out,
 )
 from rotkit.transforms import rotation_about_point
 
@@ -92,7 +93,7 @@ def period_figure(axis=(0.0, 0.6, 0.8), samples: int = 400):
         ax.set_xticks(range(0, 721, 90))
         ax.legend(loc="lower left", fontsize=8)
         ax.grid(alpha=0.3)
-    fig.tight_layout()
+    lay_out(fig)
     return fig
 
 
@@ -160,8 +161,7 @@ def slerp_figure(q0, q1, count: int = 4, title: str | None = None, size: float =
         size=size,
     )
     if title:
-        fig.suptitle(title)
-        fig.tight_layout()  # lay out again: the suptitle needs room above the panel titles
+        fig.suptitle(title)  # made room for at the first draw (frames_figure's lay_out)
     return fig
 
 
@@ -183,7 +183,7 @@ def cost_figure(timings: dict, count: int):
     thousands = f"{count:,}".replace(",", " ")
     ax.set_xlabel(f"ns per rotation (N = {thousands}, this machine)")
     ax.set_title("Effort de calcul, measured: matrices (blue) and quaternions (orange)")
-    fig.tight_layout()
+    lay_out(fig)
     return fig
 
 
@@ -255,5 +255,5 @@ def axial_vector_figure(r, F, mirror):
         for vec, label, style in shown:
             ax.quiver(0, 0, 0, *vec, color="tab:purple", linewidth=2, linestyle=style)
             ax.text(*(1.1 * vec), label, color="tab:purple")
-    fig.tight_layout()
+    lay_out(fig)
     return fig

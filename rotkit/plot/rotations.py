@@ -30,6 +30,7 @@ from rotkit.plot.primitives import (
     draw_arc,
     draw_axis,
     draw_frame,
+    lay_out,
     plane_axes,
 )
 
@@ -92,7 +93,7 @@ def steps_figure(
             ax.text(*(1.12 * tip), carry_label, color="black", fontweight="bold")
     if suptitle:
         fig.suptitle(suptitle)
-    fig.tight_layout()
+    lay_out(fig)
     return fig
 
 
@@ -140,7 +141,7 @@ def rotation_2d_3d_figure(
     draw_axis(ax3, n, length=1.3, label="axis n")
     for k in range(3):
         draw_arc(ax3, n, angle, np.eye(3)[:, k], linewidth=1.0)
-    fig.tight_layout()
+    lay_out(fig)
     return fig
 
 
@@ -193,7 +194,7 @@ def active_passive_figure(theta: float = np.radians(45), v=(1.1, 0.35)):
         fontsize=9,
         transform=left.transAxes,
     )
-    fig.tight_layout()
+    lay_out(fig)
     return fig
 
 
@@ -219,7 +220,7 @@ def axis_angles_figure(theta: float = np.radians(30)):
     arc_2d(ax, 0.0, np.pi / 2 + theta, 0.3, "", color="tab:gray", linestyle="--")
     ax.text(-0.5, 0.12, "π/2 + θ", color="tab:gray", fontsize=9)
     arc_2d(ax, np.pi / 2, np.pi / 2 + theta, 0.95, "θ")
-    fig.tight_layout()
+    lay_out(fig)
     return fig
 
 
@@ -238,7 +239,7 @@ def axis_rotation_figure(
     draw_axis(ax, n, length=limit, label=axis_label)
     for k in range(3):
         draw_arc(ax, n, float(angle), np.eye(3)[:, k], linewidth=1.0)
-    ax.figure.tight_layout()
+    lay_out(ax.figure)
     return ax.figure
 
 
@@ -270,7 +271,7 @@ def rodrigues_figure(axis=(0.15, 0.1, 1.0), angle: float = np.radians(110), v=(1
     ax.text(
         *(par + 0.6 * (np.cos(angle / 2) * perp + np.sin(angle / 2) * w)), "θ", color="tab:purple"
     )
-    ax.figure.tight_layout()
+    lay_out(ax.figure)
     return ax.figure
 
 
@@ -300,5 +301,5 @@ def conversion_error_figure(offsets, near_zero: dict, near_pi: dict, floor: floa
         ax.grid(True, which="major", alpha=0.3)
         ax.legend(fontsize=9)
     axes[0].set_ylabel("error of the recovered rotation")
-    fig.tight_layout()
+    lay_out(fig)
     return fig

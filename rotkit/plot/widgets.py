@@ -24,6 +24,7 @@ from rotkit.plot.primitives import (
     bare3d,
     draw_frame,
     is_live,
+    lay_out,
     redraw_keeping_view,
     shared_axis_names,
     show_figure,
@@ -175,7 +176,7 @@ def steps_progress_figure(sequences, progress: float, titles=None, frames=None, 
         fig.add_subplot(1, len(sequences), k + 1, projection="3d") for k in range(len(sequences))
     ]
     _draw_steps_progress(axes, sequences, progress, titles, frames)
-    fig.tight_layout()
+    lay_out(fig)
     return fig
 
 

@@ -18,6 +18,8 @@ module as nbgrader's own:
   ``SaveAutoGrades``): replaces each graded test cell's outputs by the verdict the grader
   computes itself, :func:`rotkit.classroom.judge.judge_cell`, from the answer payloads that
   cell published (see README.md beside this package).
+- :class:`CheckMetadata` (:mod:`.checkmetadata`; sanitize and save, last, in place of
+  nbgrader's ``CheckCellMetadata``): the same checks, the JSON schema compiled once.
 - :class:`FeedbackSanitizer` (:mod:`.feedbacksanitizer`; feedback): removes hidden tests,
   solution regions and every output of the student's own cells, and puts a per-exercise
   summary at the top.
@@ -28,6 +30,7 @@ Every message they write for the student is made in the course's language
 
 from ..judge import exercises_in
 from ._metadata import NBGRADER_KEYS
+from .checkmetadata import CheckMetadata
 from .feedbacksanitizer import FeedbackSanitizer
 from .recomputeverdicts import RecomputeVerdicts, classmates, load_function
 from .restorecells import RestoreCells
@@ -36,6 +39,7 @@ from .studentexecute import StudentExecute, variant_env
 
 __all__ = [
     "NBGRADER_KEYS",
+    "CheckMetadata",
     "FeedbackSanitizer",
     "RecomputeVerdicts",
     "RestoreCells",

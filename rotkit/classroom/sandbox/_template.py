@@ -35,12 +35,19 @@ import signal
 import socket
 import sys
 
-#: What every kernel imports (the notebooks' first cell and ipykernel itself).
+#: What every kernel imports (the notebooks' first cell and ipykernel itself), and what the
+#: course's notebooks import later on in most kernels (measured, December 2026: 0.1 to 0.3 s
+#: of CPU in each kernel): ipykernel's debugger (debugpy, at the kernel's start), ipywidgets
+#: (the sliders), what ``sympy.simplify`` and SymPy's matrices import at their first use, and
+#: the course's exercises (:data:`CATALOG`).
 PRELOAD = (
     "numpy", "sympy", "matplotlib", "matplotlib.pyplot", "matplotlib.backends.backend_agg",
-    "ipykernel.kernelapp", "ipykernel.ipkernel", "IPython.display", "rotkit", "rotkit.sym",
-    "rotkit.plot", "rotkit.grading",
+    "ipykernel.kernelapp", "ipykernel.ipkernel", "ipykernel.debugger", "IPython.display",
+    "ipywidgets", "sympy.combinatorics", "sympy.physics.units", "rotkit", "rotkit.sym",
+    "rotkit.plot", "rotkit.grading", "rotkit.textbook",
 )  # fmt: skip
+#: The module whose ``load()`` imports every exercise's modules (the first ``check`` would).
+CATALOG = "rotkit.grading.catalog"
 
 LAUNCH_FILE = ".kernel-launch.json"
 #: What a kernel can write to in the sandbox besides its workdir, and what outlives its
@@ -61,10 +68,16 @@ def preload(spec):
     looks for a matplotlibrc), as the kernel does them; nothing of a student's has run yet."""
     os.setresgid(spec["gid"], spec["gid"], 0)
     os.setresuid(spec["uid"], spec["uid"], 0)
+    before = dict(os.environ)
     try:
         os.chdir(spec["workdir"])
         for name in PRELOAD:
             __import__(name)
+        __import__(CATALOG)
+        sys.modules[CATALOG].load()
+        # what the imports wrote into the environment (debugpy: PYDEVD_USE_FRAME_EVAL), which
+        # each kernel's own imports would have written into its own
+        spec["_environ_set"] = {k: v for k, v in os.environ.items() if k not in before}
     finally:
         os.chdir("/")
         os.setresuid(0, 0, 0)
@@ -233,6 +246,7 @@ def kernel(spec):
         raise SystemExit(f"not the kernel this template serves: {argv[:3]}")
     if spec.get("_pwd") is not None:
         env = {**env, "PWD": spec["_pwd"]}  # what bwrap sets, as it did for _launch.py's kernel
+    env = {**spec.get("_environ_set", {}), **env}  # set by an import where the kernel has none
     os.environ.clear()
     os.environ.update(env)
     time.tzset()
