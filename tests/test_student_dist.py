@@ -387,11 +387,14 @@ def test_the_record_holds_everyones_commitments_once(dist):
     per record, not once per roster student; each student's entry still finds them."""
     from rotkit.grading import catalog, release_record
 
-    for folder in sorted((dist["course"] / "dist" / "student" / "notebooks").iterdir()):
-        record = json.loads((folder / release_record.RECORD_NAME).read_text())
+    notebooks = dist["course"] / "dist" / "student" / "notebooks"
+    records = sorted(notebooks.glob(f"*/{release_record.RECORD_NAME}"))
+    assert [p.parent.name for p in records] == sorted(catalog.MODULES)
+    for path in records:
+        record = json.loads(path.read_text())
         ids = catalog.assignment_ids(record["assignment"])
         shared = {i for i in ids if catalog.get(i).draw is None}
-        assert set(record["everyone"]) == shared, folder.name
+        assert set(record["everyone"]) == shared, path.parent.name
         assert len(record["roster"]) == len(ROSTER)
         for own in record["roster"].values():
             assert set(own) == set(ids) - shared
