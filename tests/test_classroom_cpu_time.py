@@ -33,12 +33,19 @@ BURN = 1.2
 TIMEOUT = 2
 #: a wall-clock backstop far enough not to bite on a loaded test machine
 BACKSTOP = 10
-BUSY = (
-    "import time\n"
-    "_t = time.process_time()\n"
-    f"while time.process_time() - _t < {BURN}:\n"
-    "    pass"
-)  # fmt: skip
+
+
+def _burn(seconds: float) -> str:
+    """A cell that computes for ``seconds`` CPU seconds."""
+    return (
+        "import time\n"
+        "_t = time.process_time()\n"
+        f"while time.process_time() - _t < {seconds}:\n"
+        "    pass"
+    )  # fmt: skip
+
+
+BUSY = _burn(BURN)
 #: processes that keep the cores busy, each in a session of its own as the kernels are
 #: (the scheduler shares the CPU between sessions)
 HOGS = 4
@@ -132,10 +139,13 @@ def _interrupted(cell):
 
 
 def test_a_cell_is_timed_out_by_its_cpu_seconds_not_the_wall_clock():
-    nb, info, _ = _execute(["import time\ntime.sleep(3)\nslept = 1", BUSY, "print(slept)"],
+    # the busy cell would compute 3 CPU seconds: its interrupt at 1 comes long before it ends,
+    # even when a loaded machine delays the watcher (with 1.2 s, CI under load once saw the
+    # loop end first)
+    nb, info, _ = _execute(["import time\ntime.sleep(3)\nslept = 1", _burn(3.0), "print(slept)"],
                            timeout=1, wall_backstop=5)  # fmt: skip
     assert not _interrupted(nb.cells[0])  # 3 s asleep: no CPU, under the 5 s backstop
-    assert _interrupted(nb.cells[1])  # 1.2 CPU seconds > 1
+    assert _interrupted(nb.cells[1])  # 3 CPU seconds > 1
     assert info["timeouts"] == [1]
     assert nb.cells[2].outputs[0]["text"] == "1\n"
 
