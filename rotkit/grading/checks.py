@@ -541,9 +541,9 @@ def check_frame(answer, expected, *, within: float = FRAME_WITHIN):
 
 
 def read_frame(data) -> tuple[np.ndarray | None, Feedback | None]:
-    """A turned frame's answer as ``(A, None)``, ``A`` its 3×3 matrix, or ``(None, verdict)``
-    when it is none: malformed, or not a rotation (:func:`~rotkit.grading.diagnose.structure`
-    names what it is)."""
+    """A turned frame's answer as ``(A, None)``, ``A`` its 3×3 matrix; ``(None, verdict)``
+    when it is malformed; ``(A, verdict)`` when it is no rotation
+    (:func:`~rotkit.grading.diagnose.structure` names what it is)."""
     try:
         A = as_array(data, (3, 3), _("the frame's matrix"))
     except Invalid as invalid:
