@@ -48,6 +48,13 @@ def _wait(predicate, timeout=240, what=""):
     raise AssertionError(f"timed out waiting for {what}")
 
 
+def _done(root: Path) -> list[str]:
+    """The students whose grading record (written with their feedback) exists."""
+    return [
+        s for s in EXPECTED if (root / "autograded" / s / "rot1" / ".rotkit-grading.json").exists()
+    ]
+
+
 @pytest.fixture(scope="module")
 def held_run(tmp_path_factory):
     root = h.make_course(tmp_path_factory.mktemp("course"))
@@ -60,8 +67,13 @@ def held_run(tmp_path_factory):
     code = RUN.format(helpers=str(HELPERS), root=str(root), overrides=json.dumps(overrides))
     proc = subprocess.Popen([sys.executable, "-c", code], start_new_session=True)
     try:
-        # one submission completely done, a second one's feedback begun (its grade saved)
-        _wait(lambda: h.started(hold) >= 2 or proc.poll() is not None, what="the held run")
+        # one submission completely done, a second one's feedback begun (its grade saved).
+        # Two feedback starts are not enough: the first one's record is written after its
+        # feedback preprocessors, and a second worker can start its feedback before that.
+        _wait(
+            lambda: (h.started(hold) >= 2 and len(_done(root)) >= 1) or proc.poll() is not None,
+            what="the held run",
+        )
         assert proc.poll() is None, "the held run ended early"
         yield root, proc
     finally:
@@ -86,10 +98,7 @@ def test_killed_run_is_finished_by_the_next(held_run):
     root, proc = held_run
     os.killpg(proc.pid, signal.SIGKILL)
     proc.wait()
-    done_before = [
-        s for s in EXPECTED if (root / "autograded" / s / "rot1" / ".rotkit-grading.json").exists()
-    ]
-    assert len(done_before) == 1  # the one whose feedback was written
+    assert len(_done(root)) == 1  # the one whose feedback was written
     result = pipeline.grade(pipeline.Options(root=str(root), workers=2, progress=False))
     assert not result["errors"]
     # the saved-but-no-feedback one is graded again, the done one is not graded twice
