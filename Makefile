@@ -15,7 +15,7 @@ export PYTHONPATH := $(CURDIR)$(if $(PYTHONPATH),:$(PYTHONPATH))
 # make test ASSIGNMENT=quaternions: the tests of one assignment (tests/conftest.py)
 ASSIGNMENT ?=
 
-.PHONY: lab test bench lint format release clean-venv i18n new-exercise
+.PHONY: lab test test-fast bench lint format release clean-venv i18n new-exercise
 
 $(STAMP): environment.txt pyproject.toml
 	@command -v $(PYTHON) >/dev/null || { echo "$(PYTHON) not found: set PYTHON=/path/to/python3.11"; exit 1; }
@@ -40,6 +40,13 @@ lab: $(STAMP)
 test: $(STAMP)
 	$(BIN)/ruff check rotkit tests benchmarks
 	$(BIN)/python -m pytest $(if $(ASSIGNMENT),--assignment=$(ASSIGNMENT)) $(PYTEST_ARGS)
+
+# While working: every test but those marked slow (tests/conftest.py, SLOW: the notebooks,
+# kernels, class grading, bubblewrap, PostgreSQL, the browser, Dask, the sweeps over every
+# exercise and many students), a few minutes.
+test-fast: $(STAMP)
+	$(BIN)/ruff check rotkit tests benchmarks
+	$(BIN)/python -m pytest -m "not slow" $(if $(ASSIGNMENT),--assignment=$(ASSIGNMENT)) $(PYTEST_ARGS)
 
 bench: $(STAMP)
 	$(BIN)/python -m benchmarks
@@ -74,6 +81,13 @@ i18n: $(STAMP)
 	$(BIN)/pybabel update --input-file=$(LOCALE)/rotkit.pot --output-dir=$(LOCALE) --domain=rotkit \
 		--ignore-obsolete --width=100
 	$(BIN)/pybabel compile --directory=$(LOCALE) --domain=rotkit --statistics
+
+# The function exercises' fixed inputs, written once as data beside their keys
+# (rotkit/grading/catalog/<assignment>/<scenario>_inputs.json): derived again, written where the
+# derivation changed (make inputs INPUTS_ARGS=--check only says which are stale; the tests fail then).
+.PHONY: inputs
+inputs: $(STAMP)
+	$(BIN)/python -m rotkit.grading.catalog.inputs $(INPUTS_ARGS)
 
 # --- class grading (rotkit.classroom) ---
 # make release | make collect ZIP=download.zip [ASSIGNMENT=rotations] [ROSTER=worksheet.csv]

@@ -56,6 +56,36 @@ def recomputations(monkeypatch):
     return counts
 
 
+#: The tests marked ``slow`` (``make test`` runs them, ``make test-fast`` leaves them out), by
+#: file name (fnmatch patterns) or ``file::test``: what executes the course's notebooks, starts
+#: kernels or other processes to grade, grades a class through the pipeline, needs bubblewrap,
+#: PostgreSQL, a browser or Dask; and the sweeps over every exercise and many students' numbers.
+#: A new test file of that kind goes here (or its slow tests take ``@pytest.mark.slow``).
+SLOW = (
+    # notebooks, kernels, class grading, services
+    "test_*_notebooks.py", "test_notebooks.py", "test_run_all.py", "test_quaternions_release.py",
+    "test_course_rotkit.py", "test_plot_live.py", "test_any_machine.py", "test_browser.py",
+    "test_lab_views.py", "test_canary.py", "test_classroom_course.py",
+    "test_classroom_cpu_time.py", "test_classroom_fork_server.py", "test_classroom_french.py",
+    "test_classroom_grading.py", "test_classroom_interrupted.py", "test_classroom_network.py",
+    "test_classroom_postgres.py", "test_classroom_report.py", "test_classroom_widget_stall.py",
+    "test_classroom_gradebook_scale.py", "test_dask_grading.py", "test_exchange.py",
+    "test_frozen_numbers.py", "test_regrade_diff.py", "test_shared_index.py",
+    "test_student_dist.py", "test_classroom_lms.py::test_lms_download_to_upload_files_end_to_end",
+    # every exercise, many students' numbers
+    "test_*_variants.py", "test_commitments.py", "test_verdict_classmates.py",
+    "test_pinned_draws.py", "test_items.py",
+)  # fmt: skip
+
+
+def pytest_itemcollected(item):
+    from fnmatch import fnmatch
+
+    name = item.path.name
+    if any(fnmatch(name, p) or f"{name}::{item.originalname}" == p for p in SLOW):
+        item.add_marker(pytest.mark.slow)
+
+
 def pytest_addoption(parser):
     parser.addoption(
         "--assignment",

@@ -85,3 +85,20 @@ def text_of(cell) -> str:
             if mime in out.get("data", {}):
                 parts.append(out["data"][mime])
     return "\n".join(parts)
+
+
+def solution_function_source(exercise_id: str) -> tuple[str, str]:
+    """``(name, code)`` of the function the solution notebook writes for a function exercise:
+    the cell that defines the name its ``check("<id>", name)`` cell passes."""
+    import re
+
+    for path in sorted(SOLUTIONS.glob("*/*.ipynb")):
+        cells = [c.source for c in nbformat.read(path, as_version=4).cells if c.cell_type == "code"]
+        for src in cells:
+            found = re.search(rf'check\("{exercise_id}", (\w+)\)', src)
+            if found is None:
+                continue
+            name = found.group(1)
+            (code,) = [c for c in cells if f"def {name}(" in c]
+            return name, code
+    raise LookupError(exercise_id)

@@ -289,16 +289,35 @@ def _served(box):
     return slot is not None and slot.broken is None and slot.server is not None
 
 
+#: Wall-clock seconds that only bound a hang (a test fails after them instead of hanging).
+HANG = 600
+
+
 def test_the_cpu_of_a_forked_kernel_counts_and_a_busy_cell_is_interrupted(forked_box):
-    """The busy loop is stopped by its 1 CPU second (cpu_seconds reads the forked kernel),
-    through SIGINT (the next cell runs in the same kernel), not by the 30 s backstop."""
-    nb, info, took = _execute(forked_box, ["while True:\n    pass", "print('after')"],
-                              timeout=1, wall_backstop=30)  # fmt: skip
+    """The busy loop, which ends only when stopped, is stopped by its 1 CPU second
+    (cpu_seconds reads the forked kernel), through SIGINT (the next cell runs in the same
+    kernel), not by the wall-clock backstop (HANG s)."""
+    from rotkit.classroom.preprocessors import studentexecute
+
+    fired = []  # the limits that stopped something: ("cpu" or "wall", seconds)
+
+    class Recorded(studentexecute.Budget):
+        def spent(self):
+            cpu = self.clock() if self.cpu0 is not None else None
+            if not super().spent():
+                return False
+            wall = time.monotonic() - self.start >= self.wall  # it only grows
+            fired.append(("wall" if wall or cpu is None else "cpu", self.seconds))
+            return True
+
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(studentexecute, "Budget", Recorded)
+        nb, info, _ = _execute(forked_box, ["while True:\n    pass", "print('after')"],
+                               timeout=1, wall_backstop=HANG)  # fmt: skip
     assert _served(forked_box)
     assert any(o.get("output_type") == "error" for o in nb.cells[0].outputs)
-    assert info["timeouts"] == [0]
+    assert info["timeouts"] == [0] and fired == [("cpu", 1)]
     assert nb.cells[1].outputs[0]["text"] == "after\n"
-    assert took < 15
 
 
 def test_a_forked_kernel_sees_what_a_launched_one_sees(forked_box):
@@ -372,7 +391,7 @@ def test_a_replaced_pool_kills_what_its_slots_users_left_running(tmp_path):
                                 extra_groups=[], start_new_session=True)  # fmt: skip
         pool = pipeline._Pool(pipeline.Options(root=str(tmp_path)), boxes, 1)
         pool.renew()
-        assert left.wait(timeout=10) == -9
+        assert left.wait(timeout=HANG) == -9  # renew() sent it SIGKILL before returning
     finally:
         if pool is not None:
             pool.shutdown()

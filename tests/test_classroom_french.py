@@ -49,9 +49,12 @@ def graded(tmp_path_factory):
         h.submit(root, "unreadable", b"{ not json")
         h.submit(root, "extra", h.answered(root))
         h.submit(root, "extra", h.answered(root), name="brouillon")
+        # "stuck" is stopped by its 2 CPU seconds; the wall-clock backstop (300 times as
+        # long), which no cell here waits for, only bounds a hang
         result = pipeline.grade(pipeline.Options(
             root=str(root), workers=2, progress=False,
-            overrides={"ExecutePreprocessor": {"timeout": 2}},
+            overrides={"ExecutePreprocessor": {"timeout": 2},
+                       "StudentExecute": {"wall_backstop": 300}},
         ))  # fmt: skip
     finally:
         mp.undo()

@@ -25,6 +25,12 @@ from rotkit.classroom.preprocessors import exercises_in  # noqa: E402
 pytestmark = pytest.mark.filterwarnings("ignore::sqlalchemy.exc.SAWarning")
 
 SECRETS = ("SECRET-HIDDEN-MARKER", "SECRET-SOLUTION-MARKER", "assert R_a is not None")
+#: The grader's wall-clock limits, so that no grade here depends on the machine's load: a
+#: cell's backstop (the fixture course's 8 CPU s, 75 times: 600 s) only bounds a hang, no cell
+#: here waits without computing; the wait for a cell's last outputs after its reply or its
+#: interrupt (4 s by default; "million_lines" drains some 20 MB of output in it, 0.2 s alone
+#: and 0.4 s under load on 2 cores) five times as long: "loop_no_interrupt" pays it, twice.
+WALL_CLOCK = {"StudentExecute": {"wall_backstop": 75, "iopub_timeout": 20}}
 
 
 def _cases(root: Path) -> dict[str, tuple[object, float]]:
@@ -203,7 +209,8 @@ def graded(tmp_path_factory):
         h.submit(root, student, content)
     # a stray notebook of another assignment next to the right one
     h.submit(root, "right", h.release_nb(root), name="quaternions")
-    result = pipeline.grade(pipeline.Options(root=str(root), workers=2, progress=False))
+    result = pipeline.grade(pipeline.Options(root=str(root), workers=2, progress=False,
+                                             overrides=WALL_CLOCK))  # fmt: skip
     return root, cases, result
 
 

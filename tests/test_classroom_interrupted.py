@@ -5,6 +5,9 @@ submission is completely done and a second one's grade is saved; while it is hel
 run on the same course must refuse, naming the first one's pid; then the first run is killed
 with SIGKILL, and the next run must finish the class: nothing lost, nothing graded twice, no
 half-written feedback left.
+
+What the tests wait for is what they assert (files the run writes, the run's process); the
+one wall-clock bound, :data:`HANG`, only turns a hang into a failure.
 """
 
 from __future__ import annotations
@@ -29,6 +32,8 @@ from rotkit.classroom import pipeline  # noqa: E402
 pytestmark = pytest.mark.filterwarnings("ignore::sqlalchemy.exc.SAWarning")
 
 EXPECTED = {"k_right": 3, "k_half": 1, "k_empty": 0, "k_junk": 0}
+#: Wall-clock seconds that only bound a hang (the held run takes well under a minute alone).
+HANG = 600
 
 RUN = """
 import json, sys
@@ -39,7 +44,7 @@ pipeline.grade(pipeline.Options(root={root!r}, workers=2, progress=False,
 """
 
 
-def _wait(predicate, timeout=240, what=""):
+def _wait(predicate, timeout=HANG, what=""):
     end = time.monotonic() + timeout
     while time.monotonic() < end:
         if predicate():
@@ -82,13 +87,14 @@ def held_run(tmp_path_factory):
         proc.wait()
 
 
-def test_second_run_refuses_and_names_the_first(held_run):
+def test_second_run_refuses_and_names_the_first(held_run, monkeypatch):
     root, proc = held_run
     before = sorted(p.name for p in (root / "autograded").rglob("*"))
-    t = time.monotonic()
+    graded = []  # what the second run would grade past the lock: nothing, it is refused there
+    monkeypatch.setattr(pipeline, "_grade", lambda *args: graded.append(args))
     with pytest.raises(SystemExit) as err:
         pipeline.grade(pipeline.Options(root=str(root), workers=2, progress=False))
-    assert time.monotonic() - t < 30  # refused at once, nothing graded
+    assert graded == []  # refused at once: no worker, no kernel, nothing graded
     message = str(err.value)
     assert str(proc.pid) in message and "grading" in message.lower()
     assert sorted(p.name for p in (root / "autograded").rglob("*")) == before

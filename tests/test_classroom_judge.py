@@ -129,18 +129,25 @@ def test_payloads_that_cannot_be_judged():
     assert (b["code"], b["message"]) == ("error", "The answer could not be read as plain data.")
 
 
-def test_a_checker_that_fails_or_hangs_is_not_the_students_fault():
+def test_a_checker_that_fails_is_not_the_students_fault():
     def broken(exercise, payload, **context):
         if exercise == "ex3_2a":
             raise KeyError("bug")
-        time.sleep(5)
+        return judge_by_answer(exercise, payload)
 
-    start = time.monotonic()
-    j = judged([payload("ex3_2a"), payload("ex3_2b")], verdict=broken, verdict_timeout=0.3)
-    assert time.monotonic() - start < 4
-    a, b = j.verdicts
+    a, b = judged([payload("ex3_2a"), payload("ex3_2b")], verdict=broken).verdicts
     assert a["message"] == "The checker failed on this answer (KeyError): tell the teacher."
-    assert b["message"] == "The answer took too long to check."
+    assert b["passed"]
+
+
+def test_a_checker_that_hangs_is_not_the_students_fault():
+    def hangs(exercise, payload, **context):
+        while True:  # never returns: only the verdict's time limit ends it
+            time.sleep(0.05)
+
+    j = judged([payload("ex3_2a"), payload("ex3_2b")], verdict=hangs, verdict_timeout=0.3)
+    for v in j.verdicts:
+        assert not v["passed"] and v["message"] == "The answer took too long to check."
 
 
 def test_the_judge_is_given_who_is_graded():

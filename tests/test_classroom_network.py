@@ -31,6 +31,8 @@ from rotkit.classroom import pipeline, sandbox  # noqa: E402
 pytestmark = pytest.mark.filterwarnings("ignore::sqlalchemy.exc.SAWarning")
 
 MARK = "NETPROBE "
+#: Wall-clock seconds that only bound a hang (a test fails after them instead of hanging).
+HANG = 600
 
 #: Run in the student's answer cell, then the right answer: prints what each attempt gave.
 PROBE = """
@@ -180,7 +182,8 @@ def graded(tmp_path_factory):
     scope = {}
     exec(compile(code.replace("NETPROBE ", "CONTROL "), "<control>", "exec"), scope)
     control = scope["results"]
-    deadline = time.monotonic() + 10  # the listeners' threads record what reached them
+    # the listeners' threads record what reached them: waited for, HANG s only bound a hang
+    deadline = time.monotonic() + HANG
     while not {"tcp", "gradebook", "unix"} <= set(listeners.seen) and time.monotonic() < deadline:
         time.sleep(0.02)
     seen_by_control = list(listeners.seen)

@@ -22,6 +22,9 @@ import postgres_server as pg  # noqa: E402
 
 from rotkit.classroom import pipeline  # noqa: E402
 
+#: Wall-clock seconds that only bound a hang (a test fails after them instead of hanging).
+HANG = 600
+
 
 @pytest.fixture(scope="module")
 def postgres_server():
@@ -95,8 +98,9 @@ def test_gradebook_gone_mid_run_clear_error_and_rerun_finishes(tmp_path, postgre
     overrides = h.hold_overrides(hold, allow=0)
 
     def stop_after_first_save():
-        # the first feedback begun: one submission saved, the others still running
-        end = time.monotonic() + 240
+        # the first feedback begun: one submission saved, the others still running (held
+        # there until the server is stopped); HANG s only bound a hang
+        end = time.monotonic() + HANG
         while h.started(hold) < 1 and time.monotonic() < end:
             time.sleep(0.1)
         postgres_server.stop()

@@ -47,7 +47,11 @@ def graded(tmp_path_factory):
     h.submit(root, "dan", h.release_nb(root))  # blank
     h.submit(root, "eve", h.answered(root, b=CRASH))  # right, then the kernel dies
     h.submit(root, "fay", h.answered(root, TRANSPOSED_A))  # inverse, right
-    result = pipeline.grade(pipeline.Options(root=str(root), workers=2, progress=False))
+    # the wall-clock limits only bound a hang (no cell here waits, none ignores an interrupt):
+    # no cell of this class is timed out, however loaded the machine
+    wall_clock = {"StudentExecute": {"wall_backstop": 75, "iopub_timeout": 600}}
+    result = pipeline.grade(pipeline.Options(root=str(root), workers=2, progress=False,
+                                             overrides=wall_clock))  # fmt: skip
     assert not result["errors"]
     cfg = course.load_config(root)
     done = report.report(cfg)

@@ -21,6 +21,9 @@ from rotkit.grading import catalog
 from rotkit.grading import commitments as C
 from rotkit.grading.diagnose import factor_candidates, normalize_factors
 from rotkit.grading.exprtree import to_tree
+from rotkit.grading.student_objects import to_plain
+from tests import fp_paths
+from tests.notebooks import solution_function_source
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 IDS = [f"s{k:03d}" for k in range(3)]
@@ -519,26 +522,11 @@ def test_a_malformed_answer_fails_without_a_crash(exercise_id):
 
 @functools.cache
 def _solution_function(exercise_id: str):
-    """The function the solution notebook writes for the exercise (the cell that defines the
-    name its ``check("<id>", name)`` cell passes), defined afresh."""
-    import glob
-    import re
-
-    for path in sorted(glob.glob(os.path.join(ROOT, "solutions", "*", "*.ipynb"))):
-        with open(path) as f:
-            cells = [
-                "".join(c["source"]) for c in json.load(f)["cells"] if c["cell_type"] == "code"
-            ]
-        for src in cells:
-            found = re.search(rf'check\("{exercise_id}", (\w+)\)', src)
-            if found is None:
-                continue
-            name = found.group(1)
-            (code,) = [c for c in cells if f"def {name}(" in c]
-            space = {"np": np, "rk": rk}
-            exec(code, space)
-            return space[name]
-    raise LookupError(exercise_id)
+    """The function the solution notebook writes for the exercise, defined afresh."""
+    name, code = solution_function_source(exercise_id)
+    space = {"np": np, "rk": rk}
+    exec(code, space)
+    return space[name]
 
 
 def _fixed_spec(ex):
@@ -744,3 +732,120 @@ def test_the_fast_commit_makes_the_plain_commitments(monkeypatch):
         p = ex.params_for("r123456", SALT)
         plain = json.dumps(C.commit(ex, p, salt=SALT, others=_others(ex)))
         assert plain == fast[exercise_id], exercise_id
+
+
+# --- on another machine: the same answer in other last bits ------------------------------------
+
+NUDGES = fp_paths.NUDGES
+_nudged = fp_paths.nudged
+
+
+def _same_verdict(a, b) -> bool:
+    return (a.passed, a.code, a.message, type(a)) == (b.passed, b.code, b.message, type(b))
+
+
+def _nudged_answers(ex, p):
+    """(what, answer) of the right answer and each classic mistake, plainly serialised."""
+    yield "right", ex.expected_for(p)
+    if ex.kind != "symbolic":
+        for k, wrong in enumerate(_mistakes(ex, p)):
+            yield f"mistake {k}", wrong
+
+
+@pytest.mark.parametrize("exercise_id", [i for i in _committed()
+                                         if catalog.get(i).kind != "symbolic"])  # fmt: skip
+@pytest.mark.parametrize("how", NUDGES)
+def test_another_machines_answer_is_judged_as_the_exact_one(exercise_id, how):
+    """The right answer and every classic mistake, computed on another machine (nudged): the
+    grader's verdict and the key-less self-check's are those of the exact answer, mistakes
+    still named by the same code and words."""
+    ex = catalog.get(exercise_id)
+    rng = np.random.default_rng(17)
+    for student in IDS[:2]:
+        _cm, p = _commitment(exercise_id, student)
+        for what, answer in _nudged_answers(ex, p):
+            exact = _data(ex, answer)
+            trusted, mine = _both(ex, student, exact)
+            for _trial in range(3):
+                nudged = _nudged(json.loads(json.dumps(exact)), how, rng)
+                trusted2, mine2 = _both(ex, student, nudged)
+                assert _same_verdict(trusted2, trusted), (student, what, trusted, trusted2)
+                assert _same_verdict(mine2, mine), (student, what, mine, mine2)
+
+
+def test_a_symbolic_answers_values_are_the_same_on_every_blas_path():
+    """A symbolic answer has no float to nudge: it is exact, and the self-check hashes its
+    values at fixed points, computed by SymPy's arbitrary-precision arithmetic (mpmath, pure
+    Python), never by BLAS: the same bits under every OpenBLAS core type."""
+    symbolic = [i for i in _committed() if catalog.get(i).kind == "symbolic"]
+    assert symbolic
+    code = textwrap.dedent(
+        """
+        import json, sys
+        from rotkit.grading import catalog
+        from rotkit.grading import commitments as C
+        from rotkit.grading.exprtree import to_tree
+        out = {}
+        for i in sys.argv[1:]:
+            ex = catalog.get(i)
+            p = ex.params_for("s000")
+            data = to_tree(ex.expected_for(p))
+            blocks, _ = C.FEATURES[ex.kind].read(data, None, C._symbols(ex, ex.expected_for(p)))
+            out[i] = [blocks[name].tolist() for name in sorted(blocks)]
+        print(json.dumps(out))
+        """
+    )
+    seen = set()
+    for coretype in fp_paths.differing_pair():
+        env = fp_paths.environment(OPENBLAS_CORETYPE=coretype)
+        run = subprocess.run([sys.executable, "-c", code, *symbolic], env=env, check=True,
+                             capture_output=True, text=True, timeout=600)  # fmt: skip
+        seen.add(run.stdout)
+    assert len(seen) == 1
+
+
+@pytest.mark.parametrize("exercise_id", UNCOMMITTED)
+@pytest.mark.parametrize("how", NUDGES)
+def test_another_machines_frame_or_choice_is_judged_as_the_exact_one(exercise_id, how):
+    """A frame computed on another machine (nudged; a choice has no number): the grader's
+    verdict and the key-less form check are the exact frame's."""
+    ex = catalog.get(exercise_id)
+    rng = np.random.default_rng(19)
+    _cm, p = _commitment(exercise_id, IDS[0])
+    exact = _data(ex, ex.expected_for(p))
+    trusted, mine = _both(ex, IDS[0], exact)
+    for _trial in range(3):
+        trusted2, mine2 = _both(ex, IDS[0], _nudged(json.loads(json.dumps(exact)), how, rng))
+        assert _same_verdict(trusted2, trusted), (trusted, trusted2)
+        assert _same_verdict(mine2, mine), (mine, mine2)
+
+
+def _nudging(fn, how: str, rng):
+    """``fn`` with its outputs computed as on another machine."""
+
+    def nudged(*args):
+        out = fn(*args)
+        if isinstance(out, tuple):
+            return tuple(_nudged(to_plain(o), how, rng) for o in out)
+        return np.asarray(_nudged(to_plain(out), how, rng))
+
+    return nudged
+
+
+@pytest.mark.parametrize("exercise_id", _functions())
+@pytest.mark.parametrize("how", NUDGES)
+def test_another_machines_function_is_judged_as_the_exact_one(exercise_id, how):
+    """The solution's function and each wrong one built from it, their outputs computed on
+    another machine: the same verdicts, trusted and key-less, as the exact outputs'."""
+    ex = catalog.get(exercise_id)
+    right = _solution_function(exercise_id)
+    rng = np.random.default_rng(23)
+    candidates = [("right", lambda f: f), *_outputs_of(ex.key.function.reference)]
+    for what, make in candidates:
+        trusted, mine = _function_both(ex, make(right))
+        trusted2, mine2 = _function_both(ex, _nudging(make(right), how, rng))
+        assert (trusted2.passed, trusted2.code, trusted2.fraction) == (
+            trusted.passed, trusted.code, trusted.fraction), (what, trusted, trusted2)  # fmt: skip
+        assert (mine2.passed, mine2.code, mine2.fraction) == (
+            mine.passed, mine.code, mine.fraction), (what, mine, mine2)  # fmt: skip
+        assert mine2.message == mine.message, what

@@ -289,7 +289,7 @@ def _frozen_in_worker(name, assignment, student, dask_worker=None):
     from rotkit.grading import release_record
 
     plugin = dask_worker.plugins[name]
-    return release_record.frozen_env(plugin.folder, assignment, student)
+    return release_record.frozen_env(plugin.folder, assignment, student, "s")
 
 
 def test_the_workers_grade_the_numbers_frozen_at_release(course_src, cluster, tmp_path):
@@ -308,8 +308,9 @@ def test_the_workers_grade_the_numbers_frozen_at_release(course_src, cluster, tm
     cfg = pipeline.Options(root=str(root)).config()
     sent = dask_pool.releases(cfg, [h.ASSIGNMENT, "not-released"])
     assert list(sent) == [h.ASSIGNMENT]
-    want = release_record.frozen_env(root, h.ASSIGNMENT, "100001")
-    assert want  # the local pool's kernels get the record's numbers
+    want = release_record.frozen_env(root, h.ASSIGNMENT, "100001", "s")
+    # the local pool's kernels get the record's numbers, not the grader's own draw
+    assert want == {release_record.FROZEN_ENV: _json.dumps(record["students"]["100001"])}
     name = dask_pool.PLUGIN_PREFIX + "releases"
     client.register_plugin(dask_pool.GradingPlugin(name, cfg, True, {}, releases=sent), name=name)
     try:

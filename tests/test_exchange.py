@@ -47,6 +47,8 @@ COURSE = "rot101"
 SALT = "exchange-test-salt"
 BIN = Path(sys.executable).parent
 IN_CI = os.environ.get("CI", "").lower() == "true"
+#: Wall-clock seconds that only bound a hang of one command (grading: twice that)
+HANG = 600
 #: One answer of the late student's, answered with the transposed matrix.
 WRONG = ("02-successive-rotations.ipynb", "ex3_2a")
 
@@ -157,7 +159,7 @@ class Server:
             "PYTHONDONTWRITEBYTECODE": "1",
         }
 
-    def run(self, user, *cmd, cwd=None, check=True, timeout=120) -> subprocess.CompletedProcess:
+    def run(self, user, *cmd, cwd=None, check=True, timeout=HANG) -> subprocess.CompletedProcess:
         entry = pwd.getpwnam(user)
         result = subprocess.run(
             [str(c) for c in cmd],
@@ -286,7 +288,7 @@ def _scenario(srv: Server) -> None:
     inst, alice, bob = srv.roles["instructor"], srv.roles["alice"], srv.roles["bob"]
     course = srv.course
     # the instructor: `make release`, then nbgrader's release to the exchange
-    srv.python(inst, "-m", "rotkit.classroom", "release", ASSIGNMENT, cwd=course, timeout=300)
+    srv.python(inst, "-m", "rotkit.classroom", "release", ASSIGNMENT, cwd=course)
     srv.nbgrader(inst, "release_assignment", ASSIGNMENT, cwd=course)
     # the students fetch, and work
     for student in (alice, bob):
@@ -296,7 +298,8 @@ def _scenario(srv: Server) -> None:
         )
     _work(srv, alice, wrong=False)
     _work(srv, bob, wrong=True)
-    # alice submits on time; the due date passes; bob submits late, then as alice
+    # alice submits on time; the due date passes; bob submits late, then as alice (the sleeps
+    # only keep the timestamps apart: they wait for nothing, and load only widens the gaps)
     srv.log["submit alice"] = srv.nbgrader(alice, "submit", ASSIGNMENT).stderr
     time.sleep(1.0)
     due = datetime.datetime.now(datetime.UTC).strftime("%Y-%m-%d %H:%M:%S.%f UTC")
@@ -314,7 +317,7 @@ def _scenario(srv: Server) -> None:
     # the instructor collects, grades (`make grade`), releases the feedback
     srv.log["collect"] = srv.nbgrader(inst, "collect", ASSIGNMENT, cwd=course).stderr
     graded = srv.python(
-        inst, "-m", "rotkit.classroom", "grade", "-j", "2", "--quiet", cwd=course, timeout=600
+        inst, "-m", "rotkit.classroom", "grade", "-j", "2", "--quiet", cwd=course, timeout=2 * HANG
     )
     srv.log["grade"] = graded.stdout + graded.stderr
     srv.nbgrader(inst, "release_feedback", ASSIGNMENT, cwd=course)

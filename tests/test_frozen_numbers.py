@@ -88,13 +88,13 @@ def test_the_grader_passes_the_recorded_numbers_to_the_kernel(course):
     cfg = Config({"CourseDirectory": {"root": str(root)}, "RotkitCourse": {"salt": SALT}})
     env = variant_env(cfg, {"student": STUDENTS[1], "assignment": ASSIGNMENT})
     assert json.loads(env[release_record.FROZEN_ENV]) == record["students"][STUDENTS[1]]
-    # a student the release did not record draws as before; an assignment without a record too
-    assert release_record.FROZEN_ENV not in variant_env(
-        cfg, {"student": "999999", "assignment": ASSIGNMENT}
-    )
-    assert release_record.FROZEN_ENV not in variant_env(
-        cfg, {"student": STUDENTS[1], "assignment": "quaternions"}
-    )
+    # a student the release did not record, an assignment without a record: the grader's own
+    # draw, sent as data (the kernel draws nothing)
+    for student, assignment in (("999999", ASSIGNMENT), (STUDENTS[1], "quaternions")):
+        env = variant_env(cfg, {"student": student, "assignment": assignment})
+        sent = json.loads(env[release_record.FROZEN_ENV])
+        assert sent == {i: release_record.encode(get(i).params_for(student, SALT))
+                        for i in assignment_ids(assignment)}  # fmt: skip
 
 
 @pytest.fixture

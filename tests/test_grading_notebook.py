@@ -391,7 +391,9 @@ def test_in_a_real_kernel_the_payload_is_in_the_outputs():
             "grade('ex3_2a', R.T @ R @ rk.rot_y(np.pi / 2) @ rk.rot_z(np.pi / 2))"
         ),
     ]
-    nbclient.NotebookClient(nb, kernel_name="python3", allow_errors=True, timeout=60).execute()
+    # the cell's and the kernel's start's wall-clock limits only bound a hang
+    nbclient.NotebookClient(nb, kernel_name="python3", allow_errors=True, timeout=600,
+                            startup_timeout=600).execute()  # fmt: skip
     (self_check,) = nb.cells[1].outputs
     assert self_check["data"]["text/html"].count("#cf222e") == 1
     failed, passed = nb.cells[2].outputs, nb.cells[3].outputs

@@ -26,6 +26,9 @@ STUDENT_PLUGINS = ("@jupyter/nbgrader:validate-assignment", "@jupyter/nbgrader:a
 #: A URL of each nbgrader server extension (404 when it is not loaded).
 INSTRUCTOR_URLS = ("formgrader", "formgraders")  # formgrader, course_list
 STUDENT_URLS = ("assignments/validate", "nbgrader_version?version=0")  # validate, list
+#: Wall-clock seconds that only bound a hang: Lab's start, then each request (a loaded
+#: machine answers late, not never)
+START_HANG, REQUEST_HANG = 600, 120
 
 
 def _status(lab: Lab, path: str) -> int:
@@ -33,14 +36,14 @@ def _status(lab: Lab, path: str) -> int:
         f"{lab.url}/{path}", headers={"Authorization": f"token {lab.token}"}
     )
     try:
-        with urllib.request.urlopen(request, timeout=10) as response:
+        with urllib.request.urlopen(request, timeout=REQUEST_HANG) as response:
             return response.status
     except urllib.error.HTTPError as error:
         return error.code
 
 
 def _page_config(lab: Lab) -> dict:
-    with urllib.request.urlopen(lab.address("lab"), timeout=20) as response:
+    with urllib.request.urlopen(lab.address("lab"), timeout=REQUEST_HANG) as response:
         html = response.read().decode()
     found = re.search(r'<script id="jupyter-config-data" type="application/json">(.*?)</script>',
                       html, re.S)  # fmt: skip
@@ -74,7 +77,7 @@ def _make_lab(tmp_path, lab_dir: str):
 def view(request, tmp_path):
     proc, lab = _make_lab(tmp_path, request.param)
     try:
-        _wait_until_up(proc, lab, 90)
+        _wait_until_up(proc, lab, START_HANG)
         yield request.param, lab
     finally:
         _stop(proc, lab)

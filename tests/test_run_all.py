@@ -33,6 +33,8 @@ from tests.notebooks import (
 RELEASED_NOTEBOOKS = notebooks(RELEASE)
 #: What JupyterLab and nbclient read to let a cell fail without stopping Run All.
 TAG = "raises-exception"
+#: Wall-clock seconds that only bound a hang (the kernel's start, a cell): never reached
+HANG = 600
 
 
 def ids(paths):
@@ -88,7 +90,8 @@ def test_a_failed_grade_is_one_red_line_in_a_real_kernel():
     ]
     for cell in nb.cells[1:3]:
         cell.metadata["tags"] = [TAG]
-    NotebookClient(nb, kernel_name="python3", allow_errors=False, timeout=60).execute()
+    NotebookClient(nb, kernel_name="python3", allow_errors=False, timeout=HANG,
+                   startup_timeout=HANG).execute()  # fmt: skip
     assert nb.cells[-1].execution_count is not None
     (failed,) = errors(nb.cells[1])
     assert "order" in failed["evalue"]

@@ -31,6 +31,7 @@ from nbgrader import utils as nbutils
 from . import submissions
 from .jobs import ExecuteJob, NotebookJob
 from .judge import exercises_in, stop_reason
+from .records import POINTS_TOL
 from .settings import RotkitCourse
 
 #: The canary's student id when no student is to be graded.
@@ -134,7 +135,7 @@ def problems(results) -> tuple[float, float, list[str]]:
                 continue
             got, most = nbutils.determine_grade(cell)
             score, total = score + got, total + most
-            if got < most:
+            if got < most - POINTS_TOL:
                 gid = cell.metadata.nbgrader["grade_id"]
                 found.append(
                     f"{item.name}.ipynb, cell {index} ({gid}, {got:g}/{most:g}): "
@@ -182,7 +183,7 @@ def run(pool, cfg, cd, assignments, student: str, progress: bool = True) -> dict
             continue
         score, total, found = problems(results[a])
         scores[a] = (score, total)
-        if found or score < total:
+        if found or score < total - POINTS_TOL:
             refused.append(f"{a}: {score:g}/{total:g}")
             refused += [f"  {line}" for line in found]
     seconds = time.monotonic() - start

@@ -22,6 +22,16 @@ from nbgrader.api import MissingEntry
 
 from . import course, submissions
 
+#: Two scores are the same score when within this many points: a partial score is a float
+#: product and sum (a share times the points, the cells added up), whose last bit depends on
+#: the order it was added in, and no grade is decided by that bit.
+POINTS_TOL = 1e-9
+
+
+def same_points(a: float, b: float) -> bool:
+    """Whether two scores are the same within :data:`POINTS_TOL`."""
+    return abs(float(a) - float(b)) <= POINTS_TOL
+
 
 @dataclass
 class CellGrade:

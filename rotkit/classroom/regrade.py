@@ -98,7 +98,8 @@ def diff(cfg, assignments=None, to=None) -> dict:
                     ).verdicts  # fmt: skip
                     for was, now in zip(old, new or [], strict=False):
                         before, after = _points(was), _points(now)
-                        if before == after and was.get("code") == now.get("code"):
+                        same = records.same_points(before, after)
+                        if same and was.get("code") == now.get("code"):
                             continue
                         rows.append({
                             "student": student, "assignment": a, "exercise": was["exercise"],

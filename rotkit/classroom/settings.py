@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from traitlets import Bool, Enum, Unicode
+from traitlets import Bool, Dict, Enum, Unicode
 from traitlets.config import Configurable
 
 from rotkit.grading import i18n, identity, variants
@@ -47,4 +47,12 @@ class RotkitCourse(Configurable):
         "started once (the interpreter and the imports paid once per slot, not per notebook; "
         "rotkit.classroom.sandbox.fork_server); False: a new sandbox and interpreter for each "
         "notebook. The environment variable ROTKIT_FORK_SERVER=0 or 1 overrides it",
+    ).tag(config=True)
+    kernel_env = Dict(
+        {},
+        help="variables set in every student kernel's environment (e.g. "
+        "{'OPENBLAS_CORETYPE': 'Haswell'} where this machine's OpenBLAS detects a broken "
+        "kernel), over those the grader passes on "
+        "(rotkit.classroom.sandbox.cmdline.NUMERIC_ENV); no grade depends on them: nothing "
+        "the kernel computes is compared with the grader's numbers to the last bit",
     ).tag(config=True)

@@ -37,10 +37,11 @@ to 2 atol away. *Conversely* every answer with ``max_i |x_i − E_i| ≤ r − h
 quaternion), 2 for ``d`` = 6…9 (a matrix, a transform's last column and row): every answer
 within ``7 atol/8``, ``3 atol/4`` or ``atol/2`` is accepted, and a right answer computed in
 floating point (10⁻¹⁵ away) always is. Between that and ``atol`` a
-false ✗ is possible, and told as a mismatch: the trusted grader decides. Where ``d`` is large
-(16 numbers, a symbolic answer's 27 values) ``k = 1`` (one cell, no neighbour): a right answer
-in floating point is then rejected only when it straddles a cell face, with probability about
-``d · 10⁻¹⁵ / h`` (≈ 10⁻⁸).
+false ✗ is possible, and told as a mismatch: the trusted grader decides. An answer of more
+than :data:`MAX_BLOCK` numbers (a table of 16, a symbolic answer's 27 values) is split into
+blocks of at most 9 (:func:`_split`), each with its ball (k = 2): a block of 16 would have
+``k = 1``, one cell and no neighbour, and an entry that is 0 in exact arithmetic (a face of the
+grid), computed as −10⁻¹⁷ on another machine, would fall out of it.
 
 *Close, but rounded.* For the kinds whose check says so (matrix, quaternion, axis–angle), the
 right answer is also committed as its unit quaternion (±q) on a grid of side ``NEAR_TOL / 4``,
@@ -48,9 +49,12 @@ looked up (cells wholly inside ``NEAR_TOL / 2`` of the quaternion of the rotatio
 the answer) when no fine cell matched: a hint, never a ✓, so its chart need not be the
 grader's metric (‖ΔR‖ ≈ 2‖Δq‖ for nearby rotations).
 
-*Two stages.* A lookup first hashes the answer's own cell alone (inside the ball, as sound):
-an answer computed in floating point matches there in one hash; only an answer that does not
-pays for the whole ball.
+*Two stages.* A lookup first hashes the cells a rounding away from the answer
+(:func:`_rounding_cells`: its own cell, and its neighbour across each face within
+:data:`ROUNDING` of it, those inside the ball: as sound): an answer computed in floating
+point, on this machine or another (another BLAS, CPU or NumPy gives other last bits), matches
+there in one hash or a few; only an answer that does not pays for the whole ball. The forms
+(degrees, halved…) are looked up the same way.
 
 *The other forms.* The kind's forms that the check names from the student's answer rather
 than from a fixed wrong rotation (an axis–angle or a screw angle in degrees, a halved or
@@ -174,16 +178,28 @@ from rotkit.grading.i18n import N_, _
 from rotkit.grading.plain_arrays import Invalid, as_array, as_parts, raise_if_invalid, shape_of
 from rotkit.grading.student_objects import normalize_choice, to_plain
 
-#: The format of a commitment (a reader refuses another).
-VERSION = 1
+#: The format of a commitment (a reader refuses another). 2: answers of more than
+#: :data:`MAX_BLOCK` numbers split into blocks, lookups that hash the cells a rounding away.
+VERSION = 2
+#: How close to the identity a frame is "not turned yet" (a fresh frame's matrix, as the
+#: widget computes it on the student's machine, is the identity to a few ulps).
+UNTURNED = 1e-9
 #: Most cells a lookup hashes per block (keyed BLAKE2b).
 BUDGET = 20000
+#: Most numbers in one block (a longer answer is split, :func:`_split`): (2·2 − 1)^9 cells
+#: are within :data:`BUDGET`, so every block has a ball of neighbours.
+MAX_BLOCK = 9
 #: Most cells a stretched lookup hashes per block.
 STRETCHED_BUDGET = 9
 #: PBKDF2 iterations of a stretched hash (answers of fewer than three numbers).
 STRETCH = 10000
 #: Safety margin on the ball's radius (covers the rounding of a cell's index).
 MARGIN = 1e-7
+#: How far (per number, absolute plus relative) an answer computed on another machine (its
+#: BLAS, its NumPy, its CPU) may be from the same answer computed where the commitment was
+#: made: the first stage of a lookup hashes the cells that far around the answer
+#: (:func:`_rounding_cells`), not only its own cell.
+ROUNDING = 1e-9
 #: Where a symbolic answer is evaluated: fractions of each symbol's range.
 SAMPLES = (0.2137, 0.5411, 0.8263)
 #: The tolerance of a symbolic answer's values (the trusted check's rtol is 1e-9).
@@ -266,6 +282,27 @@ def _cell(x: np.ndarray, h: float) -> bytes:
         return np.floor(np.asarray(x, dtype=np.float64) / h).astype(np.int64).tobytes()
 
 
+def _rounding_cells(x: np.ndarray, h: float, r: float) -> list[bytes]:
+    """The answer's own cell and those it falls in when moved by up to :data:`ROUNDING` (per
+    number, absolute and relative), kept where wholly inside the ball (as sound as the whole
+    ball): an answer computed on another machine is that far from the committed one, and an
+    entry that is 0 in exact arithmetic (a face of the grid) is ±1e-17 on one side or the
+    other. One hash, or 2^m for the m numbers that near a face."""
+    x = np.asarray(x, dtype=np.float64)
+    slack = ROUNDING * (1.0 + np.abs(x))
+    with np.errstate(all="ignore"):
+        lo, hi = np.floor((x - slack) / h), np.floor((x + slack) / h)
+        inside_lo, inside_hi = np.ceil((x - r) / h), np.floor((x + r) / h) - 1
+    lo, hi = np.maximum(lo, inside_lo), np.minimum(hi, inside_hi)
+    if np.any(hi < lo) or not np.all(np.isfinite(lo)) or np.prod(hi - lo + 1) > 2**x.size:
+        return [_cell(x, h)]
+    axes = [np.arange(a, b + 1, dtype=np.int64) for a, b in zip(lo, hi, strict=True)]
+    grid = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, x.size)
+    raw = np.ascontiguousarray(grid).tobytes()
+    step = 8 * x.size
+    return [raw[i : i + step] for i in range(0, len(raw), step)]
+
+
 def _inside(x: np.ndarray, h: float, r: float) -> list[bytes]:
     """The cells wholly inside max_i |y_i − x_i| ≤ r, as bytes (the order of :func:`_cell`)."""
     x = np.asarray(x, dtype=np.float64)
@@ -312,6 +349,18 @@ def _transform_blocks(T) -> dict:
 # --- the features of each kind: what depends on the kind, in one table -------------------------
 
 
+def _split(name: str, x: np.ndarray) -> dict:
+    """A block of more than :data:`MAX_BLOCK` numbers as several of about equal size (``v0``,
+    ``v1``, …), each with a ball of neighbours (k ≥ 2): the check's max-norm is the largest
+    of the blocks', so a match in every block is as sound; a single block of 16 numbers
+    would have k = 1, one cell and no neighbour, and an entry that is 0 computed as −1e-17
+    would fall out of it."""
+    if x.size <= MAX_BLOCK:
+        return {name: x}
+    parts = np.array_split(x, -(-x.size // MAX_BLOCK))
+    return {f"{name}{k}": part for k, part in enumerate(parts)}
+
+
 def _read_matrix(data, shape, symbols):
     return _matrix_blocks(as_array(data, (3, 3), _("the matrix"))), None
 
@@ -346,13 +395,13 @@ def _read_screw(data, shape, symbols):
 
 def _read_numbers(data, shape, symbols):
     shape = shape_of(data) if shape is None else tuple(shape)
-    return {"v": np.atleast_1d(as_array(data, shape, _("the answer"))).reshape(-1)}, None
+    return _split("v", np.atleast_1d(as_array(data, shape, _("the answer"))).reshape(-1)), None
 
 
 def _read_symbolic(data, shape, symbols):
     from rotkit.grading.exprtree import from_tree
 
-    return {"s": _sample(from_tree(data), symbols)}, None
+    return _split("s", _sample(from_tree(data), symbols)), None
 
 
 def _sample(expr, symbols) -> np.ndarray:
@@ -796,9 +845,10 @@ def _commit(ex: Exercise, params: dict, *, salt: str, others=(), near: bool = Tr
 
 def _lookup(ex: Exercise, blocks: dict, commitment: dict, key: bytes, whole=True) -> set[int]:
     """The labels whose cells in every block lie wholly inside the answer's ball (±q are
-    both committed: the student's own sign suffices); ``whole=False``: only the answer's own
-    cell (inside the ball too, since h ≤ r: as sound, one hash instead of thousands, and
-    enough for an answer computed in floating point)."""
+    both committed: the student's own sign suffices); ``whole=False``: only the cells a
+    rounding away from the answer (:func:`_rounding_cells`, inside the ball too: as sound,
+    one hash or a few instead of thousands, and enough for an answer computed in floating
+    point on any machine)."""
     tol = FEATURES[ex.kind].tol(ex)
     return _lookup_in(blocks, commitment["blocks"], commitment["cells"], key, tol, whole)
 
@@ -813,7 +863,7 @@ def _lookup_in(blocks: dict, names, table: dict, key: bytes, tol: float, whole=T
         stretched = x.size < 3
         h, r = _grid_of(tol, _k(x.size, stretched))
         hasher = _Hasher(key, prefix + name, stretched)
-        cells = _inside(x, h, r) if whole else [_cell(x, h)]
+        cells = _inside(x, h, r) if whole else _rounding_cells(x, h, r)
         here = _matches(hasher, cells, table.get(name, {}))
         found = here if found is None else found & here
         if not found:
@@ -944,7 +994,7 @@ def _frame_form(ex: Exercise, data) -> Feedback:
     A, bad = read_frame(data)
     if bad is not None:
         return bad
-    if np.abs(A - np.eye(3)).max() <= 1e-9:
+    if np.abs(A - np.eye(3)).max() <= UNTURNED:
         return fail("wrong", _(FRAME_NOT_TURNED))
     return _unchecked(_(FRAME_AT_GRADING))
 

@@ -16,7 +16,15 @@ rodrigues as r`` is caught); references held in default arguments or closures ar
 statically. A call through any of them makes the verdict ``forbidden``. Not caught: a copy of
 the function's code, or another library (SciPy's ``Rotation``).
 
-Computed, not tabulated: the fixed inputs are public (they are in this module), so a table of
+Written once, read on both sides: the fixed inputs are data, in a JSON file beside the key
+(:class:`RecordedInputs`, written by ``make inputs`` from ``FunctionSpec.derive``). The kernel
+runs the student's function on those numbers and records them; the grader compares the
+recorded inputs with the same file's, as data. Neither side computes them: a unit vector
+normalised by another machine's BLAS (``np.linalg.norm`` goes through OpenBLAS's ``ddot``,
+whose kernel is picked at run time from the CPU) differs in its last bits, and an input
+recomputed by the grader would then not be the input the kernel ran.
+
+Computed, not tabulated: the fixed inputs are public (in their JSON file), so a table of
 rotkit's answers to them, built outside the function, would pass them. Each run therefore adds
 ``FRESH_COUNT`` inputs drawn at random then (``FunctionSpec.fresh``, from the operating system's
 generator): no table made beforehand holds them. The trusted verdict accepts any well-formed
@@ -26,12 +34,14 @@ fresh inputs (it recomputes their answers with rotkit) and refuses a payload wit
 from __future__ import annotations
 
 import functools
+import json
 import math
 import random
 import sys
 import warnings
 from collections.abc import Callable
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 
@@ -45,6 +55,10 @@ from rotkit.grading.student_objects import NO_ANSWER, to_plain
 MAX_ERROR = 200
 #: Inputs drawn at random at each run, beyond the fixed ones.
 FRESH_COUNT = 4
+#: How far the recorded fixed inputs may be from what their derivation computes today
+#: (``FunctionSpec.derive``, checked by the tests and ``make inputs``): their last bits
+#: depend on the machine that derived them, anything more is a changed derivation.
+INPUTS_TOL = 1e-12
 #: The label of the k-th fresh input, "an input drawn at random (k)": data, compared by the
 #: trusted side, so never translated; shown translated (:func:`shown_label`).
 FRESH_LABEL = "an input drawn at random"
@@ -68,7 +82,8 @@ class FunctionSpec:
     (no ``category``: all or nothing), the name marked with ``N_`` (shown translated);
     ``shown(label)``: a case's label as the student reads it, in the current language, or
     None for :func:`shown_label`'s (the labels themselves are data, compared by the trusted
-    side, and stay English).
+    side, and stay English); ``derive()``: how the fixed inputs were made, where ``cases`` is
+    a :class:`RecordedInputs` (``make inputs`` writes them; never run at grading).
     """
 
     reference: str
@@ -80,6 +95,7 @@ class FunctionSpec:
     category: Callable[[str, list], str] | None = None
     weights: dict | None = None
     shown: Callable[[str], str | None] | None = None
+    derive: Callable[[], list] | None = None
 
     def __post_init__(self):
         if (self.category is None) != (self.weights is None):
@@ -94,6 +110,47 @@ class FunctionSpec:
         rng = random.SystemRandom()
         drawn = [(f"{FRESH_LABEL} ({k + 1})", self.fresh(rng)) for k in range(FRESH_COUNT)]
         return self.cases() + drawn
+
+
+@dataclass(frozen=True)
+class RecordedInputs:
+    """A function exercise's fixed inputs as written once (``cases=`` of its spec): the JSON
+    file at ``path``, ``{"reference", "derived_by", "cases": [[label, args], ...]}``, args as
+    plain data (lists, floats). Calling it returns ``[(label, args), ...]``, a fresh copy."""
+
+    path: Path
+
+    def __call__(self) -> list:
+        return [(label, args) for label, args in json.loads(_inputs_text(str(self.path)))["cases"]]
+
+    def write(self, reference: str, derived_by: str, cases: list) -> None:
+        """Write ``cases`` (``[(label, args)]``, plain data) as this file's inputs."""
+        head = json.dumps({"reference": reference, "derived_by": derived_by}, ensure_ascii=False)
+        rows = ",\n".join(json.dumps([label, args], ensure_ascii=False) for label, args in cases)
+        self.path.write_text(f'{head[:-1]}, "cases": [\n{rows}\n]}}\n', encoding="utf-8")
+        _inputs_text.cache_clear()
+
+
+@functools.cache
+def _inputs_text(path: str) -> str:
+    return Path(path).read_text(encoding="utf-8")
+
+
+def inputs_differ(recorded: list, derived: list, tol: float = INPUTS_TOL) -> str | None:
+    """Where ``recorded`` and ``derived`` inputs (``[(label, args)]``) differ by more than the
+    last bits: the labels exactly, the numbers within ``tol``; None when they agree."""
+    if len(recorded) != len(derived):
+        return f"{len(recorded)} inputs recorded, {len(derived)} derived"
+    for (label, args), (label2, args2) in zip(recorded, derived, strict=True):
+        if label != label2:
+            return f"the label {label!r} recorded, {label2!r} derived"
+        flat = [np.ravel(np.asarray(x, dtype=np.float64)) for x in args]
+        flat2 = [np.ravel(np.asarray(x, dtype=np.float64)) for x in args2]
+        if [f.shape for f in flat] != [f.shape for f in flat2]:
+            return f"{label}: other shapes"
+        if any(np.abs(f - g).max(initial=0.0) > tol for f, g in zip(flat, flat2, strict=True)):
+            return f"{label}: the numbers differ by more than {tol:g}"
+    return None
 
 
 def _argument(value):
@@ -283,7 +340,9 @@ def _partial(spec: FunctionSpec, cases, failed_labels) -> tuple[float | None, st
 
 def _expected_cases(spec: FunctionSpec, records: list) -> list | None:
     """The inputs the records must hold: the fixed ones, then (if the spec draws any) exactly
-    :data:`FRESH_COUNT` fresh ones, each shaped like a fixed input; None if they do not."""
+    :data:`FRESH_COUNT` fresh ones, each shaped like a fixed input; None if they do not. The
+    fixed ones are compared exactly, as data: the kernel recorded what it read from the same
+    :class:`RecordedInputs` (or the release record made from it), nothing computed."""
     fixed = spec.cases()
     extra = FRESH_COUNT if spec.fresh is not None else 0
     if len(records) != len(fixed) + extra or any(type(r) is not dict for r in records):

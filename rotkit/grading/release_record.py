@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import math
 import os
 import random
 import secrets
@@ -267,13 +268,17 @@ def freeze_release(root, assignment: str) -> dict | None:
 _frozen_releases: dict = {}
 
 
-def frozen_env(root, assignment: str, student: str) -> dict:
-    """``{FROZEN_ENV: json}`` of one student's recorded parameters, for the kernel the grader
-    runs (empty when the release has no record of them)."""
+def frozen_env(root, assignment: str, student: str, salt: str) -> dict:
+    """``{FROZEN_ENV: json}`` of one student's parameters, for the kernel the grader runs: the
+    release's record of them, else the grader's own draw (``salt``). Either way the kernel
+    gets the numbers as data and draws nothing: a draw on another machine's floating-point
+    path could differ in its last bits, or (a candidate at the edge of the well-posedness
+    check) be another draw."""
     record = freeze_release(root, assignment)
-    if record is None or student not in record["students"]:
-        return {}
-    return {FROZEN_ENV: json.dumps(record["students"][student])}
+    if record is not None and student in record["students"]:
+        return {FROZEN_ENV: json.dumps(record["students"][student])}
+    params = {i: encode(get(i).params_for(student, salt)) for i in assignment_ids(assignment)}
+    return {FROZEN_ENV: json.dumps(params)}
 
 
 def differs(params_by_exercise: dict, student: str, salt: str) -> list[str]:
@@ -288,9 +293,33 @@ def differs(params_by_exercise: dict, student: str, salt: str) -> list[str]:
             continue
         if ex.draw is None or not ex.has_key:
             continue
-        if encode(drawn(exercise_id, student, salt)) != encode(params):
+        if not same_numbers(encode(drawn(exercise_id, student, salt)), encode(params)):
             found.append(exercise_id)
     return found
+
+
+#: How far two draws of the same numbers may be apart (relative; absolute near 0) and still
+#: be the same draw: one made on another machine differs in its last bits (its BLAS
+#: normalises an axis otherwise); a changed draw differs by far more.
+DRAW_TOL = 1e-9
+
+
+def same_numbers(a, b, tol: float = DRAW_TOL) -> bool:
+    """Whether two encoded parameters (:func:`encode`) are the same but for the last bits of
+    their floats: the same structure, strings and integers, floats within ``tol``."""
+    if isinstance(a, float) or isinstance(b, float):
+        return (
+            isinstance(a, int | float)
+            and isinstance(b, int | float)
+            and not isinstance(a, bool)
+            and not isinstance(b, bool)
+            and math.isclose(a, b, rel_tol=tol, abs_tol=tol)
+        )
+    if isinstance(a, list) and isinstance(b, list):
+        return len(a) == len(b) and all(same_numbers(x, y, tol) for x, y in zip(a, b, strict=True))
+    if isinstance(a, dict) and isinstance(b, dict):
+        return a.keys() == b.keys() and all(same_numbers(a[k], b[k], tol) for k in a)
+    return type(a) is type(b) and a == b
 
 
 # --- the student's side ------------------------------------------------------------------------

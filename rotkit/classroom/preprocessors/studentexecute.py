@@ -34,12 +34,14 @@ WATCH = 1.0
 
 def variant_env(config, nbgrader_info: dict) -> dict:
     """The kernel's ``ROTKIT_STUDENT``, ``ROTKIT_SALT`` and ``ROTKIT_LANGUAGE``: the student's
-    id from the folder being graded (``submitted/<id>/``), so that their notebook draws their
-    own numbers, and the course's language for the feedback."""
+    id from the folder being graded (``submitted/<id>/``), the course's language for the
+    feedback, the student's numbers (``ROTKIT_FROZEN``, :func:`frozen_env`), and the course's
+    ``kernel_env``."""
     from ..settings import RotkitCourse
 
     course = RotkitCourse(config=config)
-    env = {"ROTKIT_SALT": course.salt, "ROTKIT_LANGUAGE": course.language}
+    env = {str(k): str(v) for k, v in course.kernel_env.items()}
+    env.update(ROTKIT_SALT=course.salt, ROTKIT_LANGUAGE=course.language)
     if nbgrader_info.get("student"):
         env["ROTKIT_STUDENT"] = str(nbgrader_info["student"])
         env.update(frozen_env(config, nbgrader_info))
@@ -47,17 +49,21 @@ def variant_env(config, nbgrader_info: dict) -> dict:
 
 
 def frozen_env(config, nbgrader_info: dict) -> dict:
-    """The student's numbers as the release recorded them (``ROTKIT_FROZEN``, read by the
-    kernel's ``me()``): the instructor's ``releases/<assignment>.json``, never the notebook."""
+    """The student's numbers (``ROTKIT_FROZEN``, read by the kernel's ``me()``): as the
+    instructor's ``releases/<assignment>.json`` recorded them, else as this grader draws them;
+    never the notebook's, never the kernel's own draw."""
     from nbgrader.coursedir import CourseDirectory
 
     from rotkit.grading import release_record
 
+    from ..settings import RotkitCourse
+
     if not nbgrader_info.get("assignment"):
         return {}
     root = CourseDirectory(config=config).root
+    salt = RotkitCourse(config=config).salt
     return release_record.frozen_env(
-        root, str(nbgrader_info["assignment"]), str(nbgrader_info["student"])
+        root, str(nbgrader_info["assignment"]), str(nbgrader_info["student"]), salt
     )
 
 

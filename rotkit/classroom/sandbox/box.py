@@ -12,7 +12,7 @@ import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from .cmdline import KERNEL_ENV, bwrap_args
+from .cmdline import bwrap_args, kernel_env
 from .processes import kill_user_processes
 
 #: Resource limits of a student's kernel (see ``man setrlimit``); generous for the course,
@@ -116,7 +116,7 @@ class Sandbox:
             "gid": self.gid,
             "workdir": workdir,
             "limits": self.limits if self.isolated else {},
-            "env": KERNEL_ENV,
+            "env": kernel_env(),
             "debug": bool(os.environ.get("ROTKIT_KERNEL_DEBUG")),
             "bwrap": bwrap_args(self.bwrap, workdir, self.channels.get(workdir))
             if self.isolated and self.bwrap

@@ -18,6 +18,20 @@ KERNEL_ENV = {
     "PYDEVD_DISABLE_FILE_VALIDATION": "1",
 }
 
+#: The variables that choose OpenBLAS's and NumPy's code paths as they load: the grader's own
+#: are passed on to the kernel (where an administrator sets ``OPENBLAS_CORETYPE``, the
+#: detected kernel is slow or broken there), ``c.RotkitCourse.kernel_env`` winning. Another
+#: path gives other last bits, which no grade depends on.
+NUMERIC_ENV = ("OPENBLAS_CORETYPE", "OPENBLAS_L2_SIZE", "NPY_DISABLE_CPU_FEATURES",
+               "NPY_ENABLE_CPU_FEATURES")  # fmt: skip
+
+
+def kernel_env(environ=None) -> dict:
+    """:data:`KERNEL_ENV` and the grader's own :data:`NUMERIC_ENV` (``environ``: default this
+    process's environment)."""
+    environ = os.environ if environ is None else environ
+    return {**KERNEL_ENV, **{k: environ[k] for k in NUMERIC_ENV if k in environ}}
+
 
 #: Set to 1 to grade as root without bubblewrap (users only, network open, course chmod-ed).
 WITHOUT_BWRAP = "ROTKIT_WITHOUT_BWRAP"

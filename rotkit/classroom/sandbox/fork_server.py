@@ -36,7 +36,7 @@ import time
 from pathlib import Path
 
 from . import _launch
-from .cmdline import KERNEL_ENV, visible_paths
+from .cmdline import KERNEL_ENV, NUMERIC_ENV, visible_paths
 from .processes import kill_user_processes
 
 TEMPLATE = str(Path(__file__).with_name("_template.py"))
@@ -49,7 +49,7 @@ ENV = "ROTKIT_FORK_SERVER"
 #: through ``_launch.py`` instead.
 STARTUP_ENV = ("PATH", "LANG", "LC_ALL", "TZ", "PYTHONPATH", "PYTHONNOUSERSITE", "HOME",
                "TMPDIR", "IPYTHONDIR", "MPLCONFIGDIR", "JUPYTER_RUNTIME_DIR",
-               "ROTKIT_GRADER_ROTKIT", *KERNEL_ENV)  # fmt: skip
+               "ROTKIT_GRADER_ROTKIT", *KERNEL_ENV, *NUMERIC_ENV)  # fmt: skip
 
 #: The kernel's command line and environment, in the workdir (``_template.LAUNCH_FILE``).
 LAUNCH_FILE = ".kernel-launch.json"

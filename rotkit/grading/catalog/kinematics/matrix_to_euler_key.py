@@ -4,9 +4,9 @@ judged by what the returned angles give back; partial credit by how close to the
 
 from __future__ import annotations
 
-import functools
 import math
 import random
+from pathlib import Path
 
 import numpy as np
 
@@ -16,7 +16,7 @@ from rotkit.grading.catalog.kinematics.matrix_to_euler import ex_matrix_to_euler
 from rotkit.grading.checks import ATOL
 from rotkit.grading.exercises import answer_key
 from rotkit.grading.feedback import Feedback, fail, ok
-from rotkit.grading.function_answers import FunctionSpec
+from rotkit.grading.function_answers import FunctionSpec, RecordedInputs
 from rotkit.grading.i18n import N_, _
 from rotkit.grading.plain_arrays import Invalid, as_array
 
@@ -39,8 +39,14 @@ def _locked_matrix(psi: float, theta: float, phi: float) -> np.ndarray:
     return np.where(np.abs(R) < 1e-15, 0.0, R)
 
 
-@functools.cache
-def _euler_cases() -> tuple:
+#: The fixed inputs as written once (``make inputs``, from :func:`derive_euler_cases`).
+euler_cases = RecordedInputs(Path(__file__).with_name("matrix_to_euler_inputs.json"))
+
+
+def derive_euler_cases() -> list:
+    """Inputs R for a student's matrix → ZYX angles: general angles, quarter and half turns,
+    at gimbal lock exactly (θ = ±90°, with exact zeros) and within 1e-12 … 1e-4 of it,
+    rounded through a quaternion."""
     out = [
         (N_("the identity"), np.eye(3)),
         (N_("yaw 30°, pitch 20°, roll 10°"), rk.euler_to_matrix([rad(30), rad(20), rad(10)])),
@@ -69,14 +75,7 @@ def _euler_cases() -> tuple:
         (N_("pitch 1e-7 below +90°"), _rounded(rad(-80), math.pi / 2 - 1e-7, rad(15))),
         (N_("pitch 1e-4 above −90°"), _rounded(rad(130), -math.pi / 2 + 1e-4, rad(-75))),
     ]
-    return tuple((label, variants.plain(R)) for label, R in out)
-
-
-def euler_cases() -> list:
-    """Inputs R for a student's matrix → ZYX angles: general angles, quarter and half turns,
-    at gimbal lock exactly (θ = ±90°, with exact zeros) and within 1e-12 … 1e-4 of it,
-    rounded through a quaternion."""
-    return [(label, [[list(row) for row in R]]) for label, R in _euler_cases()]
+    return [(label, [[list(row) for row in variants.plain(R)]]) for label, R in out]
 
 
 def euler_fresh(rng: random.Random) -> list:
@@ -166,6 +165,7 @@ answer_key(
     function=FunctionSpec(
         reference="matrix_to_euler",
         cases=euler_cases,
+        derive=derive_euler_cases,
         compare=compare_matrix_to_euler,
         fresh=euler_fresh,
         forbidden=("quat_from_matrix", "axis_angle", "so3_log"),

@@ -3,8 +3,8 @@ quaternions and quaternions of any norm, judged against :func:`rotkit.quat_multi
 
 from __future__ import annotations
 
-import functools
 import random
+from pathlib import Path
 
 import numpy as np
 
@@ -13,13 +13,17 @@ from rotkit.grading.catalog.quaternions.multiply import ex_quat_multiply
 from rotkit.grading.checks import ATOL
 from rotkit.grading.exercises import answer_key
 from rotkit.grading.feedback import Feedback, fail, ok
-from rotkit.grading.function_answers import FunctionSpec, unit
+from rotkit.grading.function_answers import FunctionSpec, RecordedInputs, unit
 from rotkit.grading.i18n import N_, _
 from rotkit.grading.plain_arrays import Invalid, as_array
 
+#: The fixed inputs as written once (``make inputs``, from :func:`derive_quat_multiply_cases`).
+quat_multiply_cases = RecordedInputs(Path(__file__).with_name("multiply_inputs.json"))
 
-@functools.cache
-def _quat_cases() -> tuple:
+
+def derive_quat_multiply_cases() -> list:
+    """Inputs (q_m, q_l) for a student's Hamilton product (11g): the units' table, random unit
+    quaternions, q q*, quaternions of other norms."""
     rng = np.random.default_rng(5)
     one, i, j, k = np.eye(4)
     out = [
@@ -45,7 +49,7 @@ def _quat_cases() -> tuple:
             [np.array([1.0, 2.0, -1.0, 0.5]), np.array([0.3, 0.0, 4.0, -2.0])],
         )
     )
-    return tuple((label, tuple(tuple(float(x) for x in a) for a in args)) for label, args in out)
+    return [(label, [[float(x) for x in a] for a in args]) for label, args in out]
 
 
 def shown_product_case(label: str) -> str | None:
@@ -55,11 +59,6 @@ def shown_product_case(label: str) -> str | None:
     if label.startswith(head) and label[len(head) :].isdigit():
         return _("random unit quaternions {k}").format(k=label[len(head) :])
     return None
-
-
-def quat_multiply_cases() -> list:
-    """Inputs (q_m, q_l) for a student's Hamilton product (11g)."""
-    return [(label, [list(a) for a in args]) for label, args in _quat_cases()]
 
 
 def quat_multiply_fresh(rng: random.Random) -> list:
@@ -111,6 +110,7 @@ answer_key(
     function=FunctionSpec(
         reference="quat_multiply",
         cases=quat_multiply_cases,
+        derive=derive_quat_multiply_cases,
         compare=compare_quat_multiply,
         fresh=quat_multiply_fresh,
         signature="def quat_multiply(q_m, q_l)",

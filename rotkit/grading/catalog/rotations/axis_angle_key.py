@@ -3,9 +3,9 @@ about 7 axes and fresh ones, judged against :func:`rotkit.axis_angle`."""
 
 from __future__ import annotations
 
-import functools
 import math
 import random
+from pathlib import Path
 
 import numpy as np
 
@@ -20,24 +20,31 @@ from rotkit.grading.catalog.rotations.edge_cases_key import (
 from rotkit.grading.checks import check_axis_angle_data
 from rotkit.grading.exercises import answer_key
 from rotkit.grading.feedback import Feedback
-from rotkit.grading.function_answers import EDGE_ANGLES, FunctionSpec, edge_axes, random_axis
+from rotkit.grading.function_answers import (
+    EDGE_ANGLES,
+    FunctionSpec,
+    RecordedInputs,
+    edge_axes,
+    random_axis,
+)
 from rotkit.grading.i18n import N_
 
+#: The fixed inputs as written once (``make inputs``, from :func:`derive_axis_angle_cases`).
+axis_angle_cases = RecordedInputs(Path(__file__).with_name("axis_angle_inputs.json"))
 
-@functools.cache
-def _cases() -> tuple:
+
+def derive_axis_angle_cases() -> list:
+    """Inputs R for a student's matrix → axis/angle (11): rotations by 0 … π about 7 axes."""
     out = []
     for n_label, n in edge_axes():
         for a_label, angle in EDGE_ANGLES[:6]:
             R = rk.rodrigues(n, angle).tolist()
             label = case_label(N_("R = rotation by {angle} about {axis}"), a_label, n_label)
-            out.append((label, R))
-    return tuple(out)
+            out.append((label, [R]))
+    return out
 
 
-def axis_angle_cases() -> list:
-    """Inputs R for a student's matrix → axis/angle (11): rotations by 0 … π about 7 axes."""
-    return [(label, [[list(row) for row in R]]) for label, R in _cases()]
+derive_axis_angle_cases()  # the labels' parts, for shown_case
 
 
 def axis_angle_fresh(rng: random.Random) -> list:
@@ -56,6 +63,7 @@ answer_key(
     function=FunctionSpec(
         reference="axis_angle",
         cases=axis_angle_cases,
+        derive=derive_axis_angle_cases,
         compare=compare_axis_angle,
         fresh=axis_angle_fresh,
         forbidden=("quat_from_matrix", "quat_to_axis_angle", "screw_from_transform"),

@@ -3,9 +3,9 @@ angles and fresh ones, judged against :func:`rotkit.rodrigues`."""
 
 from __future__ import annotations
 
-import functools
 import math
 import random
+from pathlib import Path
 
 import rotkit as rk
 from rotkit.grading.catalog.rotations.edge_cases_key import (
@@ -18,22 +18,29 @@ from rotkit.grading.catalog.rotations.rodrigues import ex_rodrigues
 from rotkit.grading.checks import check_matrix_data
 from rotkit.grading.exercises import answer_key
 from rotkit.grading.feedback import Feedback
-from rotkit.grading.function_answers import EDGE_ANGLES, FunctionSpec, edge_axes, random_axis
+from rotkit.grading.function_answers import (
+    EDGE_ANGLES,
+    FunctionSpec,
+    RecordedInputs,
+    edge_axes,
+    random_axis,
+)
 from rotkit.grading.i18n import N_
 
+#: The fixed inputs as written once (``make inputs``, from :func:`derive_rodrigues_cases`).
+rodrigues_cases = RecordedInputs(Path(__file__).with_name("rodrigues_inputs.json"))
 
-@functools.cache
-def _cases() -> tuple:
-    return tuple(
-        (case_label(N_("angle {angle} about {axis}"), a_label, n_label), [n, angle])
+
+def derive_rodrigues_cases() -> list:
+    """Inputs (axis, angle) for a student's Rodrigues formula: 7 axes × 8 angles."""
+    return [
+        (case_label(N_("angle {angle} about {axis}"), a_label, n_label), [list(n), angle])
         for n_label, n in edge_axes()
         for a_label, angle in EDGE_ANGLES
-    )
+    ]
 
 
-def rodrigues_cases() -> list:
-    """Inputs (axis, angle) for a student's Rodrigues formula: 7 axes × 8 angles."""
-    return [(label, [list(n), a]) for label, (n, a) in _cases()]
+derive_rodrigues_cases()  # the labels' parts, for shown_case
 
 
 def rodrigues_fresh(rng: random.Random) -> list:
@@ -52,6 +59,7 @@ answer_key(
     function=FunctionSpec(
         reference="rodrigues",
         cases=rodrigues_cases,
+        derive=derive_rodrigues_cases,
         compare=compare_rodrigues,
         fresh=rodrigues_fresh,
         forbidden=("quat_to_matrix", "screw_to_transform"),
