@@ -296,10 +296,15 @@ def _rounding_cells(x: np.ndarray, h: float, r: float) -> list[bytes]:
     lo, hi = np.maximum(lo, inside_lo), np.minimum(hi, inside_hi)
     if np.any(hi < lo) or not np.all(np.isfinite(lo)) or np.prod(hi - lo + 1) > 2**x.size:
         return [_cell(x, h)]
+    return _box(lo, hi)
+
+
+def _box(lo: np.ndarray, hi: np.ndarray) -> list[bytes]:
+    """Every cell index from ``lo`` to ``hi`` (inclusive, per number), as bytes."""
     axes = [np.arange(a, b + 1, dtype=np.int64) for a, b in zip(lo, hi, strict=True)]
-    grid = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, x.size)
+    grid = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, lo.size)
     raw = np.ascontiguousarray(grid).tobytes()
-    step = 8 * x.size
+    step = 8 * lo.size
     return [raw[i : i + step] for i in range(0, len(raw), step)]
 
 
@@ -311,11 +316,7 @@ def _inside(x: np.ndarray, h: float, r: float) -> list[bytes]:
         hi = np.floor((x + r) / h) - 1
     if np.any(hi < lo) or not np.all(np.isfinite(lo)):
         return []
-    axes = [np.arange(a, b + 1, dtype=np.int64) for a, b in zip(lo, hi, strict=True)]
-    grid = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, x.size)
-    raw = np.ascontiguousarray(grid).tobytes()
-    step = 8 * x.size
-    return [raw[i : i + step] for i in range(0, len(raw), step)]
+    return _box(lo, hi)
 
 
 # --- features: an answer as blocks of numbers compared entry-wise ----------------------------
